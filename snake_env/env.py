@@ -116,7 +116,8 @@ class SnakeEnv(gym.Env, EzPickle):
     ``info["physics_blowup"] = True``.
 
     ## Version history
-    - v0: first release.
+    - v0: first release. (Before release, 2026-12-13: the motors gained the module's
+      ``maxVelocity``; earlier the position loop could drive joints at several times 2.209 rad/s.)
     """
 
     metadata: ClassVar[dict] = {"render_modes": ["human", "rgb_array"], "render_fps": 10}

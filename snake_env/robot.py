@@ -177,13 +177,22 @@ class SnakeRobot:
             )
             # a call of its own: combined with the coefficients above PyBullet drops it
             c.changeDynamics(body, link, anisotropicFriction=aniso)
-        # No maxJointVelocity clamp: PyBullet enforces it by editing velocities, which injects
-        # momentum (a clamped snake "swims" metres per second). Joint speed is limited instead by
-        # rate-limiting the position set points (see snake_env.control) and by the torque cap;
-        # measured on fast serpenoid gaits, joints peak at ~2.36 rad/s (set points at 2.209:
-        # the position loop overshoots by ~7 %).
+        # Motor speed limit: the POSITION_CONTROL ``maxVelocity`` clamps the velocity the motor
+        # constraint aims for (PyBullet keeps it across later setJointMotorControlArray calls,
+        # which cannot set it). Without it the position loop asks for kp * error / dt: a joint
+        # lagging 0.1 rad behind its set point is driven at ~7 rad/s, 3x the module's limit.
+        # The force is 0 until the first command, so the joints start free. We do NOT use the
+        # URDF/changeDynamics ``maxJointVelocity``: PyBullet enforces that by editing velocities,
+        # which injects momentum (a clamped snake "swims" metres per second).
         for j in self.joint_indices:
-            c.setJointMotorControl2(body, j, pybullet.VELOCITY_CONTROL, force=0.0)
+            c.setJointMotorControl2(
+                body,
+                j,
+                pybullet.POSITION_CONTROL,
+                targetPosition=0.0,
+                force=0.0,
+                maxVelocity=self.spec.max_speed,
+            )
         masses = [c.getDynamicsInfo(body, -1)[0]] + [
             c.getDynamicsInfo(body, j)[0] for j in self.joint_indices
         ]

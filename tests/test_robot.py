@@ -95,3 +95,18 @@ def _mean_forward_velocity(frequency):
 def test_a_head_to_tail_wave_moves_the_snake_head_first():
     assert _mean_forward_velocity(0.3) > 0.05
     assert _mean_forward_velocity(-0.3) < -0.05
+
+
+def test_motors_never_drive_a_joint_faster_than_the_module_speed_limit(client):
+    # a step of 1 rad in every set point: the position loop alone would ask ~kp * 1 / dt,
+    # tens of rad/s; the motor's maxVelocity must hold every joint at the module's limit
+    client.setGravity(0, 0, 0)
+    robot = SnakeRobot(client, n_segments=4)
+    limit = robot.spec.max_speed
+    peak = 0.0
+    for _ in range(120):
+        robot.command(np.full(robot.n_joints, 1.0))
+        client.stepSimulation()
+        peak = max(peak, float(np.abs(robot.joint_state()[1]).max()))
+    assert 0.9 * limit < peak <= 1.01 * limit
+    assert np.allclose(robot.joint_state()[0], 1.0, atol=0.05)  # and the targets are reached
