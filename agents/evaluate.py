@@ -105,7 +105,7 @@ def run_episodes(
             if terminated or truncated:
                 break
         metrics = {key: _nanmean(values) for key, values in steps.items()}
-        _episode_cost_of_transport(env, metrics)
+        _episode_ratios(env, metrics)
         records.append(
             {
                 "seed": seed + episode,
@@ -118,12 +118,17 @@ def run_episodes(
     return records, frames
 
 
-def _episode_cost_of_transport(env: gym.Env, metrics: dict[str, float]) -> None:
-    """Replace the per-step mean cost of transport by the episode's ``P / (m g |v|)``.
+def _episode_ratios(env: gym.Env, metrics: dict[str, float]) -> None:
+    """Replace per-step mean ratios by ratios of the episode means.
 
-    The per-step value is infinite whenever the snake stands still for a step, so its mean says
-    little; the episode value uses the mean power and the mean forward velocity.
+    Cost of transport becomes ``mean(P) / (m g |mean(v)|)`` and the slip ratio
+    ``mean(horizontal_speed) / mean(wave_speed)``: the per-step values are infinite or huge
+    whenever the snake (or the commanded wave) stands still for a step, so their means say
+    little.
     """
+    if "slip_ratio" in metrics and "wave_speed" in metrics and "horizontal_speed" in metrics:
+        wave = metrics["wave_speed"]
+        metrics["slip_ratio"] = metrics["horizontal_speed"] / wave if wave > 1e-9 else math.inf
     mass = getattr(getattr(env.unwrapped, "robot", None), "mass", None)
     if mass is None or "power" not in metrics or "forward_velocity" not in metrics:
         return

@@ -85,10 +85,13 @@ class SnakeEnv(gym.Env, EzPickle):
 
     ``info`` also has ``forward_velocity`` (m/s), ``body_lengths_per_s``, ``power`` (W),
     ``cost_of_transport`` (``power / (m g |v|)``, ``inf`` when the snake does not move),
-    ``slip_ratio`` (horizontal COM speed / body-wave speed, only for the families with a
-    travelling wave, serpenoid and sidewinding: the key is absent for the others rather than
-    NaN, because Gymnasium's checker compares infos with ``==`` and NaN never equals itself;
-    tools report it as NaN/null),
+    ``horizontal_speed`` (horizontal COM speed, m/s), ``slip_ratio`` (``horizontal_speed /
+    wave_speed``, with ``wave_speed`` the body-wave speed in m/s; both only for the families
+    with a travelling wave, serpenoid and sidewinding: the keys are absent for the others
+    rather than NaN, because Gymnasium's checker compares infos with ``==`` and NaN never
+    equals itself; tools report them as NaN/null). The per-step ratio is large when the
+    commanded wave nearly stops, so over an episode prefer ``mean(horizontal_speed) /
+    mean(wave_speed)`` (what ``snake evaluate`` reports),
     ``fit_failed`` (the curve could not be fitted and the previous targets were kept),
     ``limit_clipped`` (joints clipped to their limits), ``physics_blowup``, and for the goal
     task ``is_success`` and ``distance_to_goal``.
@@ -344,11 +347,13 @@ class SnakeEnv(gym.Env, EzPickle):
             "forward_velocity": v,
             "body_lengths_per_s": v / self.body_length,
             "power": power,
+            "horizontal_speed": speed,
             "cost_of_transport": _ratio(power, self.robot.mass * GRAVITY * abs(v)),
             "physics_blowup": blown,
             **cinfo,
         }
         if np.isfinite(wave):
+            info["wave_speed"] = abs(wave)
             info["slip_ratio"] = _ratio(speed, abs(wave))
         terminated = False
         if self.task_name == "goal":

@@ -56,6 +56,10 @@ def test_spaces_info_and_reward_terms(shape):
         info["forward_velocity"] / env.unwrapped.body_length
     )
     assert ("slip_ratio" in info) == (shape in ("serpenoid", "sidewinding"))
+    assert ("wave_speed" in info) == ("slip_ratio" in info)
+    if "slip_ratio" in info:
+        assert info["slip_ratio"] == pytest.approx(info["horizontal_speed"] / info["wave_speed"])
+    assert info["horizontal_speed"] >= abs(info["forward_velocity"]) - 1e-12
     assert env.unwrapped.frame_skip == 24
     assert env.unwrapped.metadata["render_fps"] == 10
     assert env.unwrapped.client is not None
