@@ -46,6 +46,8 @@ from math import comb
 
 import numpy as np
 
+from snake_env import _kernels
+
 ArrayF = np.ndarray
 
 if hasattr(np, "vecdot"):
@@ -167,7 +169,6 @@ class BezierCurve(_SecondOrderCurve):
         self.degree = cp.shape[1] - 1
         n = self.degree
         self._dcp = n * (cp[:, 1:] - cp[:, :-1])  # derivative control points
-        self._exponents = np.arange(n + 1, dtype=float)
         self._coef, self._dcoef = self._power_basis()
         # points and derivatives from one matrix product: columns 0-2 p, 3-5 p', 6-8 p''
         both = np.zeros((self.batch_size, n + 1, 9))
@@ -178,7 +179,7 @@ class BezierCurve(_SecondOrderCurve):
         self.extend = float(extend)
         end_speed = np.linalg.norm(self._dcp[:, -1], axis=-1)
         self._end_point = cp[:, -1]
-        self._end_tangent = self._dcp[:, -1]
+        self._end_tangent = np.ascontiguousarray(self._dcp[:, -1])
         if extend > 0:
             if np.any(end_speed <= 1e-12):
                 raise ValueError("cannot extend a Bezier curve whose end tangent is zero")
@@ -200,22 +201,10 @@ class BezierCurve(_SecondOrderCurve):
 
     def _eval_d2(self, t: ArrayF) -> tuple[ArrayF, ArrayF, ArrayF]:
         """Points, first and second derivatives of a ``(B, m)`` parameter array."""
-        tc = np.fmin(np.fmax(t, 0.0), 1.0)
-        if tc.size <= 512:
-            powers = tc[..., None] ** self._exponents
-        else:  # repeated products are much cheaper than pow on large arrays
-            powers = np.empty((*tc.shape, self.degree + 1))
-            powers[..., 0] = 1.0
-            powers[..., 1] = tc
-            for k in range(2, self.degree + 1):
-                np.multiply(powers[..., k - 1], tc, out=powers[..., k])
-        out = powers @ self._both  # (B, m, 9)
-        pts, acc = out[..., :3], out[..., 6:]
-        if self.extend > 0:
-            over = (t - tc)[..., None]
-            pts += over * self._end_tangent[:, None, :]
-            acc *= over <= 0.0  # the tail is straight
-        return pts, out[..., 3:6], acc
+        t = np.asarray(t, dtype=float)
+        out = np.empty((*t.shape, 9))
+        _kernels.bezier_eval_d2(self._both, t, self.extend > 0, self._end_tangent, out)
+        return out[..., :3], out[..., 3:6], out[..., 6:]
 
     def _take(self, b: int) -> BezierCurve:
         return BezierCurve(self.control_points[b], extend=self.extend)

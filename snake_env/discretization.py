@@ -1,6 +1,9 @@
 """Discretization of a continuous curve into a 2-DOF-jointed chain (Andersson, IEEE T-RO 2008).
 
-Pure numpy/scipy, no PyBullet. Indexing follows ``shared/notes/andersson.md``:
+numpy/scipy, no PyBullet; the per-joint recurrences of one chain (the Newton step, the angle
+recursion, the verification samples) and the Bezier evaluation are small compiled loops in
+:mod:`snake_env._kernels` (numba), because as numpy calls they cost a fixed ~100 us per fit
+whatever its size. Indexing follows ``shared/notes/andersson.md``:
 
 * ``N`` joints ``1..N`` (array index ``j - 1``); odd joints turn about the local z-axis, even
   joints about the local y-axis; ``N - 1`` links with **even links of length 0**, so joints
@@ -29,7 +32,7 @@ distance from ``p(t_j)`` equals ``L_j``:
 **Subproblem 2** (Theorems 4.1, 4.2): closed-form angles. ``method="bisection"`` uses the paper's
 recursion on rotation matrices; ``"fast"`` uses that the y-axis of each block frame is the
 normalized projection of the previous one onto the plane normal to the new link
-(``cos theta_z >= 0``), so only one vector is carried along the chain (on Python floats for a
+(``cos theta_z >= 0``), so only one vector is carried along the chain (a compiled loop for a
 single chain, vectorized over the batch and over candidate roll angles otherwise). A link within
 ``1e-6`` of a pitch axis (the pitch is then undefined) sends the chain to the reference
 recursion, which keeps the previous pitch.
@@ -55,6 +58,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
+from snake_env import _kernels
 from snake_env.curves import BezierCurve, Curve, IntegratedCurve, as_curve
 
 ArrayF = np.ndarray
@@ -370,27 +374,6 @@ def _solve_bidiagonal(c: ArrayF, m: ArrayF) -> ArrayF:
     return d
 
 
-def _newton_step_one(
-    dd: list[float], at: list[float], bt: list[float], lengths: list[float]
-) -> list[float] | None:
-    """The Newton step of one chain on Python floats, with the leading 0 (``None`` if not finite).
-
-    From the squared chords ``dd``, ``D . p'(s_k)`` (``at``) and ``D . p'(s_(k+1))`` (``bt``).
-    """
-    out = [0.0]
-    d = 0.0
-    try:
-        for ddk, atk, btk, lk in zip(dd, at, bt, lengths, strict=True):
-            dist = math.sqrt(ddk)
-            d = ((lk - dist) * dist + atk * d) / btk
-            out.append(d)
-    except (ZeroDivisionError, OverflowError):
-        return None
-    if not math.isfinite(sum(out)):
-        return None
-    return out
-
-
 def _newton_chain(
     curve: Curve,
     lengths: ArrayF,
@@ -431,7 +414,6 @@ def _newton_chain(
     delta = np.zeros((B, n))
     step_rows = np.zeros(B)
     acc = None
-    lengths_list = lengths.tolist()
     for _ in range(max_iter):
         extra = None if verifier is None else verifier.extra(sig, prev)
         t_eval = sig if extra is None else np.concatenate([sig, extra], axis=1)
@@ -444,19 +426,11 @@ def _newton_chain(
             pts, tan = pts[:, :n], tan[:, :n]
             if has_d2:
                 acc = acc[:, :n]
-        diff = pts[:, 1:] - pts[:, :-1]
         if B == 1:
-            # one chain: the step and the bookkeeping on Python floats
-            out = _newton_step_one(
-                _vecdot(diff, diff)[0].tolist(),
-                _vecdot(diff, tan[:, :-1])[0].tolist(),
-                _vecdot(diff, tan[:, 1:])[0].tolist(),
-                lengths_list,
-            )
-            if out is None:  # NaN or infinite: give up on this chain
+            # one chain: the step in one compiled loop
+            step = _kernels.chain_newton_step(pts[0], tan[0], lengths, delta[0])
+            if not step == step:  # NaN or infinite: give up on this chain
                 return sig, conv, None
-            step = max(map(abs, out))
-            delta[0] = out
             sig += delta
             done = step <= tol or (step <= 1e-6 * span and step**3 <= 1e-13 * span * prev**2)
             conv[0] = done
@@ -464,6 +438,7 @@ def _newton_chain(
                 break
             prev = step
         else:
+            diff = pts[:, 1:] - pts[:, :-1]
             dist = np.sqrt(_vecdot(diff, diff))
             with np.errstate(all="ignore"):
                 bt = _vecdot(diff, tan[:, 1:])
@@ -570,12 +545,7 @@ class _Verifier:
         return ((lo + half)[..., None] + half[..., None] * _GL4_X).reshape(sig.shape[0], -1)
 
     def _set_arcs(self, sig: ArrayF, tan: ArrayF) -> None:
-        B, M = sig.shape[0], sig.shape[1] - 1
-        speed = np.sqrt(_vecdot(tan, tan)).reshape(B, M, 4)
-        half = 0.5 * (sig[:, 1:] - sig[:, :-1])
-        excess = np.fmax(half * (speed @ _GL4_W) - self.lengths, 0.0)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            back = 2.0 * excess / speed.min(axis=-1) + self.dt  # NaN/inf: the whole link
+        back = _kernels.arc_excess_back(sig, tan, self.lengths, self.dt, _GL4_W)
         self.arcs = (back, sig)
 
     def windows(self, sig: ArrayF) -> ArrayF:
@@ -584,11 +554,7 @@ class _Verifier:
             # the chord at s_k + L (1 - 1e-3) is below L, so the first sample is a dt later
             return sig[:, :-1] + (self.lengths * (1.0 - 1e-3) + self.dt)
         back, at = self.arcs
-        moved = np.abs(sig - at)
-        back = back + 2.0 * (moved[:, :-1] + moved[:, 1:])
-        return sig[:, 1:] - np.where(
-            back < sig[:, 1:] - sig[:, :-1], back, sig[:, 1:] - sig[:, :-1]
-        )
+        return _kernels.window_starts(sig, back, at)
 
     def first_bad(self, curve: Curve, sig: ArrayF, q: ArrayF) -> ArrayF:
         """Per curve, the first link whose chord exceeds its length before its joint, or -1.
@@ -608,67 +574,24 @@ class _Verifier:
 class _Samples:
     """Verification samples: every link window ``[lo, hi - margin)`` stepped by ``dt``.
 
-    Samples are laid out per link (padded to the longest window) when that wastes little,
-    else packed per curve. ``t`` is ``(B, S)`` for one curve call, or ``None`` without samples.
+    ``t`` is ``(B, S)`` for one curve call (rows packed per curve, see
+    :func:`~snake_env._kernels.window_samples`), or ``None`` without samples.
     """
 
     def __init__(self, lo: ArrayF, hi: ArrayF, dt: float, margin: float) -> None:
-        B, M = hi.shape
-        self.B, self.M = B, M
-        self.t = None
-        width = (hi - margin) - lo
-        if not width.max() > 0.0:  # (NaN too) no window holds a sample
-            return
-        counts = np.ceil(np.fmax(width, 0.0) * (1.0 / dt)).astype(np.intp)
-        n_max = int(counts.max())
-        total = int(counts.sum())
-        self.padded = B * M * n_max <= 2 * total + 256
-        if self.padded:
-            samples = lo[..., None] + np.arange(n_max) * dt  # (B, M, n_max)
-            self.valid = samples < (hi - margin)[..., None]
-            self.n_max = n_max
-            self.t = samples.reshape(B, M * n_max)
-        else:
-            flat = counts.ravel()
-            link = np.repeat(np.arange(B * M), flat)  # link (b * M + k) of every sample
-            first = np.cumsum(flat) - flat
-            ts = lo.ravel()[link] + (np.arange(total) - first[link]) * dt
-            self.valid = ts < (hi - margin).ravel()[link]
-            row = link // M
-            per_row = counts.sum(axis=1)
-            self.pos = (row, np.arange(total) - (np.cumsum(per_row) - per_row)[row])
-            self.link = link
-            packed = np.repeat(lo[:, :1], int(per_row.max()), axis=1)
-            packed[self.pos] = ts
-            self.t = packed
+        t, self.link = _kernels.window_samples(lo, np.ascontiguousarray(hi), dt, margin)
+        self.B = lo.shape[0]
+        self.t = t if t.shape[1] else None
 
     def first_bad(self, q: ArrayF, pts: ArrayF | None, lengths: ArrayF) -> ArrayF:
         """First link per curve whose chord from ``q[:, k]`` exceeds ``L_k`` at a sample, or -1.
 
         ``pts`` are the curve points at ``self.t``.
         """
-        B, M = self.B, self.M
-        bad = np.full(B, -1)
         if self.t is None:
-            return bad
+            return np.full(self.B, -1)
         lim = lengths * (1.0 + 1e-12) + 1e-15
-        lim2 = lim * lim
-        if self.padded:
-            d = pts.reshape(B, M, self.n_max, 3) - q[:, :-1, None, :]
-            over = (_vecdot(d, d) > lim2[:, None]) & self.valid
-            if not over.any():
-                return bad
-            link_bad = over.any(axis=2)
-        else:
-            d = pts[self.pos] - q[:, :-1].reshape(B * M, 3)[self.link]
-            over = (_vecdot(d, d) > lim2[self.link % M]) & self.valid
-            if not over.any():
-                return bad
-            link_bad = np.zeros(B * M, bool)
-            link_bad[self.link[over]] = True
-            link_bad = link_bad.reshape(B, M)
-        hit = link_bad.any(axis=1)
-        return np.where(hit, link_bad.argmax(axis=1), -1)
+        return _kernels.first_long_chord(q, pts, self.link, lim * lim)
 
 
 def _place_sequential(
@@ -857,42 +780,6 @@ def _angles_fast(fb: _Frames, theta: ArrayF) -> tuple[ArrayF, ArrayF, ArrayF]:
         y = (y - dyk[..., None] * en) / np.fmax(h, 1e-300)[..., None]
     degenerate = h_min < _DEGENERATE
     return np.arctan2(-dz, fb.dx), np.arctan2(dy, np.hypot(fb.dx, dz)), degenerate
-
-
-def _angles_one(q: ArrayF, theta_x0: float | None) -> tuple[float, float, float, ArrayF, ArrayF]:
-    """:func:`_frame_bases` + :func:`_angles_fast` for one chain on Python floats.
-
-    ``q`` are the ``M + 1`` distinct joints, ``theta_x0`` the roll (``None``: "upright").
-    Falls back to the reference recursion for a link near a pitch axis. Returns
-    ``theta_z0, theta_y0, theta_x0, pitch (M-1,), yaw (M-1,)``.
-    """
-    d = q[1:] - q[:-1]
-    el = (d / np.sqrt(_vecdot(d, d))[:, None]).tolist()
-    xx, xy, xz = el[0]
-    hxy = math.hypot(xx, xy)
-    tz, ty = math.atan2(xy, xx), math.atan2(-xz, hxy)
-    cz, sz = math.cos(tz), math.sin(tz)
-    cy, sy = hxy, -xz  # cos and sin of theta_y0 (unit link vector)
-    if theta_x0 is None:  # "upright": the head z axis -sin(r) y0 + cos(r) z0, y0 = (-sz, cz, 0)
-        theta_x0 = 0.0 + math.atan2(0.0, cy) if cy > 1e-12 else 0.0
-    c, s = math.cos(theta_x0), math.sin(theta_x0)
-    y0, y1, y2 = -c * sz + s * cz * sy, c * cz + s * sz * sy, s * cy
-    pitch, yaw = [], []
-    atan2, hypot = math.atan2, math.hypot
-    for ex, ey, ez in el[1:]:
-        dx = ex * xx + ey * xy + ez * xz
-        dy = ex * y0 + ey * y1 + ez * y2
-        # e . z_old with z_old = x_old x y_old
-        dz = ex * (xy * y2 - xz * y1) + ey * (xz * y0 - xx * y2) + ez * (xx * y1 - xy * y0)
-        h = hypot(dx, dz)
-        if h < _DEGENERATE:
-            _, p, w = _angles_reference(q, theta_x0)
-            return tz, ty, theta_x0, p, w
-        pitch.append(atan2(-dz, dx))
-        yaw.append(atan2(dy, h))
-        y0, y1, y2 = (y0 - dy * ex) / h, (y1 - dy * ey) / h, (y2 - dy * ez) / h
-        xx, xy, xz = ex, ey, ez
-    return tz, ty, theta_x0, np.array(pitch), np.array(yaw)
 
 
 def _assemble(pitch: ArrayF, yaw: ArrayF) -> ArrayF:
@@ -1130,7 +1017,12 @@ def _discretize(
 
     # --- subproblem 2
     if method == "fast" and B == 1 and theta_x0 != "joint_margin":
-        tz, ty, r, pitch, yaw = _angles_one(q[0], None if roll is None else float(roll[0]))
+        upright = roll is None
+        tz, ty, r, pitch, yaw, ok = _kernels.chain_angles(
+            q[0], 0.0 if upright else float(roll[0]), upright, _DEGENERATE
+        )
+        if not ok:  # a link near a pitch axis: the reference recursion
+            _, pitch, yaw = _angles_reference(q[0], r)
         if single:
             n = 2 * M
             angles = np.zeros(n)
