@@ -47,6 +47,7 @@ PAPER_CP = np.array(
     [(4, 4, 0), (4, -4, 0), (-4, -4, 0), (-4, 4, 0), (0, 0, 4), (4, -4, 6), (4, 4, 8)], float
 )
 ODD_LINK = 0.35
+FIG2_LINK = 1.25  # the paper's Fig. 2 chain (33 joints fit)
 THETA_X0 = np.pi / 4
 BATCH = 256
 PAPER_MS_100 = 35.0  # "less than 35 ms" at 100 joints, Matlab 7.1, 2008 Mac Pro
@@ -57,6 +58,12 @@ def links(n_joints: int, odd: float = ODD_LINK) -> np.ndarray:
     out = np.zeros(n_joints - 1)
     out[0::2] = odd
     return out
+
+
+def _numba_version() -> str:
+    import numba
+
+    return numba.__version__
 
 
 def median_time(fn, repeats: int, min_time: float) -> float:
@@ -127,6 +134,37 @@ def run(joints: list[int], quick: bool) -> list[dict]:
     return rows
 
 
+def targets(quick: bool) -> list[dict]:
+    """The issue's three targets, each measured as stated (medians on this machine).
+
+    * 100 joints (odd links 0.35) with ``fast``: at most 0.2 ms per curve;
+    * 30 joints with the paper's Fig. 2 links (odd 1.25): ``fast`` at least 100x quicker
+      than ``bisection``;
+    * 256 curves x 32 joints with ``discretize_batch``: at most 5 ms in all.
+    """
+    curve = BezierCurve(PAPER_CP)
+    reps = 5 if quick else 15
+    out = []
+    lengths = links(100)
+    t = median_time(lambda: discretize(curve, lengths, THETA_X0), reps, 0.05)
+    out.append({"target": "100 joints, fast", "value": 1e3 * t, "unit": "ms", "limit": 0.2,
+                "met": t * 1e3 <= 0.2})  # fmt: skip
+    lengths = links(30, FIG2_LINK)
+    t_bis = median_time(
+        lambda: discretize(curve, lengths, THETA_X0, method="bisection"), reps, 0.05
+    )
+    t_fast = median_time(lambda: discretize(curve, lengths, THETA_X0), reps, 0.05)
+    out.append({"target": "30 joints (links 1.25), bisection / fast", "value": t_bis / t_fast,
+                "unit": "x", "limit": 100.0, "met": t_bis / t_fast >= 100.0,
+                "bisection_ms": 1e3 * t_bis, "fast_us": 1e6 * t_fast})  # fmt: skip
+    batch = perturbed_batch(32, np.random.default_rng(32))
+    lengths = links(32)
+    t = median_time(lambda: discretize_batch(batch, lengths, THETA_X0), reps, 0.05)
+    out.append({"target": f"{BATCH} curves x 32 joints, batched", "value": 1e3 * t,
+                "unit": "ms", "limit": 5.0, "met": t * 1e3 <= 5.0})  # fmt: skip
+    return out
+
+
 def plot(rows: list[dict], path: Path) -> bool:
     """Fig. 3-style plot (log time vs joints); ``False`` if matplotlib is missing."""
     try:
@@ -193,6 +231,19 @@ def main(argv: list[str] | None = None) -> int:
         f"{r100['bisection_ms']:.1f} ms (paper, for context: < {PAPER_MS_100:.0f} ms in Matlab "
         f"7.1 on a 2008 Mac Pro). Run time {elapsed:.1f} s."
     )
+    print("\ntargets (medians):")
+    goals = targets(args.quick)
+    for g in goals:
+        extra = (
+            f" (bisection {g['bisection_ms']:.2f} ms, fast {g['fast_us']:.0f} us)"
+            if "fast_us" in g
+            else ""
+        )
+        print(
+            f"  {g['target']:42s} {g['value']:8.3f} {g['unit']:2s} "
+            f"{'<=' if g['unit'] == 'ms' else '>='} {g['limit']:g}: "
+            f"{'met' if g['met'] else 'MISSED'}{extra}"
+        )
     args.out.parent.mkdir(parents=True, exist_ok=True)
     meta = {
         "curve": "Andersson 2008 eq. 19 (degree-6 Bezier), t in [0, 1]",
@@ -203,11 +254,12 @@ def main(argv: list[str] | None = None) -> int:
         "quick": args.quick,
         "python": platform.python_version(),
         "numpy": np.__version__,
+        "numba": _numba_version(),
         "machine": platform.machine(),
         "paper_ms_at_100_joints": PAPER_MS_100,
         "elapsed_s": elapsed,
     }
-    args.out.write_text(json.dumps({"meta": meta, "rows": rows}, indent=1) + "\n")
+    args.out.write_text(json.dumps({"meta": meta, "rows": rows, "targets": goals}, indent=1) + "\n")
     print(f"wrote {args.out}")
     if plot(rows, args.fig):
         print(f"wrote {args.fig}")
