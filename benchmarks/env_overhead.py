@@ -9,6 +9,12 @@ medians is the cost of everything that is not physics: shape -> curve -> discret
 interpolated set points -> motor commands and power sampling -> observation and reward.
 Target: ratio <= 1.10.
 
+A third timing from the same state, ``floor``, is ``robot.run`` on precomputed set points: per
+substep the two PyBullet calls any env with interpolated set points and measured power must
+make (``setJointMotorControlArray``, ``getJointStates``) around ``stepSimulation``. ``floor /
+raw`` is the ratio no glue code can beat in this design; ``(env - floor) / raw`` is what the
+shape, curve, discretizer, interpolation, observation and reward add on top.
+
 Usage: ``python benchmarks/env_overhead.py [--quick] [--segments 6 10 16 32] [--out FILE]``
 """
 
@@ -50,8 +56,9 @@ def measure(shape: str, n_segments: int, blocks: int, steps: int) -> dict:
     moving = shape in ("serpenoid", "sidewinding", "rolling")
     for _ in range(5):  # warm up (first fit, caches)
         env.step(a)
-    env_t, raw_t = [], []
+    env_t, raw_t, floor_t = [], [], []
     c = u.client
+    hold = np.repeat(u.interp.current[None], u.frame_skip, axis=0)
     for _ in range(blocks * steps):
         act = a if moving else np.clip(a + rng.normal(0, 0.1, a.shape), -1, 1)
         before = c.saveState()
@@ -64,18 +71,25 @@ def measure(shape: str, n_segments: int, blocks: int, steps: int) -> dict:
         for _ in range(u.frame_skip):
             c.stepSimulation()
         raw_t.append(time.perf_counter() - t0)
+        c.restoreState(before)
+        t0 = time.perf_counter()
+        u.robot.run(hold)
+        floor_t.append(time.perf_counter() - t0)
         c.restoreState(after)
         c.removeState(before)
         c.removeState(after)
     env.close()
-    e, r = float(np.median(env_t)), float(np.median(raw_t))
+    e, r, f = (float(np.median(x)) for x in (env_t, raw_t, floor_t))
     return {
         "shape": shape,
         "n_segments": n_segments,
         "frame_skip": u.frame_skip,
         "env_step_ms": 1e3 * e,
         "raw_physics_ms": 1e3 * r,
+        "floor_ms": 1e3 * f,
         "ratio": e / r,
+        "floor_ratio": f / r,
+        "glue_over_floor": (e - f) / r,
         "env_steps_per_s": 1.0 / e,
     }
 
@@ -90,18 +104,26 @@ def main() -> None:
     args = ap.parse_args()
     blocks, steps = (3, 10) if args.quick else (6, 25)
     rows = []
-    print(f"{'M':>3} {'shape':<12} {'env ms':>8} {'raw ms':>8} {'ratio':>6} {'steps/s':>8}")
+    print(
+        f"{'M':>3} {'shape':<12} {'env ms':>8} {'raw ms':>8} {'floor ms':>8} {'ratio':>6} "
+        f"{'floor':>6} {'glue':>6} {'steps/s':>8}"
+    )
     for m in args.segments:
         for shape in args.shapes:
             row = measure(shape, m, blocks, steps)
             rows.append(row)
             print(
                 f"{m:>3} {shape:<12} {row['env_step_ms']:8.2f} {row['raw_physics_ms']:8.2f} "
-                f"{row['ratio']:6.3f} {row['env_steps_per_s']:8.0f}",
+                f"{row['floor_ms']:8.2f} {row['ratio']:6.3f} {row['floor_ratio']:6.3f} "
+                f"{row['glue_over_floor']:6.3f} {row['env_steps_per_s']:8.0f}",
                 flush=True,
             )
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    meta = {"python": platform.python_version(), "machine": platform.machine()}
+    meta = {
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "blocks_x_steps": [blocks, steps],
+    }
     args.out.write_text(json.dumps({"meta": meta, "rows": rows}, indent=2))
     print(f"wrote {args.out}")
 
