@@ -111,21 +111,35 @@ def bezier_eval_d2(
     B, m = t.shape
     n = coef.shape[1] - 1
     for b in range(B):
+        c = coef[b]
         for i in range(m):
             ti = t[b, i]
             tc = min(max(ti, 0.0), 1.0)
-            for j in range(9):
-                out[b, i, j] = coef[b, n, j]
+            # nine Horner accumulators in registers (p, p', p'')
+            h0, h1, h2 = c[n, 0], c[n, 1], c[n, 2]
+            h3, h4, h5 = c[n, 3], c[n, 4], c[n, 5]
+            h6, h7, h8 = c[n, 6], c[n, 7], c[n, 8]
             for k in range(n - 1, -1, -1):
-                for j in range(9):
-                    out[b, i, j] = out[b, i, j] * tc + coef[b, k, j]
+                h0 = h0 * tc + c[k, 0]
+                h1 = h1 * tc + c[k, 1]
+                h2 = h2 * tc + c[k, 2]
+                h3 = h3 * tc + c[k, 3]
+                h4 = h4 * tc + c[k, 4]
+                h5 = h5 * tc + c[k, 5]
+                h6 = h6 * tc + c[k, 6]
+                h7 = h7 * tc + c[k, 7]
+                h8 = h8 * tc + c[k, 8]
             over = ti - tc
             if extend and over != 0.0:
-                for j in range(3):
-                    out[b, i, j] += over * end_tangent[b, j]
+                h0 += over * end_tangent[b, 0]
+                h1 += over * end_tangent[b, 1]
+                h2 += over * end_tangent[b, 2]
                 if over > 0.0:
-                    for j in range(6, 9):
-                        out[b, i, j] = 0.0
+                    h6 = h7 = h8 = 0.0
+            o = out[b, i]
+            o[0], o[1], o[2] = h0, h1, h2
+            o[3], o[4], o[5] = h3, h4, h5
+            o[6], o[7], o[8] = h6, h7, h8
 
 
 @njit(**_JIT)
@@ -231,3 +245,225 @@ def first_long_chord(q: np.ndarray, pts: np.ndarray, link: np.ndarray, lim2: np.
             if dx * dx + dy * dy + dz * dz > lim2[k]:
                 bad[b] = k
     return bad
+
+
+@njit(**_JIT)
+def hermite_eval_d2(coef: np.ndarray, t: np.ndarray, h: float, n: int, out: np.ndarray) -> None:
+    """Piecewise quintic Hermite curves: points, first and second derivatives.
+
+    ``coef`` ``(B n, 6, 9)``: per step ``i`` of curve ``b`` (row ``b n + i``) the coefficients
+    of ``x^0..x^5`` of p, p' and p'' (columns 0-2, 3-5, 6-8) with ``x = s / h - i``; ``t``
+    ``(B, m)`` arc lengths. Outside ``[0, n h]`` the curve runs straight along its end tangent.
+    ``out`` ``(B, m, 9)`` receives p, p', p''.
+    """
+    B, m = t.shape
+    inv_h = 1.0 / h
+    last = n - 1.0
+    for b in range(B):
+        for j in range(m):
+            u = t[b, j] * inv_h
+            if not u > 0.0:  # NaN too
+                ui = 0.0
+            elif u > last:
+                ui = last
+            else:
+                ui = u
+            i = int(ui)
+            x = u - i
+            xc = x
+            if x < 0.0:
+                xc = 0.0
+            elif x > 1.0:
+                xc = 1.0
+            ext = (x - xc) * h
+            c = coef[b * n + i]
+            h0, h1, h2 = c[5, 0], c[5, 1], c[5, 2]
+            h3, h4, h5 = c[5, 3], c[5, 4], c[5, 5]
+            h6, h7, h8 = c[5, 6], c[5, 7], c[5, 8]
+            for r in range(4, -1, -1):
+                h0 = h0 * xc + c[r, 0]
+                h1 = h1 * xc + c[r, 1]
+                h2 = h2 * xc + c[r, 2]
+                h3 = h3 * xc + c[r, 3]
+                h4 = h4 * xc + c[r, 4]
+                h5 = h5 * xc + c[r, 5]
+                h6 = h6 * xc + c[r, 6]
+                h7 = h7 * xc + c[r, 7]
+                h8 = h8 * xc + c[r, 8]
+            if ext != 0.0:  # past an end: straight along the end tangent
+                h0 += ext * h3
+                h1 += ext * h4
+                h2 += ext * h5
+                h6 = h7 = h8 = 0.0
+            o = out[b, j]
+            o[0], o[1], o[2] = h0, h1, h2
+            o[3], o[4], o[5] = h3, h4, h5
+            o[6], o[7], o[8] = h6, h7, h8
+
+
+@njit(**_JIT)
+def integrate_planar(
+    wz: np.ndarray,
+    n: int,
+    h: float,
+    pos: np.ndarray,
+    tan: np.ndarray,
+    acc: np.ndarray,
+    heading: np.ndarray,
+) -> None:
+    """Planar curves from bending rates about z (see ``IntegratedCurve``).
+
+    ``wz`` ``(B, 5 n + 1)``: the rates at the two Gauss points of each of the ``2 n`` half steps
+    (all left ones, then all right ones), then at the ``n + 1`` nodes. The heading at the half
+    nodes is the running Gauss quadrature; positions by composite Simpson over each step.
+    Writes ``pos``, ``tan``, ``acc`` ``(B, n + 1, 3)`` and ``heading`` ``(B, n + 1)`` at the
+    nodes.
+    """
+    B = wz.shape[0]
+    qh = 0.25 * h  # half of a half step
+    h6 = h / 6.0
+    for b in range(B):
+        th = 0.0
+        c0, s0 = 1.0, 0.0
+        px = py = 0.0
+        for i in range(n + 1):
+            if i > 0:
+                j = 2 * i - 2  # the two half steps of step i - 1
+                tm = th + qh * (wz[b, j] + wz[b, 2 * n + j])
+                th = tm + qh * (wz[b, j + 1] + wz[b, 2 * n + j + 1])
+                cm, sm = math.cos(tm), math.sin(tm)
+                c1, s1 = math.cos(th), math.sin(th)
+                px += h6 * (c0 + 4.0 * cm + c1)
+                py += h6 * (s0 + 4.0 * sm + s1)
+                c0, s0 = c1, s1
+            k = wz[b, 4 * n + i]
+            pos[b, i, 0], pos[b, i, 1], pos[b, i, 2] = px, py, 0.0
+            tan[b, i, 0], tan[b, i, 1], tan[b, i, 2] = c0, s0, 0.0
+            acc[b, i, 0], acc[b, i, 1], acc[b, i, 2] = -k * s0, k * c0, 0.0
+            heading[b, i] = th
+
+
+@njit(**_JIT)
+def _rodrigues(wx: float, wy: float, wz: float, out: np.ndarray) -> None:
+    """``exp([w]x) = (1 - b t^2) I + a [w]x + b w w^T`` into ``out`` (3, 3)."""
+    t2 = wx * wx + wy * wy + wz * wz
+    t = math.sqrt(t2)
+    if t < 1e-4:
+        a = 1.0 - t2 / 6.0
+        bb = 0.5 - t2 / 24.0
+    else:
+        a = math.sin(t) / t
+        half = math.sin(0.5 * t) / t
+        bb = 2.0 * half * half
+    d = 1.0 - bb * t2
+    out[0, 0] = d + bb * wx * wx
+    out[0, 1] = bb * wx * wy - a * wz
+    out[0, 2] = bb * wx * wz + a * wy
+    out[1, 0] = bb * wy * wx + a * wz
+    out[1, 1] = d + bb * wy * wy
+    out[1, 2] = bb * wy * wz - a * wx
+    out[2, 0] = bb * wz * wx - a * wy
+    out[2, 1] = bb * wz * wy + a * wx
+    out[2, 2] = d + bb * wz * wz
+
+
+@njit(**_JIT)
+def _mat3(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
+    """``out = a @ b`` for 3 x 3 matrices (no BLAS call, no allocation)."""
+    for r in range(3):
+        a0, a1, a2 = a[r, 0], a[r, 1], a[r, 2]
+        for c in range(3):
+            out[r, c] = a0 * b[0, c] + a1 * b[1, c] + a2 * b[2, c]
+
+
+@njit(**_JIT)
+def integrate_spatial(
+    w: np.ndarray,
+    n: int,
+    h: float,
+    pos: np.ndarray,
+    tan: np.ndarray,
+    acc: np.ndarray,
+    rot: np.ndarray,
+) -> None:
+    """3-D curves from body-frame bending rates by 4th-order Magnus (see ``IntegratedCurve``).
+
+    ``w`` ``(B, 5 n + 1, 3)`` sampled as in :func:`integrate_planar`. Each half step turns by
+    ``exp(hh/2 (w1 + w2) + sqrt(3)/12 hh^2 w1 x w2)``; the node frames are the running
+    products, positions composite Simpson over each step with the x axis at the half node.
+    Writes ``pos``, ``tan``, ``acc`` ``(B, n + 1, 3)`` and the node frames ``rot``
+    ``(B, n + 1, 3, 3)``.
+    """
+    B = w.shape[0]
+    hh = 0.5 * h
+    c1 = 0.5 * hh
+    c2 = math.sqrt(3.0) / 12.0 * hh * hh
+    h6 = h / 6.0
+    e_half = np.empty((2, 3, 3))
+    R = np.empty((3, 3))
+    R2 = np.empty((3, 3))
+    step = np.empty((3, 3))
+    for b in range(B):
+        for r in range(3):
+            for c in range(3):
+                R[r, c] = 1.0 if r == c else 0.0
+        p = np.zeros(3)
+        for i in range(n + 1):
+            if i > 0:
+                for half in range(2):
+                    j = 2 * (i - 1) + half
+                    ax, ay, az = w[b, j, 0], w[b, j, 1], w[b, j, 2]
+                    bx, by, bz = w[b, 2 * n + j, 0], w[b, 2 * n + j, 1], w[b, 2 * n + j, 2]
+                    _rodrigues(
+                        c1 * (ax + bx) + c2 * (ay * bz - az * by),
+                        c1 * (ay + by) + c2 * (az * bx - ax * bz),
+                        c1 * (az + bz) + c2 * (ax * by - ay * bx),
+                        e_half[half],
+                    )
+                f = e_half[0]
+                # x axis at the half node: R @ first[:, 0]
+                mx = R[0, 0] * f[0, 0] + R[0, 1] * f[1, 0] + R[0, 2] * f[2, 0]
+                my = R[1, 0] * f[0, 0] + R[1, 1] * f[1, 0] + R[1, 2] * f[2, 0]
+                mz = R[2, 0] * f[0, 0] + R[2, 1] * f[1, 0] + R[2, 2] * f[2, 0]
+                _mat3(f, e_half[1], step)
+                _mat3(R, step, R2)
+                p[0] += h6 * (R[0, 0] + 4.0 * mx + R2[0, 0])
+                p[1] += h6 * (R[1, 0] + 4.0 * my + R2[1, 0])
+                p[2] += h6 * (R[2, 0] + 4.0 * mz + R2[2, 0])
+                R[:, :] = R2
+            ky, kz = w[b, 4 * n + i, 1], w[b, 4 * n + i, 2]
+            for r in range(3):
+                pos[b, i, r] = p[r]
+                tan[b, i, r] = R[r, 0]
+                acc[b, i, r] = kz * R[r, 1] - ky * R[r, 2]
+                for c in range(3):
+                    rot[b, i, r, c] = R[r, c]
+
+
+@njit(**_JIT)
+def hermite_coefficients(
+    pos: np.ndarray, tan: np.ndarray, acc: np.ndarray, basis: np.ndarray, coef: np.ndarray
+) -> None:
+    """Per-step quintic Hermite coefficients ``coef`` ``(B n, 6, 9)`` from the node values.
+
+    ``basis`` ``(18, 6)``: row ``3 r + q`` is the coefficient of ``x^r`` of the ``q``-th
+    derivative in terms of ``(p_0, t_0, g_0, p_1, t_1, g_1)``; column ``3 q + c`` of
+    ``coef[b n + i, r]`` is component ``c`` of that derivative on step ``i`` of curve ``b``.
+    """
+    B, n1 = pos.shape[0], pos.shape[1]
+    n = n1 - 1
+    for b in range(B):
+        for i in range(n):
+            row = coef[b * n + i]
+            for r in range(6):
+                for q in range(3):
+                    k = basis[3 * r + q]
+                    for c in range(3):
+                        row[r, 3 * q + c] = (
+                            k[0] * pos[b, i, c]
+                            + k[1] * tan[b, i, c]
+                            + k[2] * acc[b, i, c]
+                            + k[3] * pos[b, i + 1, c]
+                            + k[4] * tan[b, i + 1, c]
+                            + k[5] * acc[b, i + 1, c]
+                        )

@@ -36,6 +36,8 @@ Two kinds of curve exist:
 
 Internally the Bezier and integrated curves evaluate points, first and second derivatives
 together (``_eval_both`` / ``_eval_d2`` on ``(B, m)`` parameter arrays) for the discretizer.
+The integration and the evaluations are compiled loops (:mod:`snake_env._kernels`): a shape is
+rebuilt every env step, and as numpy calls they cost more than the physics of a short snake.
 """
 
 from __future__ import annotations
@@ -213,82 +215,6 @@ class BezierCurve(_SecondOrderCurve):
 # ----------------------------------------------------------------------------------------------
 # Curves defined by body-frame bending rates
 # ----------------------------------------------------------------------------------------------
-def _cross(a: ArrayF, b: ArrayF) -> ArrayF:
-    """Cross product along the last axis (fewer numpy calls than ``np.cross``)."""
-    return a[..., [1, 2, 0]] * b[..., [2, 0, 1]] - a[..., [2, 0, 1]] * b[..., [1, 2, 0]]
-
-
-_OUTER_I = np.array([0, 0, 0, 1, 1, 1, 2, 2, 2])
-_OUTER_J = np.array([0, 1, 2, 0, 1, 2, 0, 1, 2])
-_SKEW_K = np.array([0, 2, 1, 2, 0, 0, 1, 0, 0])
-_SKEW_S = np.array([0.0, -1.0, 1.0, 1.0, 0.0, -1.0, -1.0, 1.0, 0.0])
-_EYE9 = np.eye(3).ravel()
-
-
-def _skew_exp(w: ArrayF) -> ArrayF:
-    """Rodrigues: exp([w]x) for an array of rotation vectors ``(..., 3)`` -> ``(..., 3, 3)``.
-
-    ``exp([w]x) = (1 - b t^2) I + a [w]x + b w w^T`` with ``t = |w|``, ``a = sin(t) / t``,
-    ``b = (1 - cos t) / t^2`` (series below ``t = 1e-4``, where the next terms are < 1e-17).
-    """
-    t2 = _vecdot(w, w)
-    t = np.sqrt(t2)
-    small = t < 1e-4
-    ts = np.where(small, 1.0, t)
-    half = np.sin(0.5 * ts) / ts
-    a = np.where(small, 1.0 - t2 / 6.0, np.sin(ts) / ts)
-    b = np.where(small, 0.5 - t2 / 24.0, 2.0 * half * half)  # 2 sin^2(t/2) / t^2
-    out = (b[..., None] * w[..., _OUTER_I]) * w[..., _OUTER_J]  # flat (..., 9) entries
-    out += a[..., None] * (w[..., _SKEW_K] * _SKEW_S)
-    out += (1.0 - b * t2)[..., None] * _EYE9
-    return out.reshape((*w.shape[:-1], 3, 3))
-
-
-def prefix_products(mats: ArrayF, rescale: bool = False) -> ArrayF:
-    """Inclusive prefix products ``M_0 M_1 ... M_k`` along axis -3.
-
-    Hillis-Steele (``log2 n`` products of the whole array) for small inputs, where the cost is
-    per numpy call; a work-efficient up-sweep/down-sweep scan (``2 n`` products in
-    ``2 log2 n`` calls) for large ones.
-
-    Args:
-        mats: ``(..., n, 3, 3)`` matrices.
-        rescale: divide every partial product by its largest entry (for products of
-            projections, which only shrink; never for rotations).
-    """
-    n = mats.shape[-3]
-    if mats.size > 9 * 512 and not rescale:
-        levels = [mats]
-        cur = mats
-        while cur.shape[-3] > 1:  # up-sweep: products of neighbouring pairs
-            m = cur.shape[-3]
-            pairs = cur[..., 0 : m - 1 : 2, :, :] @ cur[..., 1:m:2, :, :]
-            if m % 2:
-                pairs = np.concatenate([pairs, cur[..., -1:, :, :]], axis=-3)
-            levels.append(pairs)
-            cur = pairs
-        pre = cur
-        for lev in levels[-2::-1]:  # down-sweep: prefixes of a level from the coarser one
-            m = lev.shape[-3]
-            out = np.empty_like(lev)
-            out[..., 1::2, :, :] = pre[..., : m // 2, :, :]
-            out[..., 0, :, :] = lev[..., 0, :, :]
-            if m > 2:
-                out[..., 2::2, :, :] = pre[..., : (m - 1) // 2, :, :] @ lev[..., 2::2, :, :]
-            pre = out
-        return pre
-    out = mats.copy()
-    step = 1
-    while step < n:
-        prod = out[..., :-step, :, :] @ out[..., step:, :, :]
-        if rescale:
-            scale = np.max(np.abs(prod), axis=(-2, -1), keepdims=True)
-            prod /= np.where(scale > 0, scale, 1.0)
-        out[..., step:, :, :] = prod
-        step *= 2
-    return out
-
-
 @lru_cache(maxsize=64)
 def _sample_nodes(n_steps: int, length: float) -> ArrayF:
     """Arc lengths where the bending rates are sampled.
@@ -303,9 +229,6 @@ def _sample_nodes(n_steps: int, length: float) -> ArrayF:
     out = np.concatenate([starts + g * hh, starts + (1.0 - g) * hh, nodes])
     out.flags.writeable = False
     return out
-
-
-_POWERS = np.arange(6, dtype=float)
 
 
 @lru_cache(maxsize=64)
@@ -374,60 +297,26 @@ class IntegratedCurve(_SecondOrderCurve):
         self.n_steps = n = int(n_steps)
         h = self.length / n
         self._h = h
-        hh = 0.5 * h
         s = _sample_nodes(n, self.length)
         w = np.asarray(omega(s), dtype=float)
         if w.shape != (B, s.size, 3):
             raise ValueError(f"omega must return ({B}, m, 3), got {w.shape}")
         if not np.isfinite(w).all():
             raise ValueError("bending rates must be finite")
-        w_node = w[:, 4 * n :]  # (B, n + 1, 3) rates at the grid nodes
         self.planar = not w[..., :2].any()
-        pos = np.zeros((B, n + 1, 3))
-        tan = np.zeros((B, n + 1, 3))
-        acc = np.zeros((B, n + 1, 3))
+        pos = np.empty((B, n + 1, 3))
+        tan = np.empty((B, n + 1, 3))
+        acc = np.empty((B, n + 1, 3))
         if self.planar:
             # Magnus on commuting rotations about z: heading increments are Gauss quadratures
-            wz = w[..., 2]
-            heading = np.zeros((B, 2 * n + 1))
-            np.cumsum(
-                (0.5 * hh) * (wz[:, : 2 * n] + wz[:, 2 * n : 4 * n]), axis=1, out=heading[:, 1:]
-            )
-            cos, sin = np.cos(heading), np.sin(heading)
-            # composite Simpson over [s_i, s_i + h] with the half node as midpoint
-            np.cumsum(
-                (h / 6.0) * (cos[:, 0:-1:2] + 4.0 * cos[:, 1::2] + cos[:, 2::2]),
-                axis=1,
-                out=pos[:, 1:, 0],
-            )
-            np.cumsum(
-                (h / 6.0) * (sin[:, 0:-1:2] + 4.0 * sin[:, 1::2] + sin[:, 2::2]),
-                axis=1,
-                out=pos[:, 1:, 1],
-            )
-            c, s_ = cos[:, ::2], sin[:, ::2]
-            tan[..., 0], tan[..., 1] = c, s_
-            kz = w_node[..., 2]
-            acc[..., 0], acc[..., 1] = -kz * s_, kz * c
-            self._heading = heading[:, ::2].copy()
+            self._heading = np.empty((B, n + 1))
+            wz = np.ascontiguousarray(w[..., 2])
+            _kernels.integrate_planar(wz, n, h, pos, tan, acc, self._heading)
             self._rot = None
         else:
-            w1, w2 = w[:, : 2 * n], w[:, 2 * n : 4 * n]
-            mag = (0.5 * hh) * (w1 + w2) + ((np.sqrt(3.0) / 12.0) * hh * hh) * _cross(w1, w2)
-            half_steps = _skew_exp(mag)  # (B, 2n, 3, 3)
-            first = half_steps[:, 0::2]  # first half of every step
-            # one product per full step, then the prefix products over the n steps
-            node_rot = np.empty((B, n + 1, 3, 3))
-            node_rot[:, 0] = np.eye(3)
-            node_rot[:, 1:] = prefix_products(first @ half_steps[:, 1::2])
-            tan[:] = node_rot[..., :, 0]
-            mid = (node_rot[:, :-1] @ first[..., :, :1])[..., 0]  # x axes at the half nodes
-            incr = (h / 6.0) * (tan[:, :-1] + 4.0 * mid + tan[:, 1:])
-            np.cumsum(incr, axis=1, out=pos[:, 1:])
-            # p'' = R (omega x e_x) = omega_z y - omega_y z
-            acc[:] = w_node[..., 2:3] * node_rot[..., :, 1] - w_node[..., 1:2] * node_rot[..., :, 2]
             self._heading = None
-            self._rot = node_rot
+            self._rot = np.empty((B, n + 1, 3, 3))
+            _kernels.integrate_spatial(w, n, h, pos, tan, acc, self._rot)
         self._pos = pos
         self._tan = tan
         self._coef = self._hermite(pos, tan, acc, h)
@@ -441,18 +330,9 @@ class IntegratedCurve(_SecondOrderCurve):
         Hermite basis applied to the end values of p, p' and p'' (one product for all steps).
         """
         B, n = pos.shape[0], pos.shape[1] - 1
-        ends = np.concatenate(
-            [
-                pos[:, :-1, None],
-                tan[:, :-1, None],
-                acc[:, :-1, None],
-                pos[:, 1:, None],
-                tan[:, 1:, None],
-                acc[:, 1:, None],
-            ],
-            axis=2,
-        )  # (B, n, 6, 3)
-        return (_hermite_basis(h) @ ends).reshape(B * n, 6, 9)
+        coef = np.empty((B * n, 6, 9))
+        _kernels.hermite_coefficients(pos, tan, acc, _hermite_basis(h), coef)
+        return coef
 
     @property
     def _frames(self) -> ArrayF:
@@ -468,24 +348,10 @@ class IntegratedCurve(_SecondOrderCurve):
 
     def _eval_d2(self, t: ArrayF) -> tuple[ArrayF, ArrayF, ArrayF]:
         """Points, first and second derivatives of a ``(B, m)`` parameter array."""
-        n = self.n_steps
-        u = t * (1.0 / self._h)
-        i = np.fmin(np.fmax(u, 0.0), n - 1.0).astype(np.intp)  # NaN -> 0 (result stays NaN)
-        x = u - i
-        outside = x.min() < 0.0 or x.max() > 1.0
-        if outside:
-            xc = np.fmin(np.fmax(x, 0.0), 1.0)
-            ext = (x - xc) * self._h
-            x = xc
-        if self.batch_size > 1:
-            i = i + (np.arange(self.batch_size) * n)[:, None]
-        out = (x[..., None, None] ** _POWERS @ self._coef[i])[..., 0, :]  # (B, m, 9)
-        pts, tan, acc = out[..., :3], out[..., 3:6], out[..., 6:]
-        if outside:
-            # past the ends, continue along the end tangents (straight)
-            pts += ext[..., None] * tan
-            acc *= (ext == 0.0)[..., None]
-        return pts, tan, acc
+        t = np.asarray(t, dtype=float)
+        out = np.empty((*t.shape, 9))
+        _kernels.hermite_eval_d2(self._coef, t, self._h, self.n_steps, out)
+        return out[..., :3], out[..., 3:6], out[..., 6:]
 
     def frame(self, s: ArrayF) -> ArrayF:
         """Body frames at the grid node nearest to each ``s`` (``(B, m, 3, 3)``)."""

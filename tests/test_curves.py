@@ -377,18 +377,17 @@ def test_bezier_second_derivative(degree, seed):
     np.testing.assert_array_equal(curve._eval_d2(tail)[2], 0.0)
 
 
-@pytest.mark.parametrize("n", [1, 2, 5, 64, 130, 1000])
-def test_prefix_products_both_schemes(n):
-    from snake_env.curves import _skew_exp, prefix_products
+@pytest.mark.parametrize("scale", [0.0, 1e-6, 3e-5, 0.3, 2.0])
+def test_rodrigues_matches_scipy_rotation_including_the_small_angle_series(scale):
+    from scipy.spatial.transform import Rotation
 
-    rng = np.random.default_rng(n)
-    mats = _skew_exp(0.3 * rng.standard_normal((3, n, 3)))
-    out = prefix_products(mats)
-    ref = mats.copy()
-    for k in range(1, n):
-        ref[:, k] = ref[:, k - 1] @ mats[:, k]
-    np.testing.assert_allclose(out, ref, atol=1e-12)
-    assert np.allclose(_skew_exp(np.zeros((2, 3))), np.eye(3))
+    from snake_env._kernels import _rodrigues
+
+    rng = np.random.default_rng(7)
+    for w in scale * rng.standard_normal((20, 3)):
+        out = np.empty((3, 3))
+        _rodrigues(w[0], w[1], w[2], out)
+        np.testing.assert_allclose(out, Rotation.from_rotvec(w).as_matrix(), atol=1e-15)
 
 
 def test_integrated_concatenate_and_subset():
