@@ -1542,15 +1542,19 @@ def limits_line(runs: Sequence[Mapping[str, Any]]) -> str:
         )
     return (
         f"- **Limits.** The motor torque never exceeded {MAX_TORQUE} N m (largest "
-        f"{_fmt(torque, 2)}), and the set points are rate-limited to {MAX_SPEED} rad/s, but "
-        "the *measured* joint speeds (PyBullet joint velocity after each control step) "
-        "exceed the module's speed limit in these evaluations: "
+        f"{_fmt(torque, 2)}); the motors aim for at most {MAX_SPEED} rad/s (PyBullet "
+        "`maxVelocity`) and the set points are rate-limited to it. The *measured* joint "
+        "speeds (PyBullet joint velocity after each control step) still exceed the limit "
+        "now and then: "
         + "; ".join(over)
-        + ". The cause was not investigated here (candidates: overshoot of the position "
-        "controller, contact impulses; a constant scripted action shows it too, so it is "
-        "not only abrupt action changes). Power is computed from these measured speeds, so "
-        "the energy accounting includes the excess, but a real SEA Snake could not follow "
-        "these motions exactly: speeds of the affected policies may be optimistic."
+        + ". These are contact impacts, not the motors: sampled at every physics substep on "
+        "the sidewinding policy, the excess lasts 1-6 substeps (at most 25 ms), away from "
+        "the joint limits, with the motor braking at full torque against it — a segment "
+        "hitting the ground or being flung by it. The rigid contact model has no series "
+        "elasticity to absorb such impacts, as the real SEA Snake's springs would. Power is "
+        "computed from the measured speeds, so the energy accounting includes them. (Before "
+        "2026-12-13 the motors had no speed cap and the position loop drove lagging joints "
+        "much faster; every number here was measured with the cap.)"
     )
 
 

@@ -97,6 +97,30 @@ def chain_angles(q: np.ndarray, theta_x0: float, upright: bool, degenerate: floa
 
 
 @njit(**_JIT)
+def _horner9(c: np.ndarray, top: int, x: float, out: np.ndarray) -> None:
+    """``out[j] = sum_(r <= top) x^r c[r, j]`` for the nine columns j (p, p', p'').
+
+    Horner's rule with the nine accumulators in registers.
+    """
+    h0, h1, h2 = c[top, 0], c[top, 1], c[top, 2]
+    h3, h4, h5 = c[top, 3], c[top, 4], c[top, 5]
+    h6, h7, h8 = c[top, 6], c[top, 7], c[top, 8]
+    for r in range(top - 1, -1, -1):
+        h0 = h0 * x + c[r, 0]
+        h1 = h1 * x + c[r, 1]
+        h2 = h2 * x + c[r, 2]
+        h3 = h3 * x + c[r, 3]
+        h4 = h4 * x + c[r, 4]
+        h5 = h5 * x + c[r, 5]
+        h6 = h6 * x + c[r, 6]
+        h7 = h7 * x + c[r, 7]
+        h8 = h8 * x + c[r, 8]
+    out[0], out[1], out[2] = h0, h1, h2
+    out[3], out[4], out[5] = h3, h4, h5
+    out[6], out[7], out[8] = h6, h7, h8
+
+
+@njit(**_JIT)
 def bezier_eval_d2(
     coef: np.ndarray, t: np.ndarray, extend: bool, end_tangent: np.ndarray, out: np.ndarray
 ) -> None:
@@ -111,35 +135,17 @@ def bezier_eval_d2(
     B, m = t.shape
     n = coef.shape[1] - 1
     for b in range(B):
-        c = coef[b]
         for i in range(m):
             ti = t[b, i]
             tc = min(max(ti, 0.0), 1.0)
-            # nine Horner accumulators in registers (p, p', p'')
-            h0, h1, h2 = c[n, 0], c[n, 1], c[n, 2]
-            h3, h4, h5 = c[n, 3], c[n, 4], c[n, 5]
-            h6, h7, h8 = c[n, 6], c[n, 7], c[n, 8]
-            for k in range(n - 1, -1, -1):
-                h0 = h0 * tc + c[k, 0]
-                h1 = h1 * tc + c[k, 1]
-                h2 = h2 * tc + c[k, 2]
-                h3 = h3 * tc + c[k, 3]
-                h4 = h4 * tc + c[k, 4]
-                h5 = h5 * tc + c[k, 5]
-                h6 = h6 * tc + c[k, 6]
-                h7 = h7 * tc + c[k, 7]
-                h8 = h8 * tc + c[k, 8]
+            o = out[b, i]
+            _horner9(coef[b], n, tc, o)
             over = ti - tc
             if extend and over != 0.0:
-                h0 += over * end_tangent[b, 0]
-                h1 += over * end_tangent[b, 1]
-                h2 += over * end_tangent[b, 2]
+                for j in range(3):
+                    o[j] += over * end_tangent[b, j]
                 if over > 0.0:
-                    h6 = h7 = h8 = 0.0
-            o = out[b, i]
-            o[0], o[1], o[2] = h0, h1, h2
-            o[3], o[4], o[5] = h3, h4, h5
-            o[6], o[7], o[8] = h6, h7, h8
+                    o[6] = o[7] = o[8] = 0.0
 
 
 @njit(**_JIT)
@@ -276,29 +282,12 @@ def hermite_eval_d2(coef: np.ndarray, t: np.ndarray, h: float, n: int, out: np.n
             elif x > 1.0:
                 xc = 1.0
             ext = (x - xc) * h
-            c = coef[b * n + i]
-            h0, h1, h2 = c[5, 0], c[5, 1], c[5, 2]
-            h3, h4, h5 = c[5, 3], c[5, 4], c[5, 5]
-            h6, h7, h8 = c[5, 6], c[5, 7], c[5, 8]
-            for r in range(4, -1, -1):
-                h0 = h0 * xc + c[r, 0]
-                h1 = h1 * xc + c[r, 1]
-                h2 = h2 * xc + c[r, 2]
-                h3 = h3 * xc + c[r, 3]
-                h4 = h4 * xc + c[r, 4]
-                h5 = h5 * xc + c[r, 5]
-                h6 = h6 * xc + c[r, 6]
-                h7 = h7 * xc + c[r, 7]
-                h8 = h8 * xc + c[r, 8]
-            if ext != 0.0:  # past an end: straight along the end tangent
-                h0 += ext * h3
-                h1 += ext * h4
-                h2 += ext * h5
-                h6 = h7 = h8 = 0.0
             o = out[b, j]
-            o[0], o[1], o[2] = h0, h1, h2
-            o[3], o[4], o[5] = h3, h4, h5
-            o[6], o[7], o[8] = h6, h7, h8
+            _horner9(coef[b * n + i], 5, xc, o)
+            if ext != 0.0:  # past an end: straight along the end tangent
+                for k in range(3):
+                    o[k] += ext * o[3 + k]
+                o[6] = o[7] = o[8] = 0.0
 
 
 @njit(**_JIT)
