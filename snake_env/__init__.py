@@ -5,8 +5,9 @@
 the package first, which also works inside ``SubprocVecEnv`` workers).
 
 Where things go: a new shape family -> :mod:`snake_env.shapes`; a new task ->
-:mod:`snake_env.tasks`; the geometry core (curves, discretizer) is pure numpy in
-:mod:`snake_env.curves` and :mod:`snake_env.discretization`.
+:mod:`snake_env.tasks`; the geometry core (curves, discretizer) is numpy with no PyBullet in
+:mod:`snake_env.curves` and :mod:`snake_env.discretization` (its inner loops compiled with
+numba in :mod:`snake_env._kernels`).
 """
 
 from gymnasium.envs.registration import register, registry

@@ -1,4 +1,4 @@
-"""Continuous 3-D curves that the discretizer fits a snake to (pure numpy, no PyBullet).
+"""Continuous 3-D curves that the discretizer fits a snake to (numpy + numba kernels, no PyBullet).
 
 A curve is a vectorized callable. Every curve class here carries a leading *batch* dimension
 ``B`` so that many curves of one kind can be evaluated in one numpy call (vector envs):
