@@ -456,3 +456,34 @@ def hermite_coefficients(
                             + k[4] * tan[b, i + 1, c]
                             + k[5] * acc[b, i + 1, c]
                         )
+
+
+@njit(**_JIT)
+def arc_length_guess(pts: np.ndarray, grid: np.ndarray, arcs: np.ndarray, out: np.ndarray) -> None:
+    """Parameters where the polyline arc length through ``pts`` reaches each of ``arcs``.
+
+    ``pts`` ``(n, 3)`` are the curve points at the increasing parameters ``grid`` ``(n,)``;
+    ``arcs`` ``(k,)`` is non-decreasing. Linear interpolation of the parameter against the
+    cumulative chord length, clamped to the ends (``np.interp``'s rule); ``out`` ``(k,)``.
+    """
+    n = grid.shape[0]
+    acc = np.empty(n)
+    acc[0] = 0.0
+    for i in range(1, n):
+        dx = pts[i, 0] - pts[i - 1, 0]
+        dy = pts[i, 1] - pts[i - 1, 1]
+        dz = pts[i, 2] - pts[i - 1, 2]
+        acc[i] = acc[i - 1] + math.sqrt(dx * dx + dy * dy + dz * dz)
+    j = 0
+    for k in range(arcs.shape[0]):
+        x = arcs[k]
+        if not x > acc[0]:
+            out[k] = grid[0]
+        elif x >= acc[n - 1]:
+            out[k] = grid[n - 1]
+        else:
+            while acc[j + 1] <= x:
+                j += 1
+            width = acc[j + 1] - acc[j]
+            w = (x - acc[j]) / width if width > 0.0 else 0.0
+            out[k] = grid[j] + w * (grid[j + 1] - grid[j])

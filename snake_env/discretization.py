@@ -652,6 +652,12 @@ def _place_fast(
         np.cumsum(lengths, out=cum[1:])
         if curve.arclength:
             guess = _rows(t_a + cum, B)
+        elif B == 1:  # one chain: chord lengths and interpolation in one compiled loop
+            n = max(2 * M + 1, 33)
+            grid = t_a + (t_b - t_a) / (n - 1) * np.arange(n)
+            grid[-1] = t_b
+            guess = np.empty((1, M + 1))
+            _kernels.arc_length_guess(curve._eval(grid[None])[0], grid, cum, guess[0])
         else:
             grid, arc = _arc_table(curve, t_a, t_b, max(2 * M + 1, 33))
             guess = _interp_rows(_rows(cum, B), arc, grid)
@@ -663,12 +669,17 @@ def _place_fast(
         q = curve._eval(sig)
     if B == 1:
         s = sig[0].tolist()
-        ok = np.array(
-            [bool(conv[0]) and s[-1] <= t_b + 1e-12 * span and all(map(float.__lt__, s, s[1:]))]
-        )
-    else:
-        in_span = conv & (sig[:, -1] <= t_b + 1e-12 * span)
-        ok = in_span & (sig[:, 1:] > sig[:, :-1]).all(axis=1)
+        if bool(conv[0]) and s[-1] <= t_b + 1e-12 * span and all(map(float.__lt__, s, s[1:])):
+            k = int(verifier.first_bad(curve, sig, q)[0])
+            if k < 0:  # the common case: Newton found the first crossings
+                return sig, q, np.zeros(1, bool)
+        else:
+            sig, k = guess.copy(), 0
+        index = None if single else 0
+        sig[0] = _place_sequential(curve, lengths, sig[0], k, t_a, t_b, dt, n_joints, index)
+        return sig, curve._eval(sig), np.ones(1, bool)
+    in_span = conv & (sig[:, -1] <= t_b + 1e-12 * span)
+    ok = in_span & (sig[:, 1:] > sig[:, :-1]).all(axis=1)
     if not ok.all():
         sig = np.where(ok[:, None], sig, guess)
     bad = verifier.first_bad(curve, sig, q)
