@@ -9,11 +9,14 @@ medians is the cost of everything that is not physics: shape -> curve -> discret
 interpolated set points -> motor commands and power sampling -> observation and reward.
 Target: ratio <= 1.10.
 
-A third timing from the same state, ``floor``, is ``robot.run`` on precomputed set points: per
-substep the two PyBullet calls any env with interpolated set points and measured power must
-make (``setJointMotorControlArray``, ``getJointStates``) around ``stepSimulation``. ``floor /
-raw`` is the ratio no glue code can beat in this design; ``(env - floor) / raw`` is what the
-shape, curve, discretizer, interpolation, observation and reward add on top.
+A third timing from the same state, ``floor``, is ``robot.run`` on the very set points that
+``env.step`` sent (captured during the step): per substep the two PyBullet calls any env with
+interpolated set points and measured power must make (``setJointMotorControlArray``,
+``getJointStates``) around ``stepSimulation``, with exactly the env's physics. ``floor / raw``
+is the ratio no glue code can beat in this design; ``(env - floor) / raw`` is what the shape,
+curve, discretizer, interpolation, observation and reward add on top. Every timing starts
+right after a ``restoreState`` of the same saved state (restoring resets solver caches, so
+the env step is timed after one too).
 
 Usage: ``python benchmarks/env_overhead.py [--quick] [--segments 6 10 16 32] [--out FILE]``
 """
@@ -58,10 +61,20 @@ def measure(shape: str, n_segments: int, blocks: int, steps: int) -> dict:
         env.step(a)
     env_t, raw_t, floor_t = [], [], []
     c = u.client
-    hold = np.repeat(u.interp.current[None], u.frame_skip, axis=0)
+    robot = u.robot
+    sent: list[np.ndarray] = []
+    run = robot.run
+
+    def capture(set_points: np.ndarray) -> float:
+        sent.append(set_points)
+        return run(set_points)
+
+    robot.run = capture  # instance attribute: records what env.step sends
     for _ in range(blocks * steps):
         act = a if moving else np.clip(a + rng.normal(0, 0.1, a.shape), -1, 1)
         before = c.saveState()
+        c.restoreState(before)
+        sent.clear()
         t0 = time.perf_counter()
         env.step(act.astype(np.float32))
         env_t.append(time.perf_counter() - t0)
@@ -73,7 +86,7 @@ def measure(shape: str, n_segments: int, blocks: int, steps: int) -> dict:
         raw_t.append(time.perf_counter() - t0)
         c.restoreState(before)
         t0 = time.perf_counter()
-        u.robot.run(hold)
+        run(sent[0])
         floor_t.append(time.perf_counter() - t0)
         c.restoreState(after)
         c.removeState(before)
