@@ -1229,6 +1229,7 @@ def build_report(paths: Paths, args: argparse.Namespace) -> str:
         "goal|report`). Every number below is from a run listed in section 8 with its wall "
         "time; what has not been run is listed there too.",
         "",
+        *_provenance(paths),
         "**Setup.** SnakeForward-v0 (reward `v - 0.01 W^-1 * power`, 200 steps of 0.1 s) and "
         "SnakeGoal-v0, 8 segments (16 SEA Snake modules, 1.02 m, 3.37 kg), the env's "
         "actuator limits (7 N m, 2.209 rad/s) for every action space. PPO with one shared "
@@ -1396,8 +1397,11 @@ def build_report(paths: Paths, args: argparse.Namespace) -> str:
                     "not run | | | |"
                 )
             rl_vs.append(row)
-        L += ["", "Rolling has no learned run (no PPO config was trained for it), so it has "
-              "no RL-vs-scripted row.", ""]  # fmt: skip
+        L += ["", "Bezier and modes have no scripted gait: their action is one body shape, so a "
+              "constant action is a frozen shape that cannot move the snake (`snake baseline` "
+              "refuses them); their learned policies must make the wave themselves. Rolling "
+              "has no learned run (no PPO config was trained for it), so it has no "
+              "RL-vs-scripted row.", ""]  # fmt: skip
     else:
         L += ["No baseline has been run yet.", ""]
     if _fig_final(bar_rows, fig_dir / "exp_final_metrics.png"):
@@ -1502,6 +1506,29 @@ def build_report(paths: Paths, args: argparse.Namespace) -> str:
         "",
     ]
     return "\n".join(L)
+
+
+def _provenance(paths: Paths) -> list[str]:
+    """When the runs were trained and when their final evaluations were last redone."""
+    started, reevaluated = [], []
+    for f in paths.exp.glob("*.json"):
+        d = read_json(f) or {}
+        if d.get("started") and d.get("part") in ("learning", "goal", "baseline"):
+            started.append(d["started"])
+        if d.get("reevaluated"):
+            reevaluated.append(d["reevaluated"])
+    if not started:
+        return []
+    line = f"Training and searches ran from {min(started)} to {max(started)} (start times)"
+    if reevaluated:
+        line += (
+            f"; the final evaluations (and the transfer runs) were redone with `reeval` from "
+            f"{min(reevaluated)} to {max(reevaluated)}, i.e. with the code of that date: the "
+            "policies are those trained, their numbers come from the current env."
+        )
+    else:
+        line += "."
+    return [line, ""]
 
 
 def _goal_choice(fs: Mapping[str, dict], goals: Sequence[dict]) -> str:
