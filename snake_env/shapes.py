@@ -12,8 +12,10 @@ periodic gait. Every family returns a curve longer than the snake it is built fo
 (``EXTENSION`` times its length, or a straight tail for Bezier curves) so that the chain always
 fits; :func:`tests.test_shapes` checks it over random parameters.
 
-Adding a family: subclass :class:`ShapeFamily`, declare ``params``, implement ``curve`` (and
-``phase_rate`` / ``wave_speed`` if it has a phase), then add it to :data:`FAMILIES`.
+Adding a family: subclass :class:`ShapeFamily`, declare ``params``, implement ``curve``, then
+add it to :data:`FAMILIES`. A family with ``has_phase`` names its temporal frequency
+``"frequency"`` (Hz), and a travelling wave its waves per body ``"waves"``: the base class
+derives ``phase_rate`` and ``wave_speed`` from them.
 
 ==============  ==========================================================================
 family          parameters (physical units, bounds)
@@ -89,6 +91,7 @@ class ShapeFamily:
         self.params: tuple[Param, ...] = self._make_params()
         self._low = np.array([p.low for p in self.params])
         self._high = np.array([p.high for p in self.params])
+        self._index = {p.name: i for i, p in enumerate(self.params)}
 
     def _make_params(self) -> tuple[Param, ...]:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -124,13 +127,27 @@ class ShapeFamily:
     def _curve(self, p: ArrayF, phase: ArrayF) -> Curve:  # pragma: no cover - abstract
         raise NotImplementedError
 
+    def _column(self, params: ArrayF, name: str) -> ArrayF:
+        """The physical parameter ``name`` of ``params`` ``(k,)`` or ``(B, k)``, as ``(B,)``."""
+        return np.atleast_2d(params)[:, self._index[name]]
+
     def phase_rate(self, params: ArrayF) -> ArrayF:
-        """Phase advance in rad/s for these parameters (0 for families without a phase)."""
-        return np.zeros(np.atleast_2d(params).shape[0])
+        """Phase advance in rad/s: ``2 pi frequency`` (0 for families without a phase).
+
+        For ``rolling`` the phase is the roll angle theta_x0.
+        """
+        if not self.has_phase:
+            return np.zeros(np.atleast_2d(params).shape[0])
+        return 2.0 * np.pi * self._column(params, "frequency")
 
     def wave_speed(self, params: ArrayF) -> ArrayF:
-        """Speed of the travelling wave along the body in m/s (NaN when there is none)."""
-        return np.full(np.atleast_2d(params).shape[0], np.nan)
+        """Speed of the travelling wave along the body in m/s (NaN when there is none).
+
+        For the wave families: ``frequency * length / waves``; positive travels head to tail.
+        """
+        if "waves" not in self._index or "frequency" not in self._index:
+            return np.full(np.atleast_2d(params).shape[0], np.nan)
+        return self._column(params, "frequency") * self.length / self._column(params, "waves")
 
     def _integrated(self, omega, batch: int) -> IntegratedCurve:
         return IntegratedCurve(omega, EXTENSION * self.length, batch_size=batch)
@@ -164,15 +181,6 @@ class Serpenoid(ShapeFamily):
 
         return self._integrated(omega, p.shape[0])
 
-    def phase_rate(self, params: ArrayF) -> ArrayF:
-        """``2 pi frequency`` (rad/s)."""
-        return 2.0 * np.pi * np.atleast_2d(params)[:, 3]
-
-    def wave_speed(self, params: ArrayF) -> ArrayF:
-        """``frequency * length / waves`` (m/s); positive travels from head to tail."""
-        p = np.atleast_2d(params)
-        return p[:, 3] * self.length / p[:, 1]
-
 
 class Sidewinding(ShapeFamily):
     """Horizontal and vertical serpenoid bending waves with a phase offset (3-D)."""
@@ -202,15 +210,6 @@ class Sidewinding(ShapeFamily):
 
         return self._integrated(omega, p.shape[0])
 
-    def phase_rate(self, params: ArrayF) -> ArrayF:
-        """``2 pi frequency`` (rad/s)."""
-        return 2.0 * np.pi * np.atleast_2d(params)[:, 4]
-
-    def wave_speed(self, params: ArrayF) -> ArrayF:
-        """``frequency * length / waves`` (m/s) of both waves."""
-        p = np.atleast_2d(params)
-        return p[:, 4] * self.length / p[:, 2]
-
 
 class Rolling(ShapeFamily):
     """A constant-curvature arc (C shape); the phase is the free roll angle theta_x0."""
@@ -234,10 +233,6 @@ class Rolling(ShapeFamily):
             return out
 
         return self._integrated(omega, p.shape[0])
-
-    def phase_rate(self, params: ArrayF) -> ArrayF:
-        """``2 pi frequency`` (rad/s): the rate of the roll angle theta_x0."""
-        return 2.0 * np.pi * np.atleast_2d(params)[:, 1]
 
 
 class Bezier(ShapeFamily):
