@@ -150,8 +150,8 @@ class BezierCurve(_SecondOrderCurve):
             parameter then runs over ``[0, 1 + extend / |p'(1)|]`` (per curve, the largest of the
             batch is used as the common span and shorter tails simply run further).
 
-    Points and derivatives come from one product of the power basis ``(1, t, ..., t^n)`` with
-    a cached ``(n + 1, 9)`` coefficient matrix per curve (p, p' and p''). Before ``t = 0`` the
+    Points and derivatives come from Horner's rule on a cached ``(n + 1, 9)`` power-form
+    coefficient matrix per curve (p, p' and p''). Before ``t = 0`` the
     curve stays at ``p(0)``; past ``t = 1`` it stays at ``p(1)`` without a tail and runs
     along the tail with one.
     """
@@ -171,12 +171,12 @@ class BezierCurve(_SecondOrderCurve):
         self.degree = cp.shape[1] - 1
         n = self.degree
         self._dcp = n * (cp[:, 1:] - cp[:, :-1])  # derivative control points
-        self._coef, self._dcoef = self._power_basis()
-        # points and derivatives from one matrix product: columns 0-2 p, 3-5 p', 6-8 p''
+        coef, dcoef = self._power_basis()
+        # power-form coefficients of p (columns 0-2), p' (3-5) and p'' (6-8), for Horner
         both = np.zeros((self.batch_size, n + 1, 9))
-        both[:, :, :3] = self._coef
-        both[:, :-1, 3:6] = self._dcoef
-        both[:, :-2, 6:] = self._dcoef[:, 1:] * np.arange(1, n)[None, :, None]
+        both[:, :, :3] = coef
+        both[:, :-1, 3:6] = dcoef
+        both[:, :-2, 6:] = dcoef[:, 1:] * np.arange(1, n)[None, :, None]
         self._both = both
         self.extend = float(extend)
         end_speed = np.linalg.norm(self._dcp[:, -1], axis=-1)
@@ -191,7 +191,7 @@ class BezierCurve(_SecondOrderCurve):
         self.t_span = (0.0, t_b)
 
     def _power_basis(self) -> tuple[ArrayF, ArrayF]:
-        """Monomial coefficients of p and p' (cached): p(t) = sum_k a_k t^k."""
+        """Monomial coefficients of p and p': p(t) = sum_k a_k t^k."""
         n = self.degree
         conv = np.zeros((n + 1, n + 1))
         for k in range(n + 1):

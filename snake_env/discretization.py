@@ -337,8 +337,6 @@ def _arc_table(curve: Curve, t_a: float, t_b: float, n: int) -> tuple[ArrayF, Ar
 def _interp_rows(x: ArrayF, xp: ArrayF, fp: ArrayF) -> ArrayF:
     """Row-wise ``np.interp``: ``x`` (B, k), ``xp`` (B, n) non-decreasing, ``fp`` (n,)."""
     B, n = xp.shape
-    if B == 1:
-        return np.interp(x[0], xp[0], fp)[None]
     # shift every row into its own interval so that one searchsorted serves the whole batch
     lo, hi = xp[:, :1], xp[:, -1:]
     xc = np.fmin(np.fmax(x, lo), hi)
