@@ -1211,9 +1211,10 @@ def _env_cost_section(learning: Sequence[Mapping[str, Any]] = ()) -> list[str]:
 
 def build_report(paths: Paths, args: argparse.Namespace) -> str:
     """RESULTS.md text; also draws the figures."""
-    learning = [r for r in _load(paths, "learning") if r.get("status") == "completed"]
     learning_all = _load(paths, "learning")
-    baselines = [r for r in _load(paths, "baseline") if r.get("status") == "completed"]
+    learning = [r for r in learning_all if r.get("status") == "completed"]
+    baselines_all = _load(paths, "baseline")
+    baselines = [r for r in baselines_all if r.get("status") == "completed"]
     transfers = [r for r in _load(paths, "transfer") if r.get("status") == "completed"]
     goals_all = _load(paths, "goal")
     goals = [r for r in goals_all if r.get("status") == "completed"]
@@ -1229,7 +1230,7 @@ def build_report(paths: Paths, args: argparse.Namespace) -> str:
         "goal|report`). Every number below is from a run listed in section 8 with its wall "
         "time; what has not been run is listed there too.",
         "",
-        *_provenance(paths),
+        *_provenance([*learning_all, *baselines_all, *goals_all]),
         "**Setup.** SnakeForward-v0 (reward `v - 0.01 W^-1 * power`, 200 steps of 0.1 s) and "
         "SnakeGoal-v0, 8 segments (16 SEA Snake modules, 1.02 m, 3.37 kg), the env's "
         "actuator limits (7 N m, 2.209 rad/s) for every action space. PPO with one shared "
@@ -1508,15 +1509,10 @@ def build_report(paths: Paths, args: argparse.Namespace) -> str:
     return "\n".join(L)
 
 
-def _provenance(paths: Paths) -> list[str]:
-    """When the runs were trained and when their final evaluations were last redone."""
-    started, reevaluated = [], []
-    for f in paths.exp.glob("*.json"):
-        d = read_json(f) or {}
-        if d.get("started") and d.get("part") in ("learning", "goal", "baseline"):
-            started.append(d["started"])
-        if d.get("reevaluated"):
-            reevaluated.append(d["reevaluated"])
+def _provenance(runs: Sequence[Mapping[str, Any]]) -> list[str]:
+    """When the training/search ``runs`` started and when their evaluations were last redone."""
+    started = [r["started"] for r in runs if r.get("started")]
+    reevaluated = [r["reevaluated"] for r in runs if r.get("reevaluated")]
     if not started:
         return []
     line = f"Training and searches ran from {min(started)} to {max(started)} (start times)"
