@@ -487,3 +487,108 @@ def arc_length_guess(pts: np.ndarray, grid: np.ndarray, arcs: np.ndarray, out: n
             width = acc[j + 1] - acc[j]
             w = (x - acc[j]) / width if width > 0.0 else 0.0
             out[k] = grid[j] + w * (grid[j + 1] - grid[j])
+
+
+# -- the robot's chain (no PyBullet: the same kinematics PyBullet integrates) --------------------
+@njit(**_JIT)
+def chain_com_state(
+    base_pos: np.ndarray,
+    base_rot: np.ndarray,
+    base_vel: np.ndarray,
+    base_omega: np.ndarray,
+    q: np.ndarray,
+    dq: np.ndarray,
+    length: float,
+    weights: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """Centre-of-mass position and velocity of the pitch-yaw chain from its joint state.
+
+    Segment frames sit at the joint points with x along the segment, the segment's centre of
+    mass at ``x = length / 2``; the cross link between pitch ``q[2k]`` (about the parent's y)
+    and yaw ``q[2k + 1]`` (about the cross link's z) has its mass at the joint point.
+    ``base_pos`` / ``base_vel`` are the head segment's centre of mass and its velocity,
+    ``base_rot`` its rotation, ``base_omega`` its angular velocity (world frame). Velocities
+    follow ``v_b = v_a + w_a x (p_b - p_a)`` and ``w_child = w_parent + dq * axis``.
+    ``weights`` are the link masses over the total, base first then PyBullet link order
+    (cross, segment, cross, ...). ``out`` ``(2, 3)``: the position, then the velocity.
+    """
+    half = 0.5 * length
+    R = base_rot.copy()
+    w = base_omega.copy()
+    tmp = np.empty((3, 3))
+    # the frame origin (joint point) of the current segment and its velocity
+    p = np.empty(3)
+    v = np.empty(3)
+    for r in range(3):
+        p[r] = base_pos[r] - half * R[r, 0]
+    v[0] = base_vel[0] - (w[1] * half * R[2, 0] - w[2] * half * R[1, 0])
+    v[1] = base_vel[1] - (w[2] * half * R[0, 0] - w[0] * half * R[2, 0])
+    v[2] = base_vel[2] - (w[0] * half * R[1, 0] - w[1] * half * R[0, 0])
+    for r in range(3):
+        out[0, r] = weights[0] * base_pos[r]
+        out[1, r] = weights[0] * base_vel[r]
+    n_pairs = q.shape[0] // 2
+    for k in range(n_pairs):
+        # move to the next joint point: length along x
+        ax, ay, az = length * R[0, 0], length * R[1, 0], length * R[2, 0]
+        v[0] += w[1] * az - w[2] * ay
+        v[1] += w[2] * ax - w[0] * az
+        v[2] += w[0] * ay - w[1] * ax
+        p[0] += ax
+        p[1] += ay
+        p[2] += az
+        # pitch about the current y axis (unchanged by the rotation itself)
+        c, s = math.cos(q[2 * k]), math.sin(q[2 * k])
+        for r in range(3):
+            w[r] += dq[2 * k] * R[r, 1]
+            x0, z0 = R[r, 0], R[r, 2]
+            tmp[r, 0] = c * x0 - s * z0
+            tmp[r, 2] = s * x0 + c * z0
+            tmp[r, 1] = R[r, 1]
+        wc = weights[1 + 2 * k]
+        for r in range(3):
+            out[0, r] += wc * p[r]
+            out[1, r] += wc * v[r]
+        # yaw about the cross link's z axis
+        c, s = math.cos(q[2 * k + 1]), math.sin(q[2 * k + 1])
+        for r in range(3):
+            w[r] += dq[2 * k + 1] * tmp[r, 2]
+            x0, y0 = tmp[r, 0], tmp[r, 1]
+            R[r, 0] = c * x0 + s * y0
+            R[r, 1] = -s * x0 + c * y0
+            R[r, 2] = tmp[r, 2]
+        # the segment's centre of mass
+        hx, hy, hz = half * R[0, 0], half * R[1, 0], half * R[2, 0]
+        ws = weights[2 + 2 * k]
+        out[0, 0] += ws * (p[0] + hx)
+        out[0, 1] += ws * (p[1] + hy)
+        out[0, 2] += ws * (p[2] + hz)
+        out[1, 0] += ws * (v[0] + w[1] * hz - w[2] * hy)
+        out[1, 1] += ws * (v[1] + w[2] * hx - w[0] * hz)
+        out[1, 2] += ws * (v[2] + w[0] * hy - w[1] * hx)
+
+
+@njit(**_JIT)
+def speed_limited_blend(
+    start: np.ndarray, targets: np.ndarray, blend: np.ndarray, max_step: float, out: np.ndarray
+) -> None:
+    """Set points ``out`` ``(n, J)`` blending ``start`` into ``targets`` at a speed limit.
+
+    Per joint, ``d_i = blend_i |delta|`` and ``c_i = start + sign (i m + min(0, min_{j <= i}
+    (d_j - j m)))`` with ``m = max_step`` (the closed form of the follower ``c_i = c_(i-1) +
+    clip(p_i - c_(i-1), +-m)``; :meth:`snake_env.control.TargetInterpolator.plan` documents
+    it), in the same floating-point operations as the numpy expression it replaced.
+    """
+    n, J = blend.shape[0], start.shape[0]
+    for j in range(J):
+        delta = targets[j] - start[j]
+        sign = -1.0 if delta < 0 else 1.0
+        mag = abs(delta)
+        run = math.inf
+        for i in range(n):
+            steps = max_step * (i + 1)
+            gap = blend[i] * mag - steps
+            if gap < run:
+                run = gap
+            out[i, j] = start[j] + sign * (steps + min(run, 0.0))

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from snake_env._kernels import speed_limited_blend
 from snake_env.discretization import CurveTooShortError, Fit, discretize
 from snake_env.shapes import ShapeFamily, make_family
 
@@ -202,12 +203,7 @@ class TargetInterpolator:
         minimum instead of a loop.
         """
         start = self.current
-        delta = np.asarray(targets, dtype=float) - start
-        sign = np.where(delta < 0, -1.0, 1.0)
-        dist = self.blend[:, None] * np.abs(delta)[None, :]  # nondecreasing in i, >= 0
-        steps = self.max_step * np.arange(1, self.blend.size + 1)[:, None]
-        # include the start (d_0 = 0 at i = 0) in the running minimum
-        follow = steps + np.minimum(np.minimum.accumulate(dist - steps, axis=0), 0.0)
-        out = start + sign * follow
+        out = np.empty((self.blend.size, start.size))
+        speed_limited_blend(start, np.asarray(targets, dtype=float), self.blend, self.max_step, out)
         self.current = out[-1].copy()
         return out

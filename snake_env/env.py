@@ -8,6 +8,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -241,9 +242,9 @@ class SnakeEnv(gym.Env, EzPickle):
         return self.robot.body_length
 
     # -- observation ----------------------------------------------------------------------------
-    def _measure(self, power: float) -> SnakeState:
+    def _measure(self, power: float, joints: tuple[ArrayF, ArrayF] | None) -> SnakeState:
         base = self.robot.base_pose()
-        com, vel = self.robot.com_state(base)
+        com, vel = self.robot.com_state(base, joints)
         head, rot = self.robot.head_pose(base)
         return SnakeState(com, vel, head, rot, power, self.dt)
 
@@ -259,20 +260,21 @@ class SnakeEnv(gym.Env, EzPickle):
         return out
 
     def _observation(self, state: SnakeState, q: ArrayF, dq: ArrayF) -> ArrayF:
-        rot_t = state.head_rotation.T
+        rot = state.head_rotation
         parts = [
             self._resample(q),
             self._resample(dq),
-            rot_t @ np.array([0.0, 0.0, -1.0]),
-            rot_t @ state.com_velocity,
+            -rot[2],  # gravity direction in the head frame: R^T (0, 0, -1)
+            state.com_velocity @ rot,  # R^T v
             self._prev_action,
         ]
         if self.controller.has_phase:
             ph = self.controller.phase
-            parts.append(np.array([np.sin(ph), np.cos(ph)]))
+            parts.append(np.array([math.sin(ph), math.cos(ph)]))
         parts.append(self.task.observation(state))
         obs = np.concatenate(parts).astype(np.float32)
-        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+        space = self.observation_space
+        return np.minimum(np.maximum(obs, space.low, out=obs), space.high, out=obs)
 
     # -- gym API ---------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[ArrayF, dict]:
@@ -294,10 +296,10 @@ class SnakeEnv(gym.Env, EzPickle):
         self.interp.reset(q0)
         self._prev_action = np.zeros(self.action_space.shape[0])
         self._blown = False
-        state = self._measure(0.0)
+        q, dq, _ = self.robot.joint_state()
+        state = self._measure(0.0, (q, dq))
         self.task.reset(self.np_random, state)
         self._state = state
-        q, dq, _ = self.robot.joint_state()
         info = {"is_success": False} if self.task_name == "goal" else {}
         return self._observation(state, q, dq), info
 
@@ -313,10 +315,11 @@ class SnakeEnv(gym.Env, EzPickle):
                 f"action must have shape {self.action_space.shape} for shape family "
                 f"{self.shape!r}, got {a.shape}"
             )
-        if not np.all(np.isfinite(a)):
-            bad = np.flatnonzero(~np.isfinite(a)).tolist()
+        finite = np.isfinite(a)
+        if not finite.all():
+            bad = np.flatnonzero(~finite).tolist()
             raise ValueError(f"action has non-finite entries at indices {bad}")
-        return np.clip(a, -1.0, 1.0)
+        return np.minimum(np.maximum(a, -1.0), 1.0)
 
     def step(self, action: Any) -> tuple[ArrayF, float, bool, bool, dict]:
         """Advance one control step (``frame_skip`` physics substeps)."""
@@ -326,21 +329,20 @@ class SnakeEnv(gym.Env, EzPickle):
         a = self._validate(action)
         targets, cinfo = self.controller.step(a, self.dt)
         robot = self.robot
-        power = robot.run(self.interp.plan(targets))
+        power, q, dq = robot.run(self.interp.plan(targets))
         self._prev_action = a
-        state = self._measure(power)
-        q, dq, _ = robot.joint_state()
+        state = self._measure(power, (q, dq))
+        com, vel = state.com, state.com_velocity
+        # the sums are NaN or inf if any entry is (finite physical values cannot overflow)
         blown = not (
-            np.all(np.isfinite(state.com))
-            and np.all(np.isfinite(state.com_velocity))
-            and np.all(np.isfinite(q))
-            and state.com[2] < 0.5
-            and np.linalg.norm(state.com_velocity) < MAX_SPEED
+            math.isfinite(com.sum() + vel.sum() + q.sum())
+            and com[2] < 0.5
+            and math.sqrt(vel @ vel) < MAX_SPEED
         )
         self._state = state
         reward, terms = self.task.reward(state)
         v = self.task.forward_velocity(state)
-        speed = float(np.linalg.norm(state.com_velocity[:2]))
+        speed = math.hypot(vel[0], vel[1])
         wave = self.controller.wave_speed()
         info: dict[str, Any] = {
             **terms,
@@ -382,7 +384,7 @@ class SnakeEnv(gym.Env, EzPickle):
         self._check_open()
         if self.render_mode != "rgb_array":
             return None
-        state = self._state if self._state is not None else self._measure(0.0)
+        state = self._state if self._state is not None else self._measure(0.0, None)
         target, dist = self._camera(state)
         c = self.client
         view = c.computeViewMatrixFromYawPitchRoll(target, dist, 30.0, -40.0, 0.0, 2)

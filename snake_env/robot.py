@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from snake_env._kernels import chain_com_state
 from snake_env.bullet import BulletClient, pybullet
 
 ArrayF = np.ndarray
@@ -227,16 +228,21 @@ class SnakeRobot:
             velocityGains=self._kd,
         )
 
-    def run(self, set_points: ArrayF) -> float:
-        """Step the physics once per row of ``set_points``; return the mean power (W).
+    def run(self, set_points: ArrayF) -> tuple[float, ArrayF, ArrayF]:
+        """Step the physics once per row of ``set_points``.
 
         Power is the mechanical power of the motors, ``sum_j |tau_j * omega_j|``, sampled after
         every substep. This is the env's inner loop, so it calls PyBullet directly (no
         BulletClient indirection) with plain lists.
+
+        Returns:
+            The mean power (W) over the substeps, and the joint positions and velocities after
+            the last one (the power sample's own query, so the caller need not ask again).
         """
         cid, body, idx = self.client._client, self.body_id, self.joint_indices
         forces, kp, kd = self._forces, self._kp, self._kd
         energy = 0.0
+        states = None
         for row in set_points.tolist():
             pybullet.setJointMotorControlArray(
                 body,
@@ -249,9 +255,14 @@ class SnakeRobot:
                 physicsClientId=cid,
             )
             pybullet.stepSimulation(physicsClientId=cid)
-            for s in pybullet.getJointStates(body, idx, physicsClientId=cid):
+            states = pybullet.getJointStates(body, idx, physicsClientId=cid)
+            for s in states:
                 energy += abs(s[1] * s[3])
-        return energy / max(len(set_points), 1)
+        if states is None:
+            q, dq, _ = self.joint_state()
+            return 0.0, q, dq
+        qv = np.array([(s[0], s[1]) for s in states])
+        return energy / len(set_points), qv[:, 0], qv[:, 1]
 
     def joint_state(self) -> tuple[ArrayF, ArrayF, ArrayF]:
         """Joint positions, velocities and applied motor torques."""
@@ -280,16 +291,39 @@ class SnakeRobot:
         states = self.client.getLinkStates(self.body_id, self.segment_links[1:])
         return np.vstack([tip, np.array([s[4] for s in states])])
 
-    def com_state(self, base: tuple[ArrayF, ArrayF] | None = None) -> tuple[ArrayF, ArrayF]:
+    def com_state(
+        self,
+        base: tuple[ArrayF, ArrayF] | None = None,
+        joints: tuple[ArrayF, ArrayF] | None = None,
+    ) -> tuple[ArrayF, ArrayF]:
         """Centre-of-mass position and velocity of the whole snake (world frame).
+
+        Computed from the head's pose and twist and the joint state by the chain's kinematics
+        (:func:`snake_env._kernels.chain_com_state`; equal to PyBullet's own link states to
+        rounding, as the tests check), which costs one base-velocity query instead of the link
+        states with velocities of every link.
 
         Args:
             base: a :meth:`base_pose` already taken this step (saves the query).
+            joints: joint positions and velocities already read this step (saves the query).
         """
         c = self.client
-        pos = (base if base is not None else self.base_pose())[0]
-        vel, _ = c.getBaseVelocity(self.body_id)
-        links = c.getLinkStates(self.body_id, self.joint_indices, computeLinkVelocity=1)
-        p = np.vstack([pos, np.array([s[0] for s in links])])
-        v = np.vstack([vel, np.array([s[6] for s in links])])
-        return self._mass_weights @ p, self._mass_weights @ v
+        pos, rot = base if base is not None else self.base_pose()
+        if joints is None:
+            q, dq, _ = self.joint_state()
+        else:
+            q, dq = joints
+        vel, omega = c.getBaseVelocity(self.body_id)
+        out = np.empty((2, 3))
+        chain_com_state(
+            pos,
+            rot,
+            np.array(vel),
+            np.array(omega),
+            np.ascontiguousarray(q, dtype=float),
+            np.ascontiguousarray(dq, dtype=float),
+            self.spec.length,
+            self._mass_weights,
+            out,
+        )
+        return out[0], out[1]

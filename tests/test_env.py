@@ -111,6 +111,9 @@ def test_out_of_range_actions_are_clipped():
     twin.reset(seed=1)
     big = np.array([3.0, -7.0, 0.5, 2.0], np.float32)
     np.testing.assert_array_equal(env.step(big)[0], twin.step(np.clip(big, -1, 1))[0])
+    # finite but huge (their sum overflows to inf): still clipped, not taken for non-finite
+    huge = np.array([1e308, 1e308, -1e308, 0.0])
+    np.testing.assert_array_equal(env.step(huge)[0], twin.step(np.clip(huge, -1, 1))[0])
 
 
 def _rollout(env, seed, n=15):

@@ -110,3 +110,29 @@ def test_motors_never_drive_a_joint_faster_than_the_module_speed_limit(client):
         peak = max(peak, float(np.abs(robot.joint_state()[1]).max()))
     assert 0.9 * limit < peak <= 1.01 * limit
     assert np.allclose(robot.joint_state()[0], 1.0, atol=0.05)  # and the targets are reached
+
+
+@pytest.mark.parametrize("n_segments", [2, 3, 8])
+def test_centre_of_mass_state_matches_pybullets_link_states(client, n_segments):
+    # a tumbling snake with every joint moving: the chain kinematics must give the same COM
+    # position and velocity as the mass-weighted link states PyBullet reports
+    robot = SnakeRobot(client, n_segments)
+    rng = np.random.default_rng(n_segments)
+    quat = client.getQuaternionFromEuler(rng.uniform(-1, 1, 3).tolist())
+    client.resetBasePositionAndOrientation(robot.body_id, [0.1, 0.2, 0.3], quat)
+    client.resetBaseVelocity(
+        robot.body_id, rng.normal(size=3).tolist(), rng.normal(size=3).tolist()
+    )
+    for j in robot.joint_indices:
+        client.resetJointState(robot.body_id, j, float(rng.uniform(-1.5, 1.5)), float(rng.normal()))
+    body = robot.body_id
+    links = client.getLinkStates(
+        body, robot.joint_indices, computeLinkVelocity=1, computeForwardKinematics=1
+    )
+    p = np.vstack([client.getBasePositionAndOrientation(body)[0], [s[0] for s in links]])
+    v = np.vstack([client.getBaseVelocity(body)[0], [s[6] for s in links]])
+    masses = np.array([client.getDynamicsInfo(body, j)[0] for j in [-1, *robot.joint_indices]])
+    com, vel = robot.com_state()
+    assert np.allclose(com, masses @ p / masses.sum(), rtol=0, atol=1e-12)
+    assert np.allclose(vel, masses @ v / masses.sum(), rtol=0, atol=1e-12)
+    assert np.linalg.norm(vel) > 0.1  # the state really moves
