@@ -47,6 +47,14 @@ class Controller:
         """Speed of the commanded body wave (m/s), NaN when there is none."""
         return float("nan")
 
+    def base_tilt(self) -> tuple[float, float]:
+        """Pitch and roll ``(theta_y0, theta_x0)`` of the head in the shape's own frame.
+
+        The head placed with this tilt (and any yaw) sets the shape's vertical along the
+        world's. ``(0, 0)`` when the targets are not fitted to a curve.
+        """
+        return 0.0, 0.0
+
 
 class JointController(Controller):
     """The action is the joint targets, scaled to the joint limits (the baseline)."""
@@ -109,6 +117,13 @@ class ShapeController(Controller):
     def wave_speed(self) -> float:
         """Body-wave speed of the last fitted parameters (m/s; NaN without a wave)."""
         return float(self.family.wave_speed(self._params)[0])
+
+    def base_tilt(self) -> tuple[float, float]:
+        """``(theta_y0, theta_x0)`` of the last fit (see :meth:`Controller.base_tilt`)."""
+        if self._fit is None:
+            return 0.0, 0.0
+        _, pitch, roll = self._fit.base_angles
+        return float(pitch), float(roll)
 
     def _fit_targets(self, params: ArrayF) -> tuple[ArrayF | None, int, str]:
         if self.family.phase_drives_roll:

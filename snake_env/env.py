@@ -25,8 +25,10 @@ ArrayF = np.ndarray
 
 GRAVITY = 9.81
 MAX_SPEED = 5.0  # m/s: faster than this is a physics blow-up
+MAX_RISE = 0.5  # m: a COM this far above its height at reset is a physics blow-up
 MAX_JOINT_SPEED_OBS = 20.0  # rad/s, observation bound (motors top out at 2.2 rad/s)
 MAX_GOAL_OBS = 50.0  # m, observation bound of the goal vector
+RESET_CLEARANCE = 0.002  # m, gap between the ground and the body's lowest point at reset
 
 
 def _ratio(num: float, den: float) -> float:
@@ -116,12 +118,16 @@ class SnakeEnv(gym.Env, EzPickle):
     ## Fallbacks
     A curve that cannot be fitted keeps the previous targets (``info["fit_failed"]``); angles
     beyond the joint limits are clipped (``info["limit_clipped"]``). A non-finite state, a
-    snake thrown more than 0.5 m up or moving faster than 5 m/s truncates the episode with
-    ``info["physics_blowup"] = True``.
+    centre of mass thrown more than 0.5 m above its height at reset, or moving faster than
+    5 m/s, truncates the episode with ``info["physics_blowup"] = True``.
 
     ## Version history
-    - v0: first release. (Before release, 2026-12-13: the motors gained the module's
-      ``maxVelocity``; earlier the position loop could drive joints at several times 2.209 rad/s.)
+    - v0: first release. Changes before release: 2026-12-13, the motors gained the module's
+      ``maxVelocity`` (earlier the position loop could drive joints at several times
+      2.209 rad/s); 2026-12-14, ``reset`` rests the body on the ground with the shape's
+      vertical up (earlier the head was placed flat at a fixed height, so 3-D shapes and joint
+      noise started up to 0.46 m (8 segments) to 2.5 m (32) below the ground and were launched
+      at up to 6 / 77 m/s), and the blow-up height is measured from the reset height.
     """
 
     metadata: ClassVar[dict] = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
@@ -218,7 +224,7 @@ class SnakeEnv(gym.Env, EzPickle):
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)
         self._prev_action = np.zeros(k)
         self._state: SnakeState | None = None
-        self._blown = False
+        self._com_height0 = 0.0
 
     # -- world ----------------------------------------------------------------------------------
     def _build_world(self) -> None:
@@ -278,7 +284,13 @@ class SnakeEnv(gym.Env, EzPickle):
 
     # -- gym API ---------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[ArrayF, dict]:
-        """Straight snake at the origin heading along world -x, small joint noise, random phase.
+        """The family's neutral shape resting on the ground, head at the origin facing world -x.
+
+        The joints start at the neutral targets (all normalized parameters 0) plus uniform
+        noise, at a random gait phase. The head takes the fitted shape's pitch and roll, so the
+        shape's vertical is the world's (a sidewinding wave or a rolling arc does not cut into
+        the ground), and the body is lowered or lifted until its lowest point is 2 mm above the
+        ground; the head's heading (its -x on the ground) is world -x.
 
         ``options`` may give ``"phase"`` (rad) and ``"joint_noise"`` (rad, default 0.05).
         """
@@ -291,13 +303,15 @@ class SnakeEnv(gym.Env, EzPickle):
         targets = self.controller.reset(phase)
         q0 = targets + self.np_random.uniform(-noise, noise, targets.shape)
         q0 = np.clip(q0, *self.robot.joint_limits)
-        self.robot.reset(q0, [0.0, 0.0, self.robot.spec.radius + 0.002], 0.0)
+        pitch, roll = self.controller.base_tilt()
+        self.robot.reset(q0, [0.0, 0.0, 0.0], 0.0, pitch, roll)
+        self.robot.rest_on_ground(RESET_CLEARANCE)
         self.robot.command(q0)
         self.interp.reset(q0)
         self._prev_action = np.zeros(self.action_space.shape[0])
-        self._blown = False
         q, dq, _ = self.robot.joint_state()
         state = self._measure(0.0, (q, dq))
+        self._com_height0 = float(state.com[2])
         self.task.reset(self.np_random, state)
         self._state = state
         info = {"is_success": False} if self.task_name == "goal" else {}
@@ -336,7 +350,7 @@ class SnakeEnv(gym.Env, EzPickle):
         # the sums are NaN or inf if any entry is (finite physical values cannot overflow)
         blown = not (
             math.isfinite(com.sum() + vel.sum() + q.sum())
-            and com[2] < 0.5
+            and com[2] < self._com_height0 + MAX_RISE
             and math.sqrt(vel @ vel) < MAX_SPEED
         )
         self._state = state

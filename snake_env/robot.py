@@ -202,10 +202,26 @@ class SnakeRobot:
         return body
 
     # -- state ------------------------------------------------------------------------------
-    def reset(self, joint_positions: ArrayF, base_position: ArrayF, base_yaw: float) -> None:
-        """Teleport to a pose: joints at ``joint_positions`` (zero velocity), head placed."""
+    def reset(
+        self,
+        joint_positions: ArrayF,
+        base_position: ArrayF,
+        base_yaw: float,
+        base_pitch: float = 0.0,
+        base_roll: float = 0.0,
+    ) -> None:
+        """Teleport to a pose: joints at ``joint_positions`` (zero velocity), head placed.
+
+        Args:
+            joint_positions: the ``2 (M - 1)`` joint angles (rad).
+            base_position: world position of the head tip (m).
+            base_yaw: head yaw (rad); the head's orientation is ``Rz(yaw) Ry(pitch) Rx(roll)``,
+                the discretizer's ``theta_z0, theta_y0, theta_x0`` convention.
+            base_pitch: head pitch (rad).
+            base_roll: head roll (rad).
+        """
         c = self.client
-        quat = c.getQuaternionFromEuler([0.0, 0.0, base_yaw])
+        quat = c.getQuaternionFromEuler([base_roll, base_pitch, base_yaw])
         # getBasePositionAndOrientation speaks of the inertial frame; offset by the COM
         com_local = np.array([self.spec.length / 2, 0.0, 0.0])
         rot = np.array(c.getMatrixFromQuaternion(quat)).reshape(3, 3)
@@ -215,6 +231,26 @@ class SnakeRobot:
         c.resetBaseVelocity(self.body_id, [0, 0, 0], [0, 0, 0])
         for j, q in zip(self.joint_indices, joint_positions, strict=True):
             c.resetJointState(self.body_id, j, float(q), 0.0)
+
+    def lowest_point(self) -> float:
+        """World height of the lowest point of the body's surface (m).
+
+        Each segment is a capsule of radius ``r`` whose axis runs between the segment's end
+        points inset by ``r``; its lowest surface point lies ``r`` below the lower axis end.
+        """
+        pts = self.body_points()
+        seg = pts[1:] - pts[:-1]
+        u = seg / np.linalg.norm(seg, axis=1, keepdims=True)
+        r = self.spec.radius
+        ends = np.concatenate([pts[:-1] + r * u, pts[1:] - r * u])
+        return float(ends[:, 2].min() - r)
+
+    def rest_on_ground(self, clearance: float = 0.002) -> None:
+        """Shift the body vertically so its lowest surface point is ``clearance`` above z = 0."""
+        c = self.client
+        pos, quat = c.getBasePositionAndOrientation(self.body_id)
+        lift = clearance - self.lowest_point()
+        c.resetBasePositionAndOrientation(self.body_id, [pos[0], pos[1], pos[2] + lift], quat)
 
     def command(self, targets: ArrayF) -> None:
         """Position-control set points for every joint (torque-limited)."""
@@ -287,9 +323,18 @@ class SnakeRobot:
 
     def joint_points(self) -> ArrayF:
         """World positions of the head tip and every universal joint (``(M, 3)``)."""
+        return self.body_points()[:-1]
+
+    def body_points(self) -> ArrayF:
+        """World positions of the head tip, every universal joint and the tail tip."""
         tip, _ = self.head_pose()
-        states = self.client.getLinkStates(self.body_id, self.segment_links[1:])
-        return np.vstack([tip, np.array([s[4] for s in states])])
+        states = self.client.getLinkStates(
+            self.body_id, self.segment_links[1:], computeForwardKinematics=1
+        )
+        tail_pos, tail_quat = states[-1][4], states[-1][5]
+        tail_rot = np.array(self.client.getMatrixFromQuaternion(tail_quat)).reshape(3, 3)
+        tail = np.asarray(tail_pos) + self.spec.length * tail_rot[:, 0]
+        return np.vstack([tip, np.array([s[4] for s in states]), tail])
 
     def com_state(
         self,

@@ -11,6 +11,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import snake_env
 from snake_env.curves import IntegratedCurve
+from snake_env.env import RESET_CLEARANCE
 
 IDS = [f"snake_env:{i}" for i in snake_env.ENV_IDS]
 
@@ -265,3 +266,35 @@ def test_subproc_vec_env_children_make_the_prefixed_id():
     obs, rewards, dones, infos = venv.step(np.zeros((2, 2), np.float32))
     assert obs.shape == (2, venv.observation_space.shape[0]) and "power" in infos[0]
     venv.close()
+
+
+@pytest.mark.parametrize("shape", snake_env.SHAPES)
+@pytest.mark.parametrize("n_segments", [8, 32])
+def test_reset_rests_the_body_on_the_ground(shape, n_segments):
+    # no part of the body starts inside the ground, which would launch it (before this test:
+    # up to 6 m/s upwards at 8 segments, 77 m/s at 32): the lowest point sits at the
+    # clearance and the first steps only let the body settle (fall), never throw it up
+    env = gym.make("snake_env:SnakeForward-v0", shape=shape, n_segments=n_segments)
+    for seed in range(3):
+        env.reset(seed=seed)
+        u = env.unwrapped
+        assert u.robot.lowest_point() == pytest.approx(RESET_CLEARANCE, abs=1e-6)
+        heading = -u.robot.head_pose()[1][:, 0]
+        assert heading[0] < 0 and abs(heading[1]) < 1e-9  # facing world -x
+        for _ in range(2):
+            _, _, _, truncated, info = env.step(np.zeros(env.action_space.shape, np.float32))
+            assert not info["physics_blowup"] and not truncated
+            assert u._state.com_velocity[2] < 0.05
+    env.close()
+
+
+def test_rolling_starts_with_its_arc_flat_on_the_ground():
+    # the rolling phase is the head's roll: the arc lies on the ground whatever the phase
+    env = gym.make("snake_env:SnakeForward-v0", shape="rolling")
+    heights = []
+    for phase in (0.0, np.pi / 2, np.pi, 4.0):
+        env.reset(seed=0, options={"phase": phase, "joint_noise": 0.0})
+        pts = env.unwrapped.robot.body_points()
+        heights.append(np.ptp(pts[:, 2]))
+    assert max(heights) < 1e-6
+    env.close()
