@@ -1,22 +1,30 @@
-"""Env overhead: env.step time vs raw physics (client.stepSimulation() x frame_skip).
+"""Env overhead: env.step time vs the physics it runs (client.stepSimulation() x frame_skip).
 
-For each snake length and shape family, one env is reset and driven with a gait; every step is
-timed twice from the *same* physics state: ``env.step`` itself, then (after
-``restoreState``) ``frame_skip`` bare ``stepSimulation`` calls on the same model, the motors
-holding their last command; the env then continues from its own result. Physics cost depends
-on the contact state, so both timings must start from the same state. The ratio of the
-medians is the cost of everything that is not physics: shape -> curve -> discretizer ->
-interpolated set points -> motor commands and power sampling -> observation and reward.
-Target: ratio <= 1.10.
+For each snake length and shape family one env is driven with a gait for a run of consecutive
+steps, as in training. Each step is timed three ways at once:
 
-A third timing from the same state, ``floor``, is ``robot.run`` on the very set points that
-``env.step`` sent (captured during the step): per substep the two PyBullet calls any env with
-interpolated set points and measured power must make (``setJointMotorControlArray``,
-``getJointStates``) around ``stepSimulation``, with exactly the env's physics. ``floor / raw``
-is the ratio no glue code can beat in this design; ``(env - floor) / raw`` is what the shape,
-curve, discretizer, interpolation, observation and reward add on top. Every timing starts
-right after a ``restoreState`` of the same saved state (restoring resets solver caches, so
-the env step is timed after one too).
+* ``env``: the whole ``env.step`` (through ``gym.make``'s wrappers);
+* ``physics``: the ``frame_skip`` ``stepSimulation`` calls inside that step, timed in place
+  (``snake_env.robot``'s ``pybullet`` is swapped, for the measurement only, for a copy of the
+  module whose ``stepSimulation`` adds its own duration to a counter) — the same model, the
+  same states, the same motor commands;
+* ``floor``: ``robot.run``, i.e. the physics plus, per substep, the two PyBullet calls any env
+  with interpolated set points and measured power must make (``setJointMotorControlArray``,
+  ``getJointStates``).
+
+``ratio = env / physics`` (medians) is the cost of everything that is not physics: shape ->
+curve -> discretizer -> interpolated set points -> motor commands and power sampling ->
+observation and reward. Target: ``ratio <= 1.10``. ``floor = floor / physics`` is what no glue
+code can beat in this design, ``glue = (env - floor) / physics`` what the Python and
+discretizer add on top. The timing hook itself costs one Python call per substep (measured and
+printed; it is counted in ``env`` and ``floor``, so it only makes the ratios worse).
+
+An earlier version divided by ``frame_skip`` bare ``stepSimulation`` calls from the same state
+(``saveState`` / ``restoreState``) with the motors *holding* their last command. That
+denominator is not the physics the env runs: held targets let the solver settle sooner than
+moving ones (sidewinding, M = 6, same states: 2.54 ms held vs 2.80 ms moving per step), and a
+``restoreState`` before each timing evicts caches (M = 6 serpenoid env step 3.9 ms right after
+one vs 3.4 ms in a consecutive run), so it overstated the overhead by a few per cent.
 
 Usage: ``python benchmarks/env_overhead.py [--quick] [--segments 6 10 16 32] [--out FILE]``
 """
@@ -27,14 +35,18 @@ import argparse
 import json
 import platform
 import time
+import types
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
+import pybullet
 
 import snake_env
+import snake_env.robot as robot_module
 
 ROOT = Path(__file__).resolve().parent
+MOVING = ("serpenoid", "sidewinding", "rolling")
 
 
 def gait_action(env) -> np.ndarray:
@@ -42,67 +54,112 @@ def gait_action(env) -> np.ndarray:
     u = env.unwrapped
     k = env.action_space.shape[0]
     rng = np.random.default_rng(0)
-    if u.shape in ("serpenoid", "sidewinding", "rolling"):
+    if u.shape in MOVING:
         a = np.zeros(k, np.float32)
         a[-1] = 0.4  # frequency
         return a
     return rng.uniform(-0.5, 0.5, k).astype(np.float32)
 
 
-def measure(shape: str, n_segments: int, blocks: int, steps: int) -> dict:
-    """Median per-env-step times of env.step and of the bare physics."""
+class PhysicsTimer:
+    """A stand-in for the ``pybullet`` module whose ``stepSimulation`` times itself.
+
+    Args:
+        step: the function to time in place of ``pybullet.stepSimulation`` (for calibration).
+    """
+
+    def __init__(self, step=pybullet.stepSimulation) -> None:
+        self.module = types.SimpleNamespace(
+            **{k: getattr(pybullet, k) for k in dir(pybullet) if not k.startswith("__")}
+        )
+        self.seconds = 0.0
+        clock = time.perf_counter
+
+        def timed_step(**kwargs) -> None:
+            t0 = clock()
+            step(**kwargs)
+            self.seconds += clock() - t0
+
+        self.module.stepSimulation = timed_step
+
+    def __enter__(self) -> PhysicsTimer:
+        robot_module.pybullet = self.module
+        return self
+
+    def __exit__(self, *exc) -> None:
+        robot_module.pybullet = pybullet
+
+
+def hook_cost(n: int = 50000) -> float:
+    """Seconds the timing hook adds to one call: hooked minus bare, around a cheap builtin."""
+    hooked = PhysicsTimer(step=dict).module.stepSimulation
+    clock = time.perf_counter
+    timings = []
+    for f in (dict, hooked):
+        t0 = clock()
+        for _ in range(n):
+            f(physicsClientId=0)
+        timings.append((clock() - t0) / n)
+    return max(timings[1] - timings[0], 0.0)
+
+
+def measure(shape: str, n_segments: int, steps: int) -> dict:
+    """Median per-env-step times of env.step, of its physics and of its robot.run."""
     env = gym.make("snake_env:SnakeForward-v0", shape=shape, n_segments=n_segments)
     env.reset(seed=0)
     u = env.unwrapped
     a = gait_action(env)
     rng = np.random.default_rng(1)
-    moving = shape in ("serpenoid", "sidewinding", "rolling")
     for _ in range(5):  # warm up (first fit, caches)
         env.step(a)
-    env_t, raw_t, floor_t = [], [], []
-    c = u.client
-    robot = u.robot
-    sent: list[np.ndarray] = []
-    run = robot.run
+    clock = time.perf_counter
+    last_run = [0.0]
 
-    def capture(set_points: np.ndarray) -> float:
-        sent.append(set_points)
-        return run(set_points)
+    def time_runs(robot) -> None:
+        """Time ``robot.run`` (an instance attribute, for this measurement only)."""
+        run = robot.run
 
-    robot.run = capture  # instance attribute: records what env.step sends
-    for _ in range(blocks * steps):
-        act = a if moving else np.clip(a + rng.normal(0, 0.1, a.shape), -1, 1)
-        before = c.saveState()
-        c.restoreState(before)
-        sent.clear()
-        t0 = time.perf_counter()
-        env.step(act.astype(np.float32))
-        env_t.append(time.perf_counter() - t0)
-        after = c.saveState()
-        c.restoreState(before)
-        t0 = time.perf_counter()
-        for _ in range(u.frame_skip):
-            c.stepSimulation()
-        raw_t.append(time.perf_counter() - t0)
-        c.restoreState(before)
-        t0 = time.perf_counter()
-        run(sent[0])
-        floor_t.append(time.perf_counter() - t0)
-        c.restoreState(after)
-        c.removeState(before)
-        c.removeState(after)
+        def timed_run(set_points: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+            t0 = clock()
+            out = run(set_points)
+            last_run[0] = clock() - t0
+            return out
+
+        robot.run = timed_run
+
+    time_runs(u.robot)
+    resets = 0
+    env_t, phys_t, floor_t = [], [], []
+    timer = PhysicsTimer()
+    with timer:
+        for i in range(steps):
+            act = a if shape in MOVING else np.clip(a + rng.normal(0, 0.1, a.shape), -1, 1)
+            timer.seconds = 0.0
+            t0 = clock()
+            _, _, terminated, truncated, _ = env.step(act.astype(np.float32))
+            env_t.append(clock() - t0)
+            phys_t.append(timer.seconds)
+            floor_t.append(last_run[0])
+            if terminated or truncated:
+                env.reset(seed=i + 1)  # builds a new robot: time its runs too
+                time_runs(u.robot)
+                resets += 1
+    hook = hook_cost() * u.frame_skip
     env.close()
-    e, r, f = (float(np.median(x)) for x in (env_t, raw_t, floor_t))
+    e, p, f = (float(np.median(x)) for x in (env_t, phys_t, floor_t))
+    glue = float(np.median(np.subtract(env_t, floor_t)))
     return {
         "shape": shape,
         "n_segments": n_segments,
         "frame_skip": u.frame_skip,
         "env_step_ms": 1e3 * e,
-        "raw_physics_ms": 1e3 * r,
+        "physics_ms": 1e3 * p,
         "floor_ms": 1e3 * f,
-        "ratio": e / r,
-        "floor_ratio": f / r,
-        "glue_over_floor": (e - f) / r,
+        "ratio": e / p,
+        "floor_ratio": f / p,
+        "glue_over_floor": glue / p,
+        "hook_us_per_step": 1e6 * hook,
+        "episode_resets": resets,
         "env_steps_per_s": 1.0 / e,
     }
 
@@ -112,30 +169,36 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--segments", type=int, nargs="+", default=[6, 10, 16, 32])
     ap.add_argument("--shapes", nargs="+", default=list(snake_env.SHAPES))
-    ap.add_argument("--quick", action="store_true", help="fewer, shorter blocks")
+    ap.add_argument("--quick", action="store_true", help="fewer steps")
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "env_overhead.json")
     args = ap.parse_args()
-    blocks, steps = (3, 10) if args.quick else (6, 25)
+    steps = 60 if args.quick else 200
     rows = []
     print(
-        f"{'M':>3} {'shape':<12} {'env ms':>8} {'raw ms':>8} {'floor ms':>8} {'ratio':>6} "
+        f"{'M':>3} {'shape':<12} {'env ms':>8} {'phys ms':>8} {'floor ms':>8} {'ratio':>6} "
         f"{'floor':>6} {'glue':>6} {'steps/s':>8}"
     )
     for m in args.segments:
         for shape in args.shapes:
-            row = measure(shape, m, blocks, steps)
+            row = measure(shape, m, steps)
             rows.append(row)
             print(
-                f"{m:>3} {shape:<12} {row['env_step_ms']:8.2f} {row['raw_physics_ms']:8.2f} "
+                f"{m:>3} {shape:<12} {row['env_step_ms']:8.2f} {row['physics_ms']:8.2f} "
                 f"{row['floor_ms']:8.2f} {row['ratio']:6.3f} {row['floor_ratio']:6.3f} "
-                f"{row['glue_over_floor']:6.3f} {row['env_steps_per_s']:8.0f}",
+                f"{row['glue_over_floor']:6.3f} "
+                f"{row['env_steps_per_s']:8.0f}",
                 flush=True,
             )
+    hook = float(np.median([r["hook_us_per_step"] for r in rows]))
+    met = sum(r["ratio"] <= 1.10 for r in rows)
+    print(f"timing hook: {hook:.1f} us per env step (inside env and floor)")
+    print(f"target ratio <= 1.10 met in {met} of {len(rows)} rows")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     meta = {
         "python": platform.python_version(),
         "machine": platform.machine(),
-        "blocks_x_steps": [blocks, steps],
+        "steps": steps,
+        "method": "in situ: the physics timed inside each env step of a consecutive run",
     }
     args.out.write_text(json.dumps({"meta": meta, "rows": rows}, indent=2))
     print(f"wrote {args.out}")
