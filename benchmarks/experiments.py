@@ -380,6 +380,12 @@ def _cot(power: float | None, mass: float, v: float | None) -> float:
     return float(power) / (mass * GRAVITY * abs(float(v)))
 
 
+def _std_error(e: Mapping[str, Any]) -> float | None:
+    """Standard error of an evaluation's mean speed (BL/s) over its episodes."""
+    std, n = e.get("speed_bl_s_std"), e.get("episodes")
+    return None if std is None or not n else float(std) / math.sqrt(n)
+
+
 def policy_cot(e: Mapping[str, Any]) -> float:
     """The same from an evaluation dict (also for JSON written before this definition)."""
     return _cot(e.get("power_w"), float(e.get("mass_kg") or float("nan")), e.get("speed_m_s"))
@@ -1196,14 +1202,18 @@ def _env_cost_section(learning: Sequence[Mapping[str, Any]] = ()) -> list[str]:
         )
         return [*lines, ""]
     rows = data.get("rows", [])
-    lines += ["From `benchmarks/results/env_overhead.json` (median per env step; ratio = env "
-              "step / the same frame_skip bare physics steps):", "",
-              "| segments | shape | env step (ms) | raw physics (ms) | ratio | env steps/s |",
-              "|---:|---|---:|---:|---:|---:|"]  # fmt: skip
+    lines += ["From `benchmarks/results/env_overhead.json` (medians per env step over a run of "
+              "consecutive steps; physics = the frame_skip stepSimulation calls inside the same "
+              "steps, timed in place; floor = robot.run, i.e. the physics plus the per-substep "
+              "motor command and power sample; ratio = env step / physics, target <= 1.10):", "",
+              "| segments | shape | env step (ms) | physics (ms) | floor (ms) | ratio | "
+              "floor / physics | env steps/s |",
+              "|---:|---|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
     for r in rows:
         lines.append(
             f"| {r.get('n_segments')} | {r.get('shape')} | {_fmt(r.get('env_step_ms'))} | "
-            f"{_fmt(r.get('raw_physics_ms'))} | {_fmt(r.get('ratio'))} | "
+            f"{_fmt(r.get('physics_ms'))} | {_fmt(r.get('floor_ms'))} | {_fmt(r.get('ratio'))} | "
+            f"{_fmt(r.get('floor_ratio'))} | "
             f"{float(r.get('env_steps_per_s') or float('nan')):.0f} |"
         )
     return [*lines, ""]
@@ -1323,21 +1333,24 @@ def build_report(paths: Paths, args: argparse.Namespace) -> str:
             "",
             "Per seed (the policies are in `benchmarks/results/policies/<run>/`; "
             "`snake evaluate benchmarks/results/policies/<run> --episodes 10 --seed 10000` "
-            "reproduces speed, slip and power):",
+            "reproduces speed, slip and power; s.e. = standard error of the mean over the 10 "
+            "episodes. The rollouts are chaotic (ground contacts): a change of the observation at "
+            "rounding level can move a policy's 10-episode mean by a few standard errors, so "
+            "the s.e. understates the uncertainty of one policy's speed):",
             "",
-            "| run | return | speed (BL/s) | slip (per-step mean) | CoT | power (W) | "
+            "| run | return | speed (BL/s) | speed s.e. | slip (episode) | CoT | power (W) | "
             "max joint speed (rad/s) | "
             "samples > 1.05 x 2.209 rad/s | max torque (N m) | fit failed | limit clipped | "
             "train wall time |",
-            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
         ]
         for family, rs in by_family.items():
             for r in sorted(rs, key=lambda r: r["seed"]):
                 e = r["evaluation"]
                 L.append(
                     f"| forward_{family}_s{r['seed']} | {_fmt(e['mean_return'])} | "
-                    f"{_fmt(e['speed_bl_s'])} | {_fmt(e['slip_ratio'])} | "
-                    f"{_fmt(policy_cot(e))} | "
+                    f"{_fmt(e['speed_bl_s'])} | {_fmt(_std_error(e))} | "
+                    f"{_fmt(e.get('slip_ratio_episode'))} | {_fmt(policy_cot(e))} | "
                     f"{_fmt(e['power_w'])} | {_fmt(e['max_joint_speed'])} | "
                     f"{_fmt(e.get('joint_speed_over_limit_frac'))} | "
                     f"{_fmt(e['max_torque'])} | {_fmt(e['fit_failed_rate'])} | "
@@ -1509,12 +1522,33 @@ def build_report(paths: Paths, args: argparse.Namespace) -> str:
     return "\n".join(L)
 
 
+#: Changes of the env's dynamics after which earlier policies were only re-evaluated, not
+#: retrained: (UTC time of the change, what changed). The report names the runs trained before.
+ENV_CHANGES: tuple[tuple[str, str], ...] = (
+    (
+        "2026-12-14T02:04:56+00:00",  # commit aae5323
+        "reset rests the body on the ground with the shape's vertical up (before, the head was "
+        "placed flat at a fixed height: at 8 segments joint noise put the body up to ~40 mm and "
+        "the neutral sidewinding shape ~0.2 m into the ground, which launched it at ~2 m/s in "
+        "the first step)",
+    ),
+)
+
+
 def _provenance(runs: Sequence[Mapping[str, Any]]) -> list[str]:
     """When the training/search ``runs`` started and when their evaluations were last redone."""
     started = [r["started"] for r in runs if r.get("started")]
     reevaluated = [r["reevaluated"] for r in runs if r.get("reevaluated")]
     if not started:
         return []
+    changes = []
+    for when, what in ENV_CHANGES:
+        before = sorted(r["_file"][:-5] for r in runs if r.get("started", when) < when)
+        if before:
+            changes.append(
+                f"Trained before a later env change ({when[:16]} UTC: {what}) and only "
+                f"re-evaluated since: {', '.join(before)}."
+            )
     line = f"Training and searches ran from {min(started)} to {max(started)} (start times)"
     if reevaluated:
         line += (
@@ -1524,7 +1558,10 @@ def _provenance(runs: Sequence[Mapping[str, Any]]) -> list[str]:
         )
     else:
         line += "."
-    return [line, ""]
+    out = [line, ""]
+    for c in changes:
+        out += [c, ""]
+    return out
 
 
 def _goal_choice(fs: Mapping[str, dict], goals: Sequence[dict]) -> str:
@@ -1760,7 +1797,10 @@ def not_run(paths: Paths, learning_all: Sequence[dict], goals_all: Sequence[dict
         if not is_done(result_path(paths, "transfer", f, 0)):
             missing.append(f"transfer {f} seed 0")
     for s in (1, 2):
-        missing.append(f"transfer of seed-{s} policies (optional: `transfer --transfer-seeds {s}`)")
+        if not all(is_done(result_path(paths, "transfer", f, s)) for f in SHAPE_FAMILIES):
+            missing.append(
+                f"transfer of seed-{s} policies (optional: `transfer --transfer-seeds {s}`)"
+            )
     for f in GOAL_FAMILIES:
         d = read_json(result_path(paths, "goal", f, 0))
         if not d or d.get("status") != "completed":
