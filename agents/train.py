@@ -28,7 +28,7 @@ import numpy as np
 from agents.config import algo_class, build_algo_kwargs, dump_config, vecnormalize_kwargs
 from agents.envs import EnvFactory, check_env, make_vec_env
 from agents.errors import ConfigError, SnakeCLIError
-from agents.run import Checkpoint, RunDir
+from agents.run import CHECKPOINT_PREFIX, Checkpoint, RunDir
 
 #: Exit code of a run stopped by SIGINT/SIGTERM after saving a checkpoint.
 EXIT_INTERRUPTED = 130
@@ -151,7 +151,12 @@ def _make_callbacks(
     callbacks: list[Any] = []
 
     class RunCheckpointCallback(cb.CheckpointCallback):
-        """SB3's checkpoint callback that also records the checkpoint in ``state.json``."""
+        """SB3's checkpoint callback that also records the checkpoint in ``state.json``.
+
+        Off-policy runs also save the replay buffer, so that a run killed without a chance to
+        save (SIGKILL, power loss) resumes with its experience; only the newest buffer is kept
+        (one is as large as ``buffer_size`` transitions), the model checkpoints all stay.
+        """
 
         def _on_step(self) -> bool:
             result = super()._on_step()
@@ -161,6 +166,10 @@ def _make_callbacks(
                     num_timesteps=self.num_timesteps,
                     latest_checkpoint=str(ckpt.model.relative_to(run.root)),
                 )
+                if self.save_replay_buffer:
+                    for old in run.checkpoints.glob(f"{CHECKPOINT_PREFIX}_replay_buffer_*.pkl"):
+                        if old != ckpt.replay_buffer:
+                            old.unlink()
             return result
 
     class HistoryEvalCallback(cb.EvalCallback):
@@ -209,8 +218,9 @@ def _make_callbacks(
             RunCheckpointCallback(
                 save_freq=max(1, cfg["checkpoint_freq"] // n_envs),
                 save_path=str(run.checkpoints),
-                name_prefix="rl_model",
+                name_prefix=CHECKPOINT_PREFIX,
                 save_vecnormalize=True,
+                save_replay_buffer=cfg["algo"] in _OFF_POLICY,
             )
         )
     if eval_env is not None:

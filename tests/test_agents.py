@@ -274,6 +274,42 @@ def test_off_policy_resume_keeps_the_replay_buffer(tmp_path):
     assert model.replay_buffer.size() == 200  # 120 restored + 80 new
 
 
+def test_off_policy_periodic_checkpoints_keep_the_newest_replay_buffer(tmp_path):
+    # a run killed without saving (SIGKILL) resumes from its last periodic checkpoint: that
+    # one must carry the replay buffer too, and only the newest buffer is kept on disk
+    from stable_baselines3 import SAC
+
+    cfg = tiny_config(
+        algo="SAC",
+        algo_kwargs={
+            "buffer_size": 2000,
+            "learning_starts": 50,
+            "batch_size": 32,
+            "policy_kwargs": {"net_arch": [16, 16]},
+        },
+        total_timesteps=120,
+        eval_freq=0,
+        checkpoint_freq=40,
+        normalize=False,
+    )
+    config = write_config(tmp_path / "sac.yaml", cfg)
+    run = RunDir(tmp_path / "run")
+    assert run_cli("train", config, "--run-dir", run.root, "--no-progress") == 0
+    buffers = sorted(p.name for p in run.checkpoints.glob("*replay_buffer*"))
+    assert buffers == [run.checkpoint_paths(120).replay_buffer.name]
+    # as if killed right after the last checkpoint: no final model or buffer
+    run.model.unlink()
+    run.replay_buffer.unlink()
+    assert run.latest().model == run.checkpoint_paths(120).model
+    assert run_cli("train", "--resume", run.root, "--timesteps", "200", "--no-progress") == 0
+    model = SAC.load(str(run.model), device="cpu")
+    model.load_replay_buffer(str(run.replay_buffer))
+    assert model.num_timesteps == 200
+    # 119 from the checkpoint + 80 new: SB3 calls the callbacks before it stores the step's
+    # transition, so a periodic checkpoint at step n holds n - 1 of them
+    assert model.replay_buffer.size() == 199
+
+
 def test_train_without_config_uses_the_embedded_default(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert run_cli("train", "--timesteps", "64", "--n-envs", "1", "--no-progress") == 0
