@@ -141,6 +141,17 @@ class _SecondOrderCurve(Curve):
         return self._eval_d2(t)[:2]
 
 
+@lru_cache(maxsize=32)
+def _bernstein_to_power(n: int) -> ArrayF:
+    """``(n + 1, n + 1)`` matrix taking Bernstein control points to monomial coefficients."""
+    conv = np.zeros((n + 1, n + 1))
+    for k in range(n + 1):
+        for i in range(k + 1):
+            conv[k, i] = comb(n, k) * comb(k, i) * (-1.0) ** (k - i)
+    conv.flags.writeable = False
+    return conv
+
+
 class BezierCurve(_SecondOrderCurve):
     """Bezier curve of any degree, batched.
 
@@ -193,11 +204,7 @@ class BezierCurve(_SecondOrderCurve):
     def _power_basis(self) -> tuple[ArrayF, ArrayF]:
         """Monomial coefficients of p and p': p(t) = sum_k a_k t^k."""
         n = self.degree
-        conv = np.zeros((n + 1, n + 1))
-        for k in range(n + 1):
-            for i in range(k + 1):
-                conv[k, i] = comb(n, k) * comb(k, i) * (-1.0) ** (k - i)
-        a = np.einsum("ki,bij->bkj", conv, self.control_points)
+        a = np.einsum("ki,bij->bkj", _bernstein_to_power(n), self.control_points)
         da = a[:, 1:] * np.arange(1, n + 1)[None, :, None]
         return a, da
 
