@@ -105,6 +105,12 @@ def _urdf(n_segments: int, spec: ModuleSpec) -> str:
     return "\n".join(parts)
 
 
+def _joint_arrays(states) -> tuple[ArrayF, ArrayF, ArrayF]:
+    """Positions, velocities and applied torques from PyBullet's ``getJointStates`` tuples."""
+    arr = np.array([(s[0], s[1], s[3]) for s in states])
+    return arr[:, 0], arr[:, 1], arr[:, 2]
+
+
 class SnakeRobot:
     """A snake of ``n_segments`` segments in one :class:`BulletClient`.
 
@@ -297,14 +303,12 @@ class SnakeRobot:
         if states is None:
             q, dq, _ = self.joint_state()
             return 0.0, q, dq
-        qv = np.array([(s[0], s[1]) for s in states])
-        return energy / len(set_points), qv[:, 0], qv[:, 1]
+        q, dq, _ = _joint_arrays(states)
+        return energy / len(set_points), q, dq
 
     def joint_state(self) -> tuple[ArrayF, ArrayF, ArrayF]:
         """Joint positions, velocities and applied motor torques."""
-        states = self.client.getJointStates(self.body_id, self.joint_indices)
-        arr = np.array([(s[0], s[1], s[3]) for s in states])
-        return arr[:, 0], arr[:, 1], arr[:, 2]
+        return _joint_arrays(self.client.getJointStates(self.body_id, self.joint_indices))
 
     def base_pose(self) -> tuple[ArrayF, ArrayF]:
         """Head inertial-frame position and rotation matrix (one PyBullet query)."""
