@@ -247,9 +247,8 @@ def test_sigterm_saves_a_checkpoint_and_resume_continues(tmp_path):
     assert steps == sorted(steps) and steps[-1] > stopped_at
 
 
-def test_off_policy_resume_keeps_the_replay_buffer(tmp_path):
-    from stable_baselines3 import SAC
-
+def _train_tiny_sac(tmp_path, checkpoint_freq: int) -> RunDir:
+    """Train a 120-step SAC run (buffer 2000) in ``tmp_path / "run"``."""
     cfg = tiny_config(
         algo="SAC",
         algo_kwargs={
@@ -260,12 +259,19 @@ def test_off_policy_resume_keeps_the_replay_buffer(tmp_path):
         },
         total_timesteps=120,
         eval_freq=0,
-        checkpoint_freq=0,
+        checkpoint_freq=checkpoint_freq,
         normalize=False,
     )
     config = write_config(tmp_path / "sac.yaml", cfg)
     run = RunDir(tmp_path / "run")
     assert run_cli("train", config, "--run-dir", run.root, "--no-progress") == 0
+    return run
+
+
+def test_off_policy_resume_keeps_the_replay_buffer(tmp_path):
+    from stable_baselines3 import SAC
+
+    run = _train_tiny_sac(tmp_path, checkpoint_freq=0)
     assert run.replay_buffer.is_file()
     assert run_cli("train", "--resume", run.root, "--timesteps", "200", "--no-progress") == 0
     model = SAC.load(str(run.model), device="cpu")
@@ -279,22 +285,7 @@ def test_off_policy_periodic_checkpoints_keep_the_newest_replay_buffer(tmp_path)
     # one must carry the replay buffer too, and only the newest buffer is kept on disk
     from stable_baselines3 import SAC
 
-    cfg = tiny_config(
-        algo="SAC",
-        algo_kwargs={
-            "buffer_size": 2000,
-            "learning_starts": 50,
-            "batch_size": 32,
-            "policy_kwargs": {"net_arch": [16, 16]},
-        },
-        total_timesteps=120,
-        eval_freq=0,
-        checkpoint_freq=40,
-        normalize=False,
-    )
-    config = write_config(tmp_path / "sac.yaml", cfg)
-    run = RunDir(tmp_path / "run")
-    assert run_cli("train", config, "--run-dir", run.root, "--no-progress") == 0
+    run = _train_tiny_sac(tmp_path, checkpoint_freq=40)
     buffers = sorted(p.name for p in run.checkpoints.glob("*replay_buffer*"))
     assert buffers == [run.checkpoint_paths(120).replay_buffer.name]
     # as if killed right after the last checkpoint: no final model or buffer
