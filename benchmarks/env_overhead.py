@@ -14,9 +14,10 @@ steps, as in training. Each step is timed three ways at once:
 
 ``ratio = env / physics`` (medians) is the cost of everything that is not physics: shape ->
 curve -> discretizer -> interpolated set points -> motor commands and power sampling ->
-observation and reward. Target: ``ratio <= 1.10``. ``floor = floor / physics`` is what no glue
-code can beat in this design, ``glue = (env - floor) / physics`` what the Python and
-discretizer add on top. The timing hook itself costs one Python call per substep (measured and
+observation and reward. ``floor = floor / physics`` is what no glue code can beat in this
+design, ``glue = (env - floor) / physics`` what the Python and discretizer add on top. Target
+(issue 10, replacing issue 3's ``ratio <= 1.10``): ``glue <= 0.10`` at every M and family.
+The timing hook itself costs one Python call per substep (measured and
 printed; it is counted in ``env`` and ``floor``, so it only makes the ratios worse).
 
 An earlier version divided by ``frame_skip`` bare ``stepSimulation`` calls from the same state
@@ -105,7 +106,7 @@ def hook_cost(n: int = 50000) -> float:
 
 def measure(shape: str, n_segments: int, steps: int) -> dict:
     """Median per-env-step times of env.step, of its physics and of its robot.run."""
-    env = gym.make("snake_env:SnakeForward-v0", shape=shape, n_segments=n_segments)
+    env = gym.make("snake_env:SnakeForward-v1", shape=shape, n_segments=n_segments)
     env.reset(seed=0)
     u = env.unwrapped
     a = gait_action(env)
@@ -190,11 +191,13 @@ def main() -> None:
                 flush=True,
             )
     hook = float(np.median([r["hook_us_per_step"] for r in rows]))
-    met = sum(r["ratio"] <= 1.10 for r in rows)
+    met = sum(r["glue_over_floor"] <= 0.10 for r in rows)
     print(f"timing hook: {hook:.1f} us per env step (inside env and floor)")
-    print(f"target ratio <= 1.10 met in {met} of {len(rows)} rows")
+    print(f"target glue <= 0.10 met in {met} of {len(rows)} rows")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     meta = {
+        "env_id": "snake_env:SnakeForward-v1",
+        "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "python": platform.python_version(),
         "machine": platform.machine(),
         "steps": steps,

@@ -203,14 +203,18 @@ class TargetInterpolator:
         s = np.arange(1, n_substeps + 1) / n_substeps
         self.blend = 3 * s**2 - 2 * s**3
         self.max_step = max_speed * substep_dt
+        self.substep_dt = float(substep_dt)
         self.current: ArrayF | None = None
 
     def reset(self, targets: ArrayF) -> None:
         """Set the set point to ``targets`` (used at episode start)."""
         self.current = np.asarray(targets, dtype=float).copy()
 
-    def plan(self, targets: ArrayF) -> ArrayF:
-        """Set points ``(n, n_joints)`` for the substeps towards ``targets``.
+    def plan(self, targets: ArrayF) -> tuple[ArrayF, ArrayF]:
+        """Set points ``(n, n_joints)`` for the substeps towards ``targets``, and their rates.
+
+        The rate of substep ``i`` is ``(c_i - c_{i-1}) / substep_dt`` (rad/s), the set point's
+        mean velocity over that substep: the actuator's feed-forward.
 
         Each joint's blend is monotone, so the speed-limited follower ``c_i = c_{i-1} +
         clip(p_i - c_{i-1}, +-m)`` has the closed form ``c_i = i m + min_{j <= i} (d_j - j m)``
@@ -220,5 +224,7 @@ class TargetInterpolator:
         start = self.current
         out = np.empty((self.blend.size, start.size))
         speed_limited_blend(start, np.asarray(targets, dtype=float), self.blend, self.max_step, out)
+        rates = np.diff(out, axis=0, prepend=start[None])
+        rates *= 1.0 / self.substep_dt
         self.current = out[-1].copy()
-        return out
+        return out, rates

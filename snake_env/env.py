@@ -3,7 +3,7 @@
 ``SnakeEnv`` composes a :class:`~snake_env.robot.SnakeRobot` (physics), a
 :class:`~snake_env.control.Controller` (action -> joint targets) and a
 :class:`~snake_env.tasks.Task` (reward). Registered ids (``snake_env.ENV_IDS``):
-``SnakeForward-v0`` (task ``"forward"``) and ``SnakeGoal-v0`` (task ``"goal"``).
+``SnakeForward-v1`` (task ``"forward"``) and ``SnakeGoal-v1`` (task ``"goal"``).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
-from snake_env.bullet import connect, pybullet
+from snake_env.bullet import connect, pybullet, quiet_stdout
 from snake_env.control import SHAPES, TargetInterpolator, make_controller
 from snake_env.robot import SEA_SNAKE, SnakeRobot
 from snake_env.tasks import TASKS, SnakeState
@@ -29,6 +29,11 @@ MAX_RISE = 0.5  # m: a COM this far above its height at reset is a physics blow-
 MAX_JOINT_SPEED_OBS = 20.0  # rad/s, observation bound (motors top out at 2.2 rad/s)
 MAX_GOAL_OBS = 50.0  # m, observation bound of the goal vector
 RESET_CLEARANCE = 0.002  # m, gap between the ground and the body's lowest point at reset
+#: Constraint-force mixing added to every constraint row: a tiny regularisation that keeps the
+#: Dantzig LCP solve well posed (without it the direct solve fails and PyBullet falls back).
+GLOBAL_CFM = 1e-6
+#: ``solver`` argument -> PyBullet ``constraintSolverType`` (``None``: PyBullet's default).
+SOLVERS = {"dantzig": pybullet.CONSTRAINT_SOLVER_LCP_DANTZIG, "pgs": None}
 
 
 def _ratio(num: float, den: float) -> float:
@@ -106,14 +111,33 @@ class SnakeEnv(gym.Env, EzPickle):
     | `shape`              | `"serpenoid"` | one of `snake_env.SHAPES`                          |
     | `n_segments`         | 8             | rigid segments (8 = the 16-module SEA Snake)       |
     | `friction_ratio`     | 10.0          | lateral / longitudinal friction                    |
-    | `control_hz`         | 10.0          | env steps per second (`frame_skip = 240 / hz`)     |
-    | `physics_hz`         | 240.0         | physics rate                                       |
+    | `control_hz`         | 10.0          | env steps per second (`frame_skip = physics_hz /   |
+    |                      |               | control_hz`)                                       |
+    | `physics_hz`         | 120.0         | physics rate (Hz); see "Physics" below             |
+    | `solver_iterations`  | 50            | PyBullet `numSolverIterations` (iterative solves)  |
+    | `solver`             | `"dantzig"`   | `"dantzig"` (direct LCP) or `"pgs"` (PyBullet's    |
+    |                      |               | default sequential impulses, the v0 solver)        |
     | `energy_weight`      | 0.01          | reward per W of mechanical power                   |
     | `render_mode`        | None          | `"rgb_array"` (headless) or `"human"` (GUI)        |
     | `shape_kwargs`       | None          | family options (Bezier `degree`, modes `n_yaw`...) |
     | `fixed_obs_segments` | None          | resample the joint observation to this many segs  |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
+
+    ## Physics
+    With ``solver="dantzig"`` (default) the contact and motor constraints of each substep are
+    solved as one mixed LCP by PyBullet's direct Dantzig solver
+    (``constraintSolverType=CONSTRAINT_SOLVER_LCP_DANTZIG``, global CFM 1e-6), and
+    ``solver_iterations`` only bounds the iterative solver PyBullet falls back on when a direct
+    solve fails. ``solver="pgs"`` is PyBullet's default sequential-impulse solver (v0's), whose
+    answer depends on ``solver_iterations``: it had not converged at 5000 iterations (8
+    segments, 240 Hz: power 8.3 / 9.8 / 11.1 / 11.2 W at 50 / 100 / 1000 / 5000), while the
+    mixed LCP solved iteratively (1000 projected Gauss-Seidel iterations) agrees with the direct
+    solve to 0.3 % of speed and 1 % of power. The actuator (``snake_env.robot``) is specified
+    in physical units, so its behaviour does not depend on ``physics_hz``. The defaults are the
+    cheapest setting whose scripted serpenoid and sidewinding gaits (5 reset seeds) stay within
+    5 % of speed and 10 % of power of a reference at 4x the rate and 100 iterations
+    (``benchmarks/physics_convergence.py``; the table is in the README).
 
     ## Fallbacks
     A curve that cannot be fitted keeps the previous targets (``info["fit_failed"]``); angles
@@ -122,6 +146,13 @@ class SnakeEnv(gym.Env, EzPickle):
     5 m/s, truncates the episode with ``info["physics_blowup"] = True``.
 
     ## Version history
+    - v1 (2026-12-15): the dynamics changed. The actuator's PyBullet gains are derived from a
+      physical position-loop bandwidth (72 /s) and the timestep (before: fixed per-step gains,
+      so stiffness and power grew with ``physics_hz``), set points carry their rate as a
+      feed-forward, the constraints are solved by the direct Dantzig LCP solver (before:
+      sequential impulses, whose answer changed with the iteration count: power 6.7 / 8.3 /
+      9.8 W at 20 / 50 / 100 iterations), the default physics rate is 120 Hz (before 240), and
+      ``solver_iterations`` is an env argument. Results made with v0 are not comparable.
     - v0: first release. Changes before release: 2026-12-13, the motors gained the module's
       ``maxVelocity`` (earlier the position loop could drive joints at several times
       2.209 rad/s); 2026-12-14, ``reset`` rests the body on the ground with the shape's
@@ -139,7 +170,9 @@ class SnakeEnv(gym.Env, EzPickle):
         n_segments: int = 8,
         friction_ratio: float = 10.0,
         control_hz: float = 10.0,
-        physics_hz: float = 240.0,
+        physics_hz: float = 120.0,
+        solver_iterations: int = 50,
+        solver: str = "dantzig",
         energy_weight: float = 0.01,
         render_mode: str | None = None,
         shape_kwargs: dict | None = None,
@@ -154,6 +187,8 @@ class SnakeEnv(gym.Env, EzPickle):
             friction_ratio=friction_ratio,
             control_hz=control_hz,
             physics_hz=physics_hz,
+            solver_iterations=solver_iterations,
+            solver=solver,
             energy_weight=energy_weight,
             render_mode=render_mode,
             shape_kwargs=shape_kwargs,
@@ -170,6 +205,12 @@ class SnakeEnv(gym.Env, EzPickle):
             )
         if not (np.isfinite(control_hz) and control_hz > 0 and physics_hz >= control_hz):
             raise ValueError("need 0 < control_hz <= physics_hz")
+        if int(solver_iterations) != solver_iterations or solver_iterations < 1:
+            raise ValueError(
+                f"solver_iterations must be an integer >= 1, got {solver_iterations!r}"
+            )
+        if solver not in SOLVERS:
+            raise ValueError(f"unknown solver {solver!r}; choose from {sorted(SOLVERS)}")
         frame_skip = physics_hz / control_hz
         if abs(frame_skip - round(frame_skip)) > 1e-9:
             raise ValueError(
@@ -184,6 +225,8 @@ class SnakeEnv(gym.Env, EzPickle):
         self.task_name, self.shape = task, shape
         self.frame_skip = round(frame_skip)
         self.control_hz, self.physics_hz = float(control_hz), float(physics_hz)
+        self.solver_iterations = int(solver_iterations)
+        self.solver = solver
         self.dt = 1.0 / self.control_hz
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": self.control_hz}
@@ -232,7 +275,14 @@ class SnakeEnv(gym.Env, EzPickle):
         c.resetSimulation()
         c.setGravity(0, 0, -GRAVITY)
         c.setTimeStep(1.0 / self.physics_hz)
-        c.setPhysicsEngineParameter(deterministicOverlappingPairs=1)
+        c.setPhysicsEngineParameter(
+            deterministicOverlappingPairs=1, numSolverIterations=self.solver_iterations
+        )
+        if SOLVERS[self.solver] is not None:
+            with quiet_stdout():  # PyBullet prints a line when the solver is switched
+                c.setPhysicsEngineParameter(
+                    constraintSolverType=SOLVERS[self.solver], globalCFM=GLOBAL_CFM
+                )
         plane = c.createCollisionShape(pybullet.GEOM_PLANE)
         # a plane has no visual of its own (PyBullet warns); draw a large flat box instead
         vis = c.createVisualShape(
@@ -240,7 +290,13 @@ class SnakeEnv(gym.Env, EzPickle):
         )
         self.ground = c.createMultiBody(0, plane, vis, basePosition=[0, 0, 0])
         c.changeDynamics(self.ground, -1, lateralFriction=1.0)
-        self.robot = SnakeRobot(c, self._n_segments, SEA_SNAKE, friction_ratio=self._friction_ratio)
+        self.robot = SnakeRobot(
+            c,
+            self._n_segments,
+            SEA_SNAKE,
+            friction_ratio=self._friction_ratio,
+            physics_hz=self.physics_hz,
+        )
 
     @property
     def body_length(self) -> float:
@@ -343,7 +399,7 @@ class SnakeEnv(gym.Env, EzPickle):
         a = self._validate(action)
         targets, cinfo = self.controller.step(a, self.dt)
         robot = self.robot
-        power, q, dq = robot.run(self.interp.plan(targets))
+        power, q, dq = robot.run(*self.interp.plan(targets))
         self._prev_action = a
         state = self._measure(power, (q, dq))
         com, vel = state.com, state.com_velocity

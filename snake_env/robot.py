@@ -15,6 +15,27 @@ speed, alternating pitch and yaw. One segment of this model is a pitch module pl
 so a segment is 0.1278 m long and 0.412 kg, and the default 8 segments are the 16-module
 robot (1.02 m). Joint torque and speed limits are the module's.
 
+Actuator model (:class:`ModuleSpec`, physical units, independent of the physics timestep). Each
+joint is a torque- and speed-limited servo: PyBullet's motor constraint is a velocity
+constraint, used here as the module's stiff inner velocity loop, with a position loop on top,
+
+    commanded joint rate = v_d + bandwidth * (q_d - q),  |rate| <= max_speed,  |tau| <= max_torque,
+
+with ``q_d``, ``v_d`` the set point and its rate (feed-forward) and ``bandwidth`` in 1/s (a
+position error decays as ``exp(-bandwidth t)`` while no limit is active). The PyBullet gains are
+derived from it and the timestep: ``positionGain = 1 - exp(-bandwidth dt)`` (the error's exact
+decay over one step), ``velocityGain = 1``. Before
+2026-12-15 the gains were fixed (0.3 and 1 per solver step), so the loop's bandwidth was
+``0.3 / dt`` -- 72 /s at 240 Hz, 144 /s at 480 Hz -- and the actuator's power grew with the
+physics rate. The default bandwidth keeps the old 72 /s, so gaits track as before at the old
+default rate. Sources: torque and speed limit, the SEA Snake's module specification (above);
+bandwidth, this project's calibration (the old default's). Not modelled: the modules' series
+spring (a load below the torque limit does not deflect the joint). An explicit spring-damper
+torque loop (TORQUE_CONTROL, e.g. 30 N m/rad, 0.5 N m s/rad) would model it, but it is unstable
+at every rate up to 480 Hz with this chain (measured 2026-12-15: every tuned-gait episode blew
+up at 120 and 240 Hz, and at 480 Hz with damping 0.5; with 0.05 N m s/rad and realistic cross
+link inertia it stayed bounded but chattered at the torque limit, 63 W instead of ~12 W).
+
 Ground contact uses PyBullet's anisotropic friction in each segment's frame: the lateral
 coefficient ``mu_lateral = 0.3`` acts across the body and ``mu_lateral / friction_ratio`` along
 it. The default ratio 10 stands for a snake on passive wheels (as Hirose's ACM robots) or a
@@ -26,6 +47,7 @@ and nothing at ratio 1 (isotropic friction cannot propel it).
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 from dataclasses import dataclass
@@ -49,12 +71,11 @@ class ModuleSpec:
     max_torque: float = 7.0  # N m
     max_speed: float = 2.209  # rad/s
     joint_damping: float = 0.01  # N m s / rad
+    #: position-loop bandwidth (1/s): a position error decays as exp(-bandwidth t)
+    tracking_bandwidth: float = 72.0
 
 
 SEA_SNAKE = ModuleSpec()
-
-POSITION_GAIN = 0.3
-VELOCITY_GAIN = 1.0
 
 #: Mass of the (massless in the model) cross link between the pitch and yaw joint of a pair.
 _CROSS_MASS = 0.01
@@ -123,6 +144,8 @@ class SnakeRobot:
         spec: segment dimensions and actuator limits.
         friction_ratio: lateral / longitudinal friction coefficient ratio (>= 1).
         mu_lateral: friction coefficient across the body.
+        physics_hz: the physics rate the client steps at (sets the PyBullet motor gains from
+            ``spec.tracking_bandwidth``).
     """
 
     def __init__(
@@ -132,6 +155,7 @@ class SnakeRobot:
         spec: ModuleSpec = SEA_SNAKE,
         friction_ratio: float = 10.0,
         mu_lateral: float = 0.3,
+        physics_hz: float = 240.0,
     ) -> None:
         if int(n_segments) != n_segments or n_segments < 2:
             raise ValueError(f"n_segments must be an integer >= 2, got {n_segments!r}")
@@ -153,9 +177,21 @@ class SnakeRobot:
             np.full(self.n_joints, -spec.joint_limit),
             np.full(self.n_joints, spec.joint_limit),
         )
-        # position-control gains of PyBullet's motor constraint (dimensionless, in [0, 1])
-        self._kp = [POSITION_GAIN] * self.n_joints
-        self._kd = [VELOCITY_GAIN] * self.n_joints
+        if not (np.isfinite(physics_hz) and physics_hz > 0):
+            raise ValueError(f"physics_hz must be a positive number, got {physics_hz!r}")
+        self.physics_hz = float(physics_hz)
+        # PyBullet's motor aims each solver step at the joint rate
+        #   positionGain * (q_d - q) / dt + q' + velocityGain * (v_d - q'),
+        # so velocityGain = 1 gives v_d + positionGain / dt * (q_d - q): over one step the error
+        # shrinks by (1 - positionGain), which is exp(-bandwidth dt), the continuous loop's decay,
+        # when positionGain = 1 - exp(-bandwidth dt) (about bandwidth * dt for small steps)
+        if not spec.tracking_bandwidth > 0:
+            raise ValueError(
+                f"tracking_bandwidth must be positive, got {spec.tracking_bandwidth!r}"
+            )
+        gain = 1.0 - math.exp(-spec.tracking_bandwidth / self.physics_hz)
+        self._kp = [gain] * self.n_joints
+        self._kd = [1.0] * self.n_joints
         self._forces = [spec.max_torque] * self.n_joints
         self.body_id = self._build()
 
@@ -258,20 +294,22 @@ class SnakeRobot:
         lift = clearance - self.lowest_point()
         c.resetBasePositionAndOrientation(self.body_id, [pos[0], pos[1], pos[2] + lift], quat)
 
-    def command(self, targets: ArrayF) -> None:
-        """Position-control set points for every joint (torque-limited)."""
+    def command(self, targets: ArrayF, velocities: ArrayF | None = None) -> None:
+        """Position-control set points (and their rates, rad/s) for every joint."""
+        rates = [0.0] * self.n_joints if velocities is None else list(velocities)
         self.client.setJointMotorControlArray(
             self.body_id,
             self.joint_indices,
             pybullet.POSITION_CONTROL,
             targetPositions=list(targets),
+            targetVelocities=rates,
             forces=self._forces,
             positionGains=self._kp,
             velocityGains=self._kd,
         )
 
-    def run(self, set_points: ArrayF) -> tuple[float, ArrayF, ArrayF]:
-        """Step the physics once per row of ``set_points``.
+    def run(self, set_points: ArrayF, set_point_rates: ArrayF) -> tuple[float, ArrayF, ArrayF]:
+        """Step the physics once per row of ``set_points`` (with the rates ``set_point_rates``).
 
         Power is the mechanical power of the motors, ``sum_j |tau_j * omega_j|``, sampled after
         every substep. This is the env's inner loop, so it calls PyBullet directly (no
@@ -285,12 +323,13 @@ class SnakeRobot:
         forces, kp, kd = self._forces, self._kp, self._kd
         energy = 0.0
         states = None
-        for row in set_points.tolist():
+        for row, rate in zip(set_points.tolist(), set_point_rates.tolist(), strict=True):
             pybullet.setJointMotorControlArray(
                 body,
                 idx,
                 pybullet.POSITION_CONTROL,
                 targetPositions=row,
+                targetVelocities=rate,
                 forces=forces,
                 positionGains=kp,
                 velocityGains=kd,

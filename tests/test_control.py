@@ -20,7 +20,7 @@ def test_closed_form_plan_equals_the_rate_limited_loop(n, max_step, seed):
     interp = TargetInterpolator(n, 1.0, max_step)
     start, target = rng.uniform(-1.5, 1.5, 6), rng.uniform(-1.5, 1.5, 6)
     interp.reset(start)
-    plan = interp.plan(target)
+    plan, rates = interp.plan(target)
     path = start + interp.blend[:, None] * (target - start)
     cur, ref = start, []
     for row in path:
@@ -31,15 +31,19 @@ def test_closed_form_plan_equals_the_rate_limited_loop(n, max_step, seed):
     steps = np.diff(np.vstack([start, plan]), axis=0)
     assert np.all(np.abs(steps) <= max_step + 1e-12)
     np.testing.assert_array_equal(interp.current, plan[-1])
+    # the feed-forward rate is each substep's mean set-point velocity (substep_dt = 1 here)
+    np.testing.assert_allclose(rates, steps, atol=1e-12)
 
 
 def test_plan_is_smooth_and_reaches_reachable_targets():
     interp = TargetInterpolator(24, 1 / 240, SEA_SNAKE.max_speed)
     interp.reset(np.zeros(2))
-    plan = interp.plan(np.array([0.1, -0.1]))  # well within 2.2 rad/s x 0.1 s
+    plan, rates = interp.plan(np.array([0.1, -0.1]))  # well within 2.2 rad/s x 0.1 s
     np.testing.assert_allclose(plan[-1], [0.1, -0.1])
     v = np.diff(plan[:, 0])
     assert v[0] < v[len(v) // 2] and v[-1] < v[len(v) // 2]  # smoothstep: slow, fast, slow
+    np.testing.assert_allclose(rates[1:, 0], v * 240)  # rad/s
+    assert np.abs(rates).max() <= SEA_SNAKE.max_speed + 1e-9
 
 
 def test_joint_controller_scales_to_limits():

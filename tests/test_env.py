@@ -16,12 +16,12 @@ from snake_env.env import RESET_CLEARANCE
 IDS = [f"snake_env:{i}" for i in snake_env.ENV_IDS]
 
 
-def make(env_id="snake_env:SnakeForward-v0", **kw):
+def make(env_id="snake_env:SnakeForward-v1", **kw):
     return gym.make(env_id, **kw)
 
 
 def test_ids_and_shapes_are_exported():
-    assert snake_env.ENV_IDS == ("SnakeForward-v0", "SnakeGoal-v0")
+    assert snake_env.ENV_IDS == ("SnakeForward-v1", "SnakeGoal-v1")
     assert snake_env.SHAPES == ("serpenoid", "sidewinding", "rolling", "bezier", "modes", "joint")
     for env_id in snake_env.ENV_IDS:
         assert gym.spec(env_id).max_episode_steps > 0
@@ -61,7 +61,7 @@ def test_spaces_info_and_reward_terms(shape):
     if "slip_ratio" in info:
         assert info["slip_ratio"] == pytest.approx(info["horizontal_speed"] / info["wave_speed"])
     assert info["horizontal_speed"] >= abs(info["forward_velocity"]) - 1e-12
-    assert env.unwrapped.frame_skip == 24
+    assert env.unwrapped.frame_skip == 12  # 120 Hz physics, 10 Hz control
     assert env.unwrapped.metadata["render_fps"] == 10
     assert env.unwrapped.client is not None
     env.close()
@@ -192,7 +192,7 @@ def test_unfittable_curve_keeps_the_last_targets():
 
 
 def test_goal_task_terminates_on_success():
-    env = make("snake_env:SnakeGoal-v0")
+    env = make("snake_env:SnakeGoal-v1")
     obs, info = env.reset(seed=4)
     assert info == {"is_success": False}
     task = env.unwrapped.task
@@ -238,6 +238,9 @@ def test_rgb_array_render():
             marks=pytest.mark.filterwarnings("ignore:.*render_mode"),
         ),
         ({"energy_weight": -1.0}, "energy_weight"),
+        ({"solver": "lemke"}, "unknown solver"),
+        ({"solver_iterations": 0}, "solver_iterations"),
+        ({"solver_iterations": 2.5}, "solver_iterations"),
         ({"shape_kwargs": {"degree": 0}, "shape": "bezier"}, "degree"),
     ],
 )
@@ -256,7 +259,7 @@ def test_subproc_vec_env_children_make_the_prefixed_id():
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     venv = make_vec_env(
-        "snake_env:SnakeForward-v0",
+        "snake_env:SnakeForward-v1",
         n_envs=2,
         seed=0,
         vec_env_cls=SubprocVecEnv,
@@ -274,7 +277,7 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
     # no part of the body starts inside the ground, which would launch it (before this test:
     # up to 6 m/s upwards at 8 segments, 77 m/s at 32): the lowest point sits at the
     # clearance and the first steps only let the body settle (fall), never throw it up
-    env = gym.make("snake_env:SnakeForward-v0", shape=shape, n_segments=n_segments)
+    env = gym.make("snake_env:SnakeForward-v1", shape=shape, n_segments=n_segments)
     for seed in range(3):
         env.reset(seed=seed)
         u = env.unwrapped
@@ -284,13 +287,15 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
         for _ in range(2):
             _, _, _, truncated, info = env.step(np.zeros(env.action_space.shape, np.float32))
             assert not info["physics_blowup"] and not truncated
-            assert u._state.com_velocity[2] < 0.05
+            # a settle, not a launch: at 120 Hz a 32-segment body that falls at up to 1.1 m/s
+            # rebounds at most ~0.06 m/s (0.01 at 240 Hz)
+            assert u._state.com_velocity[2] < 0.1
     env.close()
 
 
 def test_rolling_starts_with_its_arc_flat_on_the_ground():
     # the rolling phase is the head's roll: the arc lies on the ground whatever the phase
-    env = gym.make("snake_env:SnakeForward-v0", shape="rolling")
+    env = gym.make("snake_env:SnakeForward-v1", shape="rolling")
     heights = []
     for phase in (0.0, np.pi / 2, np.pi, 4.0):
         env.reset(seed=0, options={"phase": phase, "joint_noise": 0.0})
@@ -298,3 +303,21 @@ def test_rolling_starts_with_its_arc_flat_on_the_ground():
         heights.append(np.ptp(pts[:, 2]))
     assert max(heights) < 1e-6
     env.close()
+
+
+@pytest.mark.slow
+def test_default_physics_is_converged_against_4x_the_rate():
+    # issue 10's tolerance at the defaults: the scripted serpenoid and sidewinding gaits (5
+    # reset seeds) within 5 % of speed and 10 % of power of 4x the rate at 100 iterations
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from physics_convergence import convergence, env_defaults
+
+    d = env_defaults()
+    rows = convergence(d["physics_hz"], d["solver_iterations"], list(range(5)))
+    for row in rows:
+        if row["rate"] == "1x":
+            assert abs(row["speed_err"]) <= 0.05, row["shape"]
+            assert abs(row["power_err"]) <= 0.10, row["shape"]

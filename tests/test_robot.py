@@ -83,7 +83,7 @@ def test_friction_is_low_along_the_body_and_set_by_the_ratio(client):
 
 
 def _mean_forward_velocity(frequency):
-    env = gym.make("snake_env:SnakeForward-v0", shape="serpenoid")
+    env = gym.make("snake_env:SnakeForward-v1", shape="serpenoid")
     family = env.unwrapped.controller.family
     action = family.to_normalized(np.array([0.7, 1.0, 0.0, frequency])).astype(np.float32)
     env.reset(seed=0)
@@ -136,3 +136,23 @@ def test_centre_of_mass_state_matches_pybullets_link_states(client, n_segments):
     assert np.allclose(com, masses @ p / masses.sum(), rtol=0, atol=1e-12)
     assert np.allclose(vel, masses @ v / masses.sum(), rtol=0, atol=1e-12)
     assert np.linalg.norm(vel) > 0.1  # the state really moves
+
+
+@pytest.mark.parametrize("physics_hz", [120.0, 240.0, 960.0])
+def test_position_loop_bandwidth_is_physical_not_per_step(physics_hz):
+    # weightless, a small held set point offset decays as exp(-bandwidth t) at every physics
+    # rate (v0's fixed per-step gain decayed 2x faster at every doubling of the rate)
+    c = BulletClient(connection_mode=pybullet.DIRECT)
+    c.setGravity(0, 0, 0)
+    c.setTimeStep(1 / physics_hz)
+    robot = SnakeRobot(c, n_segments=3, physics_hz=physics_hz)
+    q0 = 0.02  # rad: 72 /s * 0.02 rad = 1.4 rad/s, below the speed limit
+    t = 0.025  # s: a whole number of steps at every rate tested
+    for _ in range(round(t * physics_hz)):
+        robot.command(np.full(robot.n_joints, q0))
+        c.stepSimulation()
+    err = q0 - robot.joint_state()[0]
+    c.disconnect()
+    expected = q0 * np.exp(-robot.spec.tracking_bandwidth * t)
+    # the gains reproduce the continuous decay at every step (v0's 0.3 per step at 960 Hz: 0)
+    np.testing.assert_allclose(err, expected, rtol=0.01)

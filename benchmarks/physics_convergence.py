@@ -1,0 +1,233 @@
+"""Physics convergence: the scripted gaits at 1x / 2x / 4x the physics rate.
+
+The tuned scripted serpenoid and sidewinding gaits (docs/RESULTS.md section 4, fixed below in
+physical units) run 200 steps from 5 reset seeds at ``physics_hz`` = 1x, 2x and 4x the setting
+under test; 1x and 2x use its ``solver_iterations``, the 4x reference uses 100. Per gait and
+setting the table gives the mean forward velocity (m/s, along the initial heading: what the
+reward pays), the mean horizontal COM speed (m/s), the mean power (W) and env steps/s. Target
+(issue 10): at the env's defaults, both gaits within 5 % of the reference's speed and 10 % of
+its power. "Speed" is the horizontal COM speed. The forward velocity is printed beside it but
+not held to the tolerance: it is speed x cos(angle between the travel and the initial head
+heading), and that angle is large for these gaits (sidewinding travels ~40-70 deg off its head
+heading; the tuned serpenoid turns, so its travel direction drifts), where a change of a few
+degrees of direction moves the cosine by several per cent (the ``--spread`` section prints the
+angles).
+
+``--scan`` also tries other (physics_hz, solver_iterations) pairs, each against its own 4x
+reference, to show the defaults are the cheapest pair that passes. ``--spread`` runs the
+sidewinding gait from 10 reset seeds and reports the spread of its speed and of the angle
+between the initial heading and the direction of travel (issue 10, item 5).
+
+Usage: ``python benchmarks/physics_convergence.py [--scan] [--spread] [--out FILE]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import inspect
+import json
+import math
+import platform
+import subprocess
+import time
+from datetime import UTC, datetime
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+from snake_env.env import SnakeEnv
+
+ROOT = Path(__file__).resolve().parent
+ENV_ID = "snake_env:SnakeForward-v1"
+
+#: The tuned constant gaits of docs/RESULTS.md section 4 (physical parameters).
+GAITS = {
+    "serpenoid": {"amplitude": 0.6284, "waves": 0.7969, "turn": 0.1208, "frequency": 1.2682},
+    "sidewinding": {
+        "amplitude_h": 0.6218,
+        "amplitude_v": 0.1183,
+        "waves": 1.0389,
+        "offset": -2.4306,
+        "frequency": -1.1631,
+    },
+}
+SPEED_TOL, POWER_TOL = 0.05, 0.10
+REF_ITERATIONS = 100
+
+
+def env_defaults() -> dict[str, float]:
+    """The env's default ``physics_hz`` and ``solver_iterations`` (from its signature)."""
+    params = inspect.signature(SnakeEnv.__init__).parameters
+    return {k: params[k].default for k in ("physics_hz", "solver_iterations")}
+
+
+def gait_action(env: gym.Env, shape: str) -> np.ndarray:
+    """The normalized constant action of the tuned gait ``shape``."""
+    family = env.unwrapped.controller.family
+    phys = np.array([GAITS[shape][p.name] for p in family.params])
+    return family.to_normalized(phys).astype(np.float32)
+
+
+def run_gait(
+    shape: str, seeds: list[int], steps: int = 200, **env_kwargs: float
+) -> dict[str, object]:
+    """Per-seed forward velocity, horizontal speed, power, heading offset; and env steps/s."""
+    env = gym.make(ENV_ID, shape=shape, **env_kwargs)
+    action = gait_action(env, shape)
+    rows = []
+    t0, n = time.perf_counter(), 0
+    for seed in seeds:
+        env.reset(seed=seed)
+        u = env.unwrapped
+        com0 = u._state.com.copy()
+        heading = u.task.heading
+        v, speed, power = [], [], []
+        for _ in range(steps):
+            _, _, term, trunc, info = env.step(action)
+            n += 1
+            v.append(info["forward_velocity"])
+            speed.append(info["horizontal_speed"])
+            power.append(info["power"])
+            if term or trunc:
+                break
+        travel = (u._state.com - com0)[:2]
+        offset = math.degrees(
+            math.atan2(
+                heading[0] * travel[1] - heading[1] * travel[0],
+                heading[0] * travel[0] + heading[1] * travel[1],
+            )
+        )
+        rows.append(
+            {
+                "seed": seed,
+                "forward_velocity": float(np.mean(v)),
+                "speed": float(np.mean(speed)),
+                "power": float(np.mean(power)),
+                "travel_vs_heading_deg": offset,
+                "blowup": bool(info["physics_blowup"]),
+            }
+        )
+    steps_per_s = n / (time.perf_counter() - t0)
+    env.close()
+    mean = {k: float(np.mean([r[k] for r in rows])) for k in ("forward_velocity", "speed", "power")}
+    return {"per_seed": rows, **mean, "steps_per_s": steps_per_s}
+
+
+def convergence(hz: float, iterations: int, seeds: list[int]) -> list[dict]:
+    """The 1x / 2x / 4x table for both gaits at base setting ``(hz, iterations)``."""
+    out = []
+    for shape in GAITS:
+        settings = [(hz, iterations), (2 * hz, iterations), (4 * hz, REF_ITERATIONS)]
+        res = [run_gait(shape, seeds, physics_hz=h, solver_iterations=i) for h, i in settings]
+        ref = res[-1]
+        for (h, i), r, mult in zip(settings, res, ("1x", "2x", "4x"), strict=True):
+            row = {
+                "shape": shape,
+                "rate": mult,
+                "physics_hz": h,
+                "solver_iterations": i,
+                **{k: r[k] for k in ("forward_velocity", "speed", "power", "steps_per_s")},
+                "forward_velocity_err": r["forward_velocity"] / ref["forward_velocity"] - 1,
+                "speed_err": r["speed"] / ref["speed"] - 1,
+                "power_err": r["power"] / ref["power"] - 1,
+                "per_seed": r["per_seed"],
+            }
+            row["within_tolerance"] = bool(
+                abs(row["speed_err"]) <= SPEED_TOL and abs(row["power_err"]) <= POWER_TOL
+            )
+            out.append(row)
+    return out
+
+
+def print_table(rows: list[dict]) -> None:
+    """Markdown table of a convergence run."""
+    print(
+        "| gait | rate | physics_hz | iters | fwd m/s (err) | speed m/s (err) | power W (err) "
+        "| steps/s |"
+    )
+    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    for r in rows:
+        print(
+            f"| {r['shape']} | {r['rate']} | {r['physics_hz']:.0f} | {r['solver_iterations']} "
+            f"| {r['forward_velocity']:.3f} ({100 * r['forward_velocity_err']:+.1f} %) "
+            f"| {r['speed']:.3f} ({100 * r['speed_err']:+.1f} %) "
+            f"| {r['power']:.2f} ({100 * r['power_err']:+.1f} %) | {r['steps_per_s']:.0f} |",
+            flush=True,
+        )
+
+
+def commit() -> str:
+    """The git commit of this tree (with ``-dirty`` when it has local changes)."""
+    try:
+        out = subprocess.run(
+            ["git", "describe", "--always", "--dirty"], cwd=ROOT, capture_output=True, text=True
+        )
+        return out.stdout.strip() or "unknown"
+    except OSError:
+        return "unknown"
+
+
+def main() -> None:
+    """Run the tables and write the JSON."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scan", action="store_true", help="also try other (hz, iterations) pairs")
+    ap.add_argument("--spread", action="store_true", help="sidewinding over 10 reset seeds")
+    ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--out", type=Path, default=ROOT / "results" / "physics_convergence.json")
+    args = ap.parse_args()
+    seeds = list(range(args.seeds))
+    defaults = env_defaults()
+    result: dict[str, object] = {
+        "meta": {
+            "env_id": ENV_ID,
+            "commit": commit(),
+            "date": datetime.now(UTC).isoformat(timespec="seconds"),
+            "python": platform.python_version(),
+            "machine": platform.machine(),
+            "seeds": seeds,
+            "steps": 200,
+            "defaults": defaults,
+            "gaits": GAITS,
+        }
+    }
+    print(f"defaults: {defaults}")
+    rows = convergence(defaults["physics_hz"], defaults["solver_iterations"], seeds)
+    print_table(rows)
+    ok = all(r["within_tolerance"] for r in rows if r["rate"] == "1x")
+    print(f"defaults within tolerance (speed {SPEED_TOL:.0%}, power {POWER_TOL:.0%}): {ok}")
+    result["defaults"] = rows
+    if args.scan:
+        scan = {}
+        for hz, it in ((60.0, 50), (120.0, 10), (120.0, 20), (240.0, 50)):
+            if (hz, it) == (defaults["physics_hz"], defaults["solver_iterations"]):
+                continue
+            print(f"\nscan: physics_hz={hz:.0f}, solver_iterations={it}")
+            r = convergence(hz, it, seeds)
+            print_table(r)
+            scan[f"{hz:.0f}/{it}"] = r
+        result["scan"] = scan
+    if args.spread:
+        spread_seeds = list(range(10))
+        print("\nsidewinding over 10 reset seeds (defaults)")
+        res = run_gait("sidewinding", spread_seeds)
+        for r in res["per_seed"]:
+            print(
+                f"  seed {r['seed']}: fwd {r['forward_velocity']:+.3f} m/s, speed "
+                f"{r['speed']:.3f} m/s, travel vs heading "
+                f"{r['travel_vs_heading_deg']:+.0f} deg"
+            )
+        for k in ("forward_velocity", "speed"):
+            vals = [r[k] for r in res["per_seed"]]
+            print(
+                f"  {k}: mean {np.mean(vals):.3f}, std {np.std(vals):.3f}, "
+                f"range {min(vals):.3f}..{max(vals):.3f}"
+            )
+        result["spread"] = res
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(json.dumps(result, indent=2))
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
