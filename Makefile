@@ -51,6 +51,8 @@ fig2: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) benchmarks/discretization.py
+	$(PY) benchmarks/physics_convergence.py --scan --spread
+	$(PY) benchmarks/env_throughput.py
 	$(PY) benchmarks/env_overhead.py
 
 clean:

@@ -120,9 +120,11 @@ def measure(shape: str, n_segments: int, steps: int) -> dict:
         """Time ``robot.run`` (an instance attribute, for this measurement only)."""
         run = robot.run
 
-        def timed_run(set_points: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+        def timed_run(
+            set_points: np.ndarray, rates: np.ndarray
+        ) -> tuple[float, np.ndarray, np.ndarray]:
             t0 = clock()
-            out = run(set_points)
+            out = run(set_points, rates)
             last_run[0] = clock() - t0
             return out
 

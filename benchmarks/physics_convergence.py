@@ -8,10 +8,10 @@ reward pays), the mean horizontal COM speed (m/s), the mean power (W) and env st
 (issue 10): at the env's defaults, both gaits within 5 % of the reference's speed and 10 % of
 its power. "Speed" is the horizontal COM speed. The forward velocity is printed beside it but
 not held to the tolerance: it is speed x cos(angle between the travel and the initial head
-heading), and that angle is large for these gaits (sidewinding travels ~40-70 deg off its head
-heading; the tuned serpenoid turns, so its travel direction drifts), where a change of a few
-degrees of direction moves the cosine by several per cent (the ``--spread`` section prints the
-angles).
+heading), and that angle is large for these gaits (sidewinding travels up to 60 deg off its
+initial head heading, depending on the reset phase; the tuned serpenoid turns, so its travel
+direction drifts), where a change of a few degrees of direction moves the cosine by several
+per cent (the ``--spread`` section prints the angles).
 
 ``--scan`` also tries other (physics_hz, solver_iterations) pairs, each against its own 4x
 reference, to show the defaults are the cheapest pair that passes. ``--spread`` runs the
