@@ -290,13 +290,7 @@ class SnakeEnv(gym.Env, EzPickle):
         )
         self.ground = c.createMultiBody(0, plane, vis, basePosition=[0, 0, 0])
         c.changeDynamics(self.ground, -1, lateralFriction=1.0)
-        self.robot = SnakeRobot(
-            c,
-            self._n_segments,
-            SEA_SNAKE,
-            friction_ratio=self._friction_ratio,
-            physics_hz=self.physics_hz,
-        )
+        self.robot = SnakeRobot(c, self._n_segments, SEA_SNAKE, friction_ratio=self._friction_ratio)
 
     @property
     def body_length(self) -> float:

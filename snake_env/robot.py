@@ -144,8 +144,9 @@ class SnakeRobot:
         spec: segment dimensions and actuator limits.
         friction_ratio: lateral / longitudinal friction coefficient ratio (>= 1).
         mu_lateral: friction coefficient across the body.
-        physics_hz: the physics rate the client steps at (sets the PyBullet motor gains from
-            ``spec.tracking_bandwidth``).
+
+    The PyBullet motor gains are derived from ``spec.tracking_bandwidth`` and the client's
+    time step, which must therefore be set (``setTimeStep``) before the robot is built.
     """
 
     def __init__(
@@ -155,7 +156,6 @@ class SnakeRobot:
         spec: ModuleSpec = SEA_SNAKE,
         friction_ratio: float = 10.0,
         mu_lateral: float = 0.3,
-        physics_hz: float = 240.0,
     ) -> None:
         if int(n_segments) != n_segments or n_segments < 2:
             raise ValueError(f"n_segments must be an integer >= 2, got {n_segments!r}")
@@ -177,9 +177,8 @@ class SnakeRobot:
             np.full(self.n_joints, -spec.joint_limit),
             np.full(self.n_joints, spec.joint_limit),
         )
-        if not (np.isfinite(physics_hz) and physics_hz > 0):
-            raise ValueError(f"physics_hz must be a positive number, got {physics_hz!r}")
-        self.physics_hz = float(physics_hz)
+        #: physics rate (Hz), read from the client so the gains match the step it takes
+        self.physics_hz = 1.0 / client.getPhysicsEngineParameters()["fixedTimeStep"]
         # PyBullet's motor aims each solver step at the joint rate
         #   positionGain * (q_d - q) / dt + q' + velocityGain * (v_d - q'),
         # so velocityGain = 1 gives v_d + positionGain / dt * (q_d - q): over one step the error

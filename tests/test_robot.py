@@ -145,7 +145,8 @@ def test_position_loop_bandwidth_is_physical_not_per_step(physics_hz):
     c = BulletClient(connection_mode=pybullet.DIRECT)
     c.setGravity(0, 0, 0)
     c.setTimeStep(1 / physics_hz)
-    robot = SnakeRobot(c, n_segments=3, physics_hz=physics_hz)
+    robot = SnakeRobot(c, n_segments=3)  # gains from the client's time step
+    assert robot.physics_hz == pytest.approx(physics_hz)
     q0 = 0.02  # rad: 72 /s * 0.02 rad = 1.4 rad/s, below the speed limit
     t = 0.025  # s: a whole number of steps at every rate tested
     for _ in range(round(t * physics_hz)):
