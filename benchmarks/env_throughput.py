@@ -22,7 +22,6 @@ Usage: ``python benchmarks/env_throughput.py [--quick] [--out FILE]``
 from __future__ import annotations
 
 import argparse
-import inspect
 import json
 import os
 import platform
@@ -32,12 +31,11 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
+from physics_convergence import ENV_ID, env_defaults  # a sibling script (benchmarks/)
 
 import snake_env
-from snake_env.env import SnakeEnv
 
 ROOT = Path(__file__).resolve().parent
-ENV_ID = "snake_env:SnakeForward-v1"
 #: v0's physics setting: 240 Hz, 50 sequential-impulse iterations.
 REFERENCE = {"physics_hz": 240.0, "solver_iterations": 50, "solver": "pgs"}
 
@@ -157,8 +155,7 @@ def main() -> None:
     args = ap.parse_args()
     blocks, block = (3, 100) if args.quick else (7, 200)
     rounds, steps = (1, 2048) if args.quick else (3, 4096)
-    params = inspect.signature(SnakeEnv.__init__).parameters
-    defaults = {k: params[k].default for k in REFERENCE}
+    defaults = env_defaults(*REFERENCE)
     print(f"defaults {defaults} vs reference {REFERENCE}, 8 segments")
     env_rows = env_part(args.shapes, blocks, block)
     ratios = [r["ratio"] for r in env_rows]

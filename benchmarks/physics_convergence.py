@@ -56,10 +56,10 @@ SPEED_TOL, POWER_TOL = 0.05, 0.10
 REF_ITERATIONS = 100
 
 
-def env_defaults() -> dict[str, float]:
-    """The env's default ``physics_hz`` and ``solver_iterations`` (from its signature)."""
+def env_defaults(*names: str) -> dict[str, object]:
+    """The env's defaults of ``names`` (``physics_hz``, ``solver_iterations`` when none given)."""
     params = inspect.signature(SnakeEnv.__init__).parameters
-    return {k: params[k].default for k in ("physics_hz", "solver_iterations")}
+    return {k: params[k].default for k in names or ("physics_hz", "solver_iterations")}
 
 
 def gait_action(env: gym.Env, shape: str) -> np.ndarray:
