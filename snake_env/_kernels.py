@@ -592,3 +592,43 @@ def speed_limited_blend(
             if gap < run:
                 run = gap
             out[i, j] = start[j] + sign * (steps + min(run, 0.0))
+
+
+@njit(**_JIT)
+def speed_limited_hermite(
+    start: np.ndarray,
+    start_rate: np.ndarray,
+    targets: np.ndarray,
+    target_rate: np.ndarray,
+    period: float,
+    max_step: float,
+    out: np.ndarray,
+) -> None:
+    """Cubic Hermite set points ``out`` ``(n, J)`` from ``(start, start_rate)`` to ``(targets,
+    target_rate)`` over ``period`` seconds, followed at a speed limit.
+
+    Substep ``i`` (``s = (i + 1) / n``) aims at ``p = h00 start + h10 T v0 + h01 targets + h11
+    T v1`` (``T = period``, ``h00 = 2s^3 - 3s^2 + 1``, ``h10 = s^3 - 2s^2 + s``, ``h01 = -2s^3
+    + 3s^2``, ``h11 = s^3 - s^2``) and the set point follows ``c_i = c_(i-1) + clip(p - c_(i-1),
+    +-max_step)``. With both rates zero this is the smoothstep blend.
+    """
+    n, J = out.shape[0], start.shape[0]
+    for j in range(J):
+        c = start[j]
+        a0 = start[j]
+        b0 = period * start_rate[j]
+        a1 = targets[j]
+        b1 = period * target_rate[j]
+        for i in range(n):
+            s = (i + 1) / n
+            s2 = s * s
+            s3 = s2 * s
+            p = (2 * s3 - 3 * s2 + 1) * a0 + (s3 - 2 * s2 + s) * b0
+            p += (3 * s2 - 2 * s3) * a1 + (s3 - s2) * b1
+            d = p - c
+            if d > max_step:
+                d = max_step
+            elif d < -max_step:
+                d = -max_step
+            c += d
+            out[i, j] = c

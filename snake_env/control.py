@@ -13,11 +13,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from snake_env._kernels import speed_limited_blend
+from snake_env._kernels import speed_limited_blend, speed_limited_hermite
 from snake_env.discretization import CurveTooShortError, Fit, discretize
 from snake_env.shapes import ShapeFamily, make_family
 
 ArrayF = np.ndarray
+
+#: Phase step (rad) of the finite difference that gives the joints' velocity along a gait.
+PHASE_STEP = 1e-4
 
 #: Shape families accepted by the env (``"joint"`` is the joint-space baseline).
 SHAPES = ("serpenoid", "sidewinding", "rolling", "bezier", "modes", "joint")
@@ -29,6 +32,8 @@ class Controller:
     name: str = ""
     action_dim: int = 0
     has_phase: bool = False
+    #: Joint velocity (rad/s) along the gait at the last targets, or None (reach them at rest).
+    target_rate: ArrayF | None = None
 
     def reset(self, phase: float) -> ArrayF:
         """Start an episode at gait ``phase``; return the initial joint targets."""
@@ -108,6 +113,7 @@ class ShapeController(Controller):
         self._fit: Fit | None = None
         self._targets = np.zeros(len(lo))
         self._params = family.from_normalized(np.zeros(family.dim))
+        self.target_rate = None
 
     @property
     def phase(self) -> float:
@@ -144,6 +150,25 @@ class ShapeController(Controller):
         self._fit = fit
         return fit.joint_angles[1:-1], int(fit.limit_violations.sum()), ""
 
+    def _gait_rate(self, params: ArrayF, targets: ArrayF) -> ArrayF | None:
+        """Joint velocity along the gait at ``targets``: ``d targets / d phase * phase rate``.
+
+        A forward difference over a phase step of ``PHASE_STEP`` rad (one more fit, warm
+        started from the current one); None without a phase or at zero frequency.
+        """
+        if not self.has_phase:
+            return None
+        rate = float(self.family.phase_rate(params)[0])
+        if rate == 0.0:
+            return None
+        phase, fit = self._phase, self._fit
+        self._phase = phase + PHASE_STEP
+        ahead, _, _ = self._fit_targets(params)
+        self._phase, self._fit = phase, fit
+        if ahead is None:
+            return None
+        return (ahead - targets) * (rate / PHASE_STEP)
+
     def reset(self, phase: float) -> ArrayF:
         """Start at ``phase`` with the family's neutral shape (all normalized params 0)."""
         self._phase = float(phase) if self.has_phase else 0.0
@@ -153,6 +178,7 @@ class ShapeController(Controller):
         if targets is None:  # pragma: no cover - the neutral shape of every family fits
             raise RuntimeError(f"{self.name}: the neutral shape does not fit: {err}")
         self._targets = targets
+        self.target_rate = self._gait_rate(self._params, targets)
         return targets.copy()
 
     def step(self, action: ArrayF, dt: float) -> tuple[ArrayF, dict]:
@@ -166,6 +192,7 @@ class ShapeController(Controller):
         if not failed:
             self._targets = targets
             self._params = params
+            self.target_rate = self._gait_rate(params, targets)
         info = {"fit_failed": failed, "limit_clipped": clipped}
         if failed:
             info["fit_error"] = err
@@ -191,39 +218,70 @@ def make_controller(
     return ShapeController(family, link_lengths, joint_limits)
 
 
+#: Set-point profiles between control knots (the env's ``setpoints`` argument).
+SETPOINTS = ("continuous", "smoothstep")
+
+
 class TargetInterpolator:
     """Smooth, speed-limited set points between two control targets.
 
-    Over the ``n`` substeps of one control step the set point follows a smoothstep blend
-    ``3 s^2 - 2 s^3`` from the previous target to the new one (zero set-point velocity at both
-    ends), and no joint's set point moves faster than ``max_speed``.
+    ``"smoothstep"``: over the ``n`` substeps of one control step the set point follows the
+    blend ``3 s^2 - 2 s^3`` from the previous target to the new one, with zero set-point
+    velocity at both ends (a travelling wave is commanded as a stop at every knot).
+
+    ``"continuous"``: a cubic Hermite segment from the previous knot and its rate to the new
+    knot and the rate the controller gives for it (``Controller.target_rate``: the joints'
+    velocity along the gait at the knot), so the set point and its velocity are continuous
+    across knots. A knot without a rate (families without a phase, the joint baseline) is
+    reached at rest, which is the smoothstep blend.
+
+    Either way no joint's set point moves faster than ``max_speed``.
     """
 
-    def __init__(self, n_substeps: int, substep_dt: float, max_speed: float) -> None:
+    def __init__(
+        self, n_substeps: int, substep_dt: float, max_speed: float, mode: str = "smoothstep"
+    ) -> None:
+        if mode not in SETPOINTS:
+            raise ValueError(f"unknown setpoints {mode!r}; choose from {SETPOINTS}")
         s = np.arange(1, n_substeps + 1) / n_substeps
         self.blend = 3 * s**2 - 2 * s**3
+        self.mode = mode
+        self.max_speed = float(max_speed)
         self.max_step = max_speed * substep_dt
         self.substep_dt = float(substep_dt)
+        self.period = n_substeps * self.substep_dt
         self.current: ArrayF | None = None
+        self.rate: ArrayF | None = None
 
-    def reset(self, targets: ArrayF) -> None:
-        """Set the set point to ``targets`` (used at episode start)."""
+    def reset(self, targets: ArrayF, rate: ArrayF | None = None) -> None:
+        """Set the set point to ``targets`` (and its rate, default 0) at episode start."""
         self.current = np.asarray(targets, dtype=float).copy()
+        self.rate = np.zeros_like(self.current) if rate is None else self._limit(rate)
 
-    def plan(self, targets: ArrayF) -> tuple[ArrayF, ArrayF]:
+    def _limit(self, rate: ArrayF) -> ArrayF:
+        return np.clip(np.asarray(rate, dtype=float), -self.max_speed, self.max_speed)
+
+    def plan(self, targets: ArrayF, target_rate: ArrayF | None = None) -> tuple[ArrayF, ArrayF]:
         """Set points ``(n, n_joints)`` for the substeps towards ``targets``, and their rates.
 
-        The rate of substep ``i`` is ``(c_i - c_{i-1}) / substep_dt`` (rad/s), the set point's
-        mean velocity over that substep: the actuator's feed-forward.
+        ``target_rate`` (rad/s) is the knot's velocity, used by ``"continuous"`` only (None:
+        reach the knot at rest). The rate of substep ``i`` is ``(c_i - c_{i-1}) / substep_dt``
+        (rad/s), the set point's mean velocity over that substep: the actuator's feed-forward.
 
-        Each joint's blend is monotone, so the speed-limited follower ``c_i = c_{i-1} +
-        clip(p_i - c_{i-1}, +-m)`` has the closed form ``c_i = i m + min_{j <= i} (d_j - j m)``
-        in the direction of travel (``d`` the distance covered by the blend), one cumulative
-        minimum instead of a loop.
+        Smoothstep: each joint's blend is monotone, so the speed-limited follower ``c_i =
+        c_{i-1} + clip(p_i - c_{i-1}, +-m)`` has the closed form ``c_i = i m + min_{j <= i}
+        (d_j - j m)`` in the direction of travel (``d`` the distance covered by the blend), one
+        cumulative minimum instead of a loop.
         """
         start = self.current
+        goal = np.asarray(targets, dtype=float)
         out = np.empty((self.blend.size, start.size))
-        speed_limited_blend(start, np.asarray(targets, dtype=float), self.blend, self.max_step, out)
+        if self.mode == "continuous":
+            end_rate = np.zeros_like(goal) if target_rate is None else self._limit(target_rate)
+            speed_limited_hermite(start, self.rate, goal, end_rate, self.period, self.max_step, out)
+            self.rate = end_rate
+        else:
+            speed_limited_blend(start, goal, self.blend, self.max_step, out)
         rates = np.diff(out, axis=0, prepend=start[None])
         rates *= 1.0 / self.substep_dt
         self.current = out[-1].copy()

@@ -3,7 +3,7 @@
 ``SnakeEnv`` composes a :class:`~snake_env.robot.SnakeRobot` (physics), a
 :class:`~snake_env.control.Controller` (action -> joint targets) and a
 :class:`~snake_env.tasks.Task` (reward). Registered ids (``snake_env.ENV_IDS``):
-``SnakeForward-v1`` (task ``"forward"``) and ``SnakeGoal-v1`` (task ``"goal"``).
+``SnakeForward-v2`` (task ``"forward"``) and ``SnakeGoal-v2`` (task ``"goal"``).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
 from snake_env.bullet import connect, pybullet, quiet_stdout
-from snake_env.control import SHAPES, TargetInterpolator, make_controller
+from snake_env.control import SETPOINTS, SHAPES, TargetInterpolator, make_controller
 from snake_env.robot import SEA_SNAKE, SnakeRobot
 from snake_env.tasks import TASKS, SnakeState
 
@@ -27,7 +27,6 @@ GRAVITY = 9.81
 MAX_SPEED = 5.0  # m/s: faster than this is a physics blow-up
 MAX_RISE = 0.5  # m: a COM this far above its height at reset is a physics blow-up
 MAX_JOINT_SPEED_OBS = 20.0  # rad/s, observation bound (motors top out at 2.2 rad/s)
-MAX_GOAL_OBS = 50.0  # m, observation bound of the goal vector
 RESET_CLEARANCE = 0.002  # m, gap between the ground and the body's lowest point at reset
 #: Constraint-force mixing added to every constraint row: a tiny regularisation that keeps the
 #: Dantzig LCP solve well posed (without it the direct solve fails and PyBullet falls back).
@@ -48,7 +47,8 @@ class SnakeEnv(gym.Env, EzPickle):
 
     Each step, the action (normalized shape parameters) becomes a 3-D curve, the Andersson
     discretizer fits the snake's joints to it, and position-controlled motors track the joint
-    targets over ``frame_skip`` physics substeps (smoothstep-interpolated, speed-limited).
+    targets over ``frame_skip`` physics substeps (set points continuous in position and
+    velocity along a gait, speed-limited; see ``setpoints``).
 
     ## Action space
     ``Box(-1, 1, (k,), float32)``; values outside are clipped, NaN/inf or a wrong shape raise
@@ -77,7 +77,8 @@ class SnakeEnv(gym.Env, EzPickle):
     | COM velocity, head frame      | 3          | m/s   | 5     |
     | previous action               | k          | 1     | 1     |
     | phase (sin, cos)              | 2 if phase | 1     | 1     |
-    | goal vector, head frame       | 3 (goal)   | m     | 50    |
+    | forward: target heading, head frame | 3    | 1     | 1     |
+    | goal: goal vector, head frame | 3          | m     | 50    |
 
     ``K = n_segments``, or ``fixed_obs_segments`` when given: the joint profile is then
     resampled along the body to ``K`` segments, so a policy trained on one length runs on
@@ -117,6 +118,10 @@ class SnakeEnv(gym.Env, EzPickle):
     | `solver_iterations`  | 50            | PyBullet `numSolverIterations` (iterative solves)  |
     | `solver`             | `"dantzig"`   | `"dantzig"` (direct LCP) or `"pgs"` (PyBullet's    |
     |                      |               | default sequential impulses, the v0 solver)        |
+    | `setpoints`          | `"continuous"`| set points between the 0.1 s knots: `"continuous"` |
+    |                      |               | (cubic Hermite through each knot at the gait's     |
+    |                      |               | joint velocity) or `"smoothstep"` (at rest at every|
+    |                      |               | knot, v1's)                                        |
     | `energy_weight`      | 0.01          | reward per W of mechanical power                   |
     | `render_mode`        | None          | `"rgb_array"` (headless) or `"human"` (GUI)        |
     | `shape_kwargs`       | None          | family options (Bezier `degree`, modes `n_yaw`...) |
@@ -146,6 +151,12 @@ class SnakeEnv(gym.Env, EzPickle):
     5 m/s, truncates the episode with ``info["physics_blowup"] = True``.
 
     ## Version history
+    - v2 (2026-12-16): the set points between control knots are continuous in velocity along
+      a gait (``setpoints="continuous"``: a cubic Hermite segment through each knot at the
+      joints' velocity along the gait; before, a smoothstep that stopped every joint at every
+      0.1 s knot). Tuned scripted serpenoid, 5 reset seeds: horizontal speed 0.890 -> 0.933
+      m/s, power 11.9 -> 8.7 W; sidewinding 0.387 -> 0.397 m/s, 14.1 -> 12.8 W. The forward
+      task observes its target heading in the head frame (3 more observation entries).
     - v1 (2026-12-15): the dynamics changed. The actuator's PyBullet gains are derived from a
       physical position-loop bandwidth (72 /s) and the timestep (before: fixed per-step gains,
       so stiffness and power grew with ``physics_hz``), set points carry their rate as a
@@ -173,6 +184,7 @@ class SnakeEnv(gym.Env, EzPickle):
         physics_hz: float = 120.0,
         solver_iterations: int = 50,
         solver: str = "dantzig",
+        setpoints: str = "continuous",
         energy_weight: float = 0.01,
         render_mode: str | None = None,
         shape_kwargs: dict | None = None,
@@ -189,6 +201,7 @@ class SnakeEnv(gym.Env, EzPickle):
             physics_hz=physics_hz,
             solver_iterations=solver_iterations,
             solver=solver,
+            setpoints=setpoints,
             energy_weight=energy_weight,
             render_mode=render_mode,
             shape_kwargs=shape_kwargs,
@@ -211,6 +224,8 @@ class SnakeEnv(gym.Env, EzPickle):
             )
         if solver not in SOLVERS:
             raise ValueError(f"unknown solver {solver!r}; choose from {sorted(SOLVERS)}")
+        if setpoints not in SETPOINTS:
+            raise ValueError(f"unknown setpoints {setpoints!r}; choose from {list(SETPOINTS)}")
         frame_skip = physics_hz / control_hz
         if abs(frame_skip - round(frame_skip)) > 1e-9:
             raise ValueError(
@@ -227,6 +242,7 @@ class SnakeEnv(gym.Env, EzPickle):
         self.control_hz, self.physics_hz = float(control_hz), float(physics_hz)
         self.solver_iterations = int(solver_iterations)
         self.solver = solver
+        self.setpoints = setpoints
         self.dt = 1.0 / self.control_hz
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": self.control_hz}
@@ -249,7 +265,7 @@ class SnakeEnv(gym.Env, EzPickle):
             shape_kwargs,
         )
         self.interp = TargetInterpolator(
-            self.frame_skip, 1.0 / self.physics_hz, robot.spec.max_speed
+            self.frame_skip, 1.0 / self.physics_hz, robot.spec.max_speed, setpoints
         )
         k = self.controller.action_dim
         self.action_space = spaces.Box(-1.0, 1.0, (k,), np.float32)
@@ -261,7 +277,7 @@ class SnakeEnv(gym.Env, EzPickle):
             np.full(3, MAX_SPEED),  # COM velocity, m/s
             np.ones(k),  # previous action
             np.ones(2 if self.controller.has_phase else 0),  # phase
-            np.full(self.task.obs_dim, MAX_GOAL_OBS),  # goal vector, m
+            np.full(self.task.obs_dim, self.task.obs_bound),  # task part
         ]
         high = np.concatenate(bounds).astype(np.float32)
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)
@@ -357,7 +373,7 @@ class SnakeEnv(gym.Env, EzPickle):
         self.robot.reset(q0, [0.0, 0.0, 0.0], 0.0, pitch, roll)
         self.robot.rest_on_ground(RESET_CLEARANCE)
         self.robot.command(q0)
-        self.interp.reset(q0)
+        self.interp.reset(q0)  # the joints start at rest
         self._prev_action = np.zeros(self.action_space.shape[0])
         q, dq, _ = self.robot.joint_state()
         state = self._measure(0.0, (q, dq))
@@ -393,7 +409,7 @@ class SnakeEnv(gym.Env, EzPickle):
         a = self._validate(action)
         targets, cinfo = self.controller.step(a, self.dt)
         robot = self.robot
-        power, q, dq = robot.run(*self.interp.plan(targets))
+        power, q, dq = robot.run(*self.interp.plan(targets, self.controller.target_rate))
         self._prev_action = a
         state = self._measure(power, (q, dq))
         com, vel = state.com, state.com_velocity

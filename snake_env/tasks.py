@@ -38,6 +38,8 @@ class Task:
 
     name = ""
     obs_dim = 0
+    #: Bound of every entry of the task's observation part (``|x| <= obs_bound``).
+    obs_bound = 1.0
 
     def __init__(self, energy_weight: float = 0.01) -> None:
         if not np.isfinite(energy_weight) or energy_weight < 0:
@@ -67,13 +69,23 @@ class Task:
 
 
 class ForwardTask(Task):
-    """Move forward as fast as possible; ``reward = v_forward - energy_weight * power``."""
+    """Move forward as fast as possible; ``reward = v_forward - energy_weight * power``.
+
+    The observation is the target heading (the episode's initial heading, a horizontal unit
+    vector) in the head frame, so a policy can see that it has drifted off course and steer
+    back, as the goal task sees its goal vector.
+    """
 
     name = "forward"
+    obs_dim = 3
 
     def __init__(self, energy_weight: float = 0.01, forward_weight: float = 1.0) -> None:
         super().__init__(energy_weight)
         self.forward_weight = float(forward_weight)
+
+    def observation(self, state: SnakeState) -> ArrayF:
+        """Target heading in the head frame (unit vector)."""
+        return state.head_rotation.T @ self.heading
 
     def reward(self, state: SnakeState) -> tuple[float, dict]:
         """Forward velocity term and energy term."""
@@ -100,6 +112,7 @@ class GoalTask(Task):
 
     name = "goal"
     obs_dim = 3
+    obs_bound = 50.0  # m
 
     def __init__(
         self,

@@ -74,3 +74,60 @@ def test_unknown_shape_and_stray_kwargs_are_errors():
         make_controller("wiggle", 2, 0.2, links, limits)
     with pytest.raises(ValueError, match="no shape_kwargs"):
         make_controller("joint", 2, 0.2, links, limits, {"degree": 3})
+
+
+def _serpenoid_controller():
+    links = np.zeros(15)
+    links[0::2] = SEA_SNAKE.length
+    lo, hi = np.full(14, -SEA_SNAKE.joint_limit), np.full(14, SEA_SNAKE.joint_limit)
+    return make_controller("serpenoid", 8, 8 * SEA_SNAKE.length, links, (lo, hi))
+
+
+def test_gait_rate_is_the_joints_velocity_along_the_gait():
+    ctrl = _serpenoid_controller()
+    action = np.array([0.3, -0.2, 0.0, 0.6])
+    ctrl.reset(1.0)
+    h = 1e-3
+    before, _ = ctrl.step(action, h)
+    rate = ctrl.target_rate.copy()
+    after, _ = ctrl.step(action, h)
+    # the mean rate at both ends against the difference of the two fits ``h`` seconds apart
+    mean = 0.5 * (rate + ctrl.target_rate)
+    np.testing.assert_allclose(mean, (after - before) / h, atol=1e-3 * np.abs(rate).max())
+    assert np.abs(rate).max() > 0.5  # a real gait velocity (rad/s), not zero
+
+
+def test_continuous_set_points_without_rates_are_the_smoothstep():
+    rng = np.random.default_rng(3)
+    start, target = rng.uniform(-0.2, 0.2, 6), rng.uniform(-0.2, 0.2, 6)
+    plans = []
+    for mode in ("smoothstep", "continuous"):
+        interp = TargetInterpolator(12, 1 / 120, SEA_SNAKE.max_speed, mode)
+        interp.reset(start)
+        plans.append(interp.plan(target)[0])
+    np.testing.assert_allclose(plans[0], plans[1], atol=1e-12)
+
+
+def test_continuous_set_points_follow_the_gait_without_stopping():
+    ctrl = _serpenoid_controller()
+    action = np.array([-0.3, -0.2, 0.0, 0.4])  # 0.6 Hz: the gait stays under the speed limit
+    interp = TargetInterpolator(12, 1 / 120, SEA_SNAKE.max_speed, "continuous")
+    interp.reset(ctrl.reset(0.0), ctrl.target_rate)
+    rates = []
+    for k in range(10):
+        targets, _ = ctrl.step(action, 0.1)
+        assert ctrl.target_rate is not None
+        assert np.abs(ctrl.target_rate).max() < SEA_SNAKE.max_speed
+        plan, rate = interp.plan(targets, ctrl.target_rate)
+        if k > 2:  # once caught up from the neutral shape, every knot is reached
+            np.testing.assert_allclose(plan[-1], targets, atol=1e-9)
+        if k > 2:
+            # the set point passes each knot at the gait's joint velocity (a smoothstep passes
+            # it at rest): the last substep's mean rate is within a substep of the knot's
+            scale = np.abs(ctrl.target_rate).max()
+            np.testing.assert_allclose(rate[-1], ctrl.target_rate, atol=0.05 * scale)
+        rates.append(rate)
+    rate = np.vstack(rates)[36:]
+    # and the velocity is continuous across knots (no jump larger than within a step)
+    jumps = np.abs(np.diff(rate, axis=0)).max(axis=1)
+    assert jumps[11::12].max() <= 1.5 * np.delete(jumps, np.s_[11::12]).max()

@@ -83,7 +83,7 @@ def test_friction_is_low_along_the_body_and_set_by_the_ratio(client):
 
 
 def _mean_forward_velocity(frequency):
-    env = gym.make("snake_env:SnakeForward-v1", shape="serpenoid")
+    env = gym.make("snake_env:SnakeForward-v2", shape="serpenoid")
     family = env.unwrapped.controller.family
     action = family.to_normalized(np.array([0.7, 1.0, 0.0, frequency])).astype(np.float32)
     env.reset(seed=0)
