@@ -604,13 +604,13 @@ def speed_limited_hermite(
     max_step: float,
     out: np.ndarray,
 ) -> None:
-    """Cubic Hermite set points ``out`` ``(n, J)`` from ``(start, start_rate)`` to ``(targets,
-    target_rate)`` over ``period`` seconds, followed at a speed limit.
+    """Cubic Hermite set points ``out`` ``(n, J)``, followed at a speed limit.
 
-    Substep ``i`` (``s = (i + 1) / n``) aims at ``p = h00 start + h10 T v0 + h01 targets + h11
-    T v1`` (``T = period``, ``h00 = 2s^3 - 3s^2 + 1``, ``h10 = s^3 - 2s^2 + s``, ``h01 = -2s^3
-    + 3s^2``, ``h11 = s^3 - s^2``) and the set point follows ``c_i = c_(i-1) + clip(p - c_(i-1),
-    +-max_step)``. With both rates zero this is the smoothstep blend.
+    The segment runs from ``(start, start_rate)`` to ``(targets, target_rate)`` over
+    ``period`` seconds (``T``). Substep ``i`` (``s = (i + 1) / n``) aims at ``p = h00 start +
+    h10 T v0 + h01 targets + h11 T v1`` with ``h00 = 2s^3 - 3s^2 + 1``, ``h10 = s^3 - 2s^2 +
+    s``, ``h01 = 3s^2 - 2s^3``, ``h11 = s^3 - s^2``, and the set point follows ``c_i =
+    c_(i-1) + clip(p - c_(i-1), +-max_step)``. With both rates zero this is the smoothstep.
     """
     n, J = out.shape[0], start.shape[0]
     for j in range(J):
