@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import math
+from collections import deque
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -16,6 +17,7 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import EzPickle
 
+from snake_env import render as look
 from snake_env.bullet import connect, pybullet, quiet_stdout
 from snake_env.control import SETPOINTS, SHAPES, TargetInterpolator, make_controller
 from snake_env.robot import SEA_SNAKE, SnakeRobot
@@ -124,6 +126,9 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | knot, v1's)                                        |
     | `energy_weight`      | 0.01          | reward per W of mechanical power                   |
     | `render_mode`        | None          | `"rgb_array"` (headless) or `"human"` (GUI)        |
+    | `render_width`,      | 640, 480      | `rgb_array` frame size in pixels                   |
+    | `render_height`      |               |                                                    |
+    | `camera`             | `"follow"`    | `"follow"` (oblique), `"top"` or `"side"`          |
     | `shape_kwargs`       | None          | family options (Bezier `degree`, modes `n_yaw`...) |
     | `fixed_obs_segments` | None          | resample the joint observation to this many segs  |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
@@ -187,6 +192,9 @@ class SnakeEnv(gym.Env, EzPickle):
         setpoints: str = "continuous",
         energy_weight: float = 0.01,
         render_mode: str | None = None,
+        render_width: int = 640,
+        render_height: int = 480,
+        camera: str = "follow",
         shape_kwargs: dict | None = None,
         fixed_obs_segments: int | None = None,
         **task_kwargs: Any,
@@ -204,6 +212,9 @@ class SnakeEnv(gym.Env, EzPickle):
             setpoints=setpoints,
             energy_weight=energy_weight,
             render_mode=render_mode,
+            render_width=render_width,
+            render_height=render_height,
+            camera=camera,
             shape_kwargs=shape_kwargs,
             fixed_obs_segments=fixed_obs_segments,
             **task_kwargs,
@@ -216,6 +227,11 @@ class SnakeEnv(gym.Env, EzPickle):
             raise ValueError(
                 f"render_mode must be None, 'human' or 'rgb_array', not {render_mode!r}"
             )
+        if camera not in look.CAMERAS:
+            raise ValueError(f"unknown camera {camera!r}; choose from {list(look.CAMERAS)}")
+        for name, size in (("render_width", render_width), ("render_height", render_height)):
+            if int(size) != size or not 16 <= size <= 4096:
+                raise ValueError(f"{name} must be an integer in [16, 4096], got {size!r}")
         if not (np.isfinite(control_hz) and control_hz > 0 and physics_hz >= control_hz):
             raise ValueError("need 0 < control_hz <= physics_hz")
         if int(solver_iterations) != solver_iterations or solver_iterations < 1:
@@ -245,6 +261,9 @@ class SnakeEnv(gym.Env, EzPickle):
         self.setpoints = setpoints
         self.dt = 1.0 / self.control_hz
         self.render_mode = render_mode
+        self.render_width, self.render_height = int(render_width), int(render_height)
+        self.camera = camera
+        self._trail: deque = deque(maxlen=max(2, round(look.TRAIL_SECONDS * control_hz) + 1))
         self.metadata = {**self.metadata, "render_fps": self.control_hz}
         self.task = TASKS[task](energy_weight=energy_weight, **task_kwargs)
         self._obs_segments = int(fixed_obs_segments or n_segments)
@@ -300,13 +319,13 @@ class SnakeEnv(gym.Env, EzPickle):
                     constraintSolverType=SOLVERS[self.solver], globalCFM=GLOBAL_CFM
                 )
         plane = c.createCollisionShape(pybullet.GEOM_PLANE)
-        # a plane has no visual of its own (PyBullet warns); draw a large flat box instead
-        vis = c.createVisualShape(
-            pybullet.GEOM_BOX, halfExtents=[50, 50, 0.001], rgbaColor=[0.85, 0.85, 0.8, 1]
-        )
+        vis = look.ground_visual(c)  # visual only: rendering does not change the physics
         self.ground = c.createMultiBody(0, plane, vis, basePosition=[0, 0, 0])
         c.changeDynamics(self.ground, -1, lateralFriction=1.0)
         self.robot = SnakeRobot(c, self._n_segments, SEA_SNAKE, friction_ratio=self._friction_ratio)
+        if self.render_mode is not None:  # visual-only additions (snake_env.render)
+            look.texture(c, self.ground)
+            c.changeVisualShape(self.robot.body_id, -1, rgbaColor=list(look.HEAD_RGBA))
 
     @property
     def body_length(self) -> float:
@@ -380,6 +399,11 @@ class SnakeEnv(gym.Env, EzPickle):
         self._com_height0 = float(state.com[2])
         self.task.reset(self.np_random, state)
         self._state = state
+        if self.render_mode is not None:
+            for marker in self.task.markers():
+                look.add_marker(self.client, marker)
+            self._trail.clear()
+            self._trail.append(state.com.copy())
         info = {"is_success": False} if self.task_name == "goal" else {}
         return self._observation(state, q, dq), info
 
@@ -447,32 +471,47 @@ class SnakeEnv(gym.Env, EzPickle):
             obs = np.zeros(self.observation_space.shape, np.float32)
         else:
             obs = self._observation(state, q, dq)
+        if self.render_mode is not None:
+            self._trail.append(com.copy())
         if self.render_mode == "human":
             self._follow_camera(state)
         return obs, float(reward), bool(terminated), bool(blown), info
 
     # -- rendering -------------------------------------------------------------------------------
-    def _camera(self, state: SnakeState) -> tuple[list, float]:
-        return [float(state.com[0]), float(state.com[1]), 0.0], 0.8 * self.body_length + 0.3
-
     def _follow_camera(self, state: SnakeState) -> None:
-        target, dist = self._camera(state)
-        self.client.resetDebugVisualizerCamera(dist, 30.0, -40.0, target)
+        target, dist, yaw, pitch = look.camera_pose(self.camera, state.com, self.body_length)
+        c = self.client
+        c.resetDebugVisualizerCamera(dist, yaw, pitch, target)
+        if len(self._trail) >= 2:
+            a, b = (np.array([p[0], p[1], 0.003]) for p in list(self._trail)[-2:])
+            rgb = [x / 255 for x in look.TRAIL_RGB]
+            c.addUserDebugLine(a, b, rgb, lineWidth=2, lifeTime=look.TRAIL_SECONDS)
 
     def render(self) -> ArrayF | None:
-        """``rgb_array``: a (480, 640, 3) uint8 frame from a camera following the snake."""
+        """``rgb_array``: a ``(render_height, render_width, 3)`` uint8 frame.
+
+        The camera (``camera``: ``"follow"``, ``"top"`` or ``"side"``) looks at the centre of
+        mass; the frame shows the 0.1 m checker ground, the orange head, the task's markers
+        and the COM trail of the last 5 s (``snake_env.render``).
+        """
         self._check_open()
         if self.render_mode != "rgb_array":
             return None
         state = self._state if self._state is not None else self._measure(0.0, None)
-        target, dist = self._camera(state)
-        c = self.client
-        view = c.computeViewMatrixFromYawPitchRoll(target, dist, 30.0, -40.0, 0.0, 2)
-        proj = c.computeProjectionMatrixFOV(60.0, 640 / 480, 0.05, 50.0)
-        _, _, rgba, _, _ = c.getCameraImage(
-            640, 480, view, proj, renderer=pybullet.ER_TINY_RENDERER
+        target, dist, yaw, pitch = look.camera_pose(self.camera, state.com, self.body_length)
+        c, w, h = self.client, self.render_width, self.render_height
+        view = c.computeViewMatrixFromYawPitchRoll(target, dist, yaw, pitch, 0.0, 2)
+        proj = c.computeProjectionMatrixFOV(60.0, w / h, look.NEAR, look.FAR)
+        _, _, rgba, depth, _ = c.getCameraImage(
+            w, h, view, proj, renderer=pybullet.ER_TINY_RENDERER
         )
-        return np.asarray(rgba, dtype=np.uint8).reshape(480, 640, 4)[:, :, :3].copy()
+        frame = np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3].copy()
+        if len(self._trail) >= 2:
+            pts = np.array(self._trail)
+            pts[:, 2] = 0.003  # on the ground, under the body
+            pix = look.project(pts, view, proj, w, h)
+            look.draw_trail(frame, look.linear_depth(depth).reshape(h, w), pix)
+        return frame
 
     # -- lifetime --------------------------------------------------------------------------------
     def _check_open(self) -> None:

@@ -10,6 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from snake_env.render import Marker
+
 ArrayF = np.ndarray
 
 
@@ -66,6 +68,10 @@ class Task:
     def is_success(self, state: SnakeState) -> bool:
         """Whether the task is achieved (ends the episode when True)."""
         return False
+
+    def markers(self) -> list[Marker]:
+        """Visual-only bodies to draw for this episode (called after :meth:`reset`)."""
+        return []
 
 
 class ForwardTask(Task):
@@ -167,6 +173,14 @@ class GoalTask(Task):
     def is_success(self, state: SnakeState) -> bool:
         """The head is within ``success_radius`` of the goal."""
         return self.distance(state) < self.success_radius
+
+    def markers(self) -> list[Marker]:
+        """The goal: a red disc of ``success_radius`` and a pole above it."""
+        xy = (float(self.goal[0]), float(self.goal[1]))
+        return [
+            Marker("disc", xy, self.success_radius, 0.004, (0.85, 0.1, 0.1, 0.6)),
+            Marker("pole", xy, 0.008, 0.25, (0.85, 0.1, 0.1, 1.0)),
+        ]
 
 
 TASKS: dict[str, type[Task]] = {"forward": ForwardTask, "goal": GoalTask}

@@ -241,6 +241,10 @@ def test_rgb_array_render():
         ({"solver": "lemke"}, "unknown solver"),
         ({"solver_iterations": 0}, "solver_iterations"),
         ({"solver_iterations": 2.5}, "solver_iterations"),
+        ({"setpoints": "linear"}, "unknown setpoints"),
+        ({"camera": "drone"}, "unknown camera"),
+        ({"render_width": 8}, "render_width"),
+        ({"render_height": 100.5}, "render_height"),
         ({"shape_kwargs": {"degree": 0}, "shape": "bezier"}, "degree"),
     ],
 )

@@ -1,0 +1,105 @@
+"""Renders a person can read: grid ground, coloured head, goal marker, COM trail, cameras."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import snake_env  # noqa: F401  (registers the ids)
+from snake_env import render as look
+
+SERPENOID = np.array([0.0, -0.3, 0.0, 0.6], np.float32)
+
+
+def _env(env_id="SnakeForward-v2", **kwargs):
+    return gym.make(f"snake_env:{env_id}", **kwargs)
+
+
+def _view(env):
+    """The view and projection matrices ``render`` uses, for projecting known points."""
+    u = env.unwrapped
+    target, dist, yaw, pitch = look.camera_pose(u.camera, u._state.com, u.body_length)
+    view = u.client.computeViewMatrixFromYawPitchRoll(target, dist, yaw, pitch, 0.0, 2)
+    aspect = u.render_width / u.render_height
+    proj = u.client.computeProjectionMatrixFOV(60.0, aspect, look.NEAR, look.FAR)
+    return view, proj
+
+
+def _pixel(env, point):
+    u = env.unwrapped
+    view, proj = _view(env)
+    col, row, _ = look.project(np.asarray([point]), view, proj, u.render_width, u.render_height)[0]
+    return int(row), int(col)
+
+
+def _close(frame, rgb, tol=40):
+    return np.abs(frame.astype(int) - np.array(rgb)).max(axis=-1) <= tol
+
+
+def test_ground_texture_is_a_checker_at_the_stated_spacing():
+    tex = look.ground_texture()
+    n = round(look.MAJOR / look.CHECKER)
+    assert tex.shape == (n * look.TEXTURE_PX, n * look.TEXTURE_PX, 3)
+    row = tex[look.TEXTURE_PX // 2, 2:]  # one row through the first squares, past the line
+    changes = np.flatnonzero(np.any(np.diff(row.astype(int), axis=0) != 0, axis=1))
+    np.testing.assert_array_equal(np.diff(changes), look.TEXTURE_PX)  # one square per 0.1 m
+
+
+def test_frame_shows_the_grid_the_head_and_the_trail():
+    env = _env(render_mode="rgb_array", camera="top", render_width=320, render_height=240)
+    env.reset(seed=0)
+    for _ in range(30):
+        env.step(SERPENOID)
+    frame = env.render()
+    assert frame.shape == (240, 320, 3) and frame.dtype == np.uint8
+    # the grid: both checker colours cover a good part of the frame (shaded within 40 levels)
+    light, dark = _close(frame, look.GROUND_LIGHT).mean(), _close(frame, look.GROUND_DARK).mean()
+    assert light > 0.2 and dark > 0.2, (light, dark)
+    # the head's own colour where the head segment's centre projects
+    u = env.unwrapped
+    pos, _ = u.robot.base_pose()
+    r, c = _pixel(env, pos)
+    patch = frame[r - 2 : r + 3, c - 2 : c + 3].reshape(-1, 3).astype(int)
+    red, green, blue = patch.mean(axis=0)
+    assert red > green + 40 and green > blue, patch.mean(axis=0)  # orange, not the green body
+    # and the trail of the last seconds
+    assert _close(frame, look.TRAIL_RGB, tol=30).sum() > 50
+
+
+def test_goal_marker_is_drawn_where_the_goal_is():
+    env = _env("SnakeGoal-v2", render_mode="rgb_array", camera="top")
+    env.reset(seed=0)
+    goal = env.unwrapped.task.goal
+    view, proj = _view(env)
+    col, row, _ = look.project(goal[None], view, proj, 640, 480)[0]
+    assert 0 <= col < 640 and 0 <= row < 480, "pick a seed whose goal is in view"
+    frame = env.render()
+    patch = frame[int(row) - 2 : int(row) + 3, int(col) - 2 : int(col) + 3].reshape(-1, 3)
+    red, green, blue = patch.astype(int).mean(axis=0)
+    assert red > green + 60 and red > blue + 60, patch.mean(axis=0)
+
+
+@pytest.mark.parametrize("env_id", ["SnakeForward-v2", "SnakeGoal-v2"])
+def test_rendering_does_not_change_the_rollout(env_id):
+    obs = []
+    for mode in (None, "rgb_array"):
+        env = _env(env_id, render_mode=mode)
+        o, _ = env.reset(seed=4)
+        run = [o]
+        rng = np.random.default_rng(0)
+        for _ in range(15):
+            o, r, *_ = env.step(rng.uniform(-1, 1, env.action_space.shape).astype(np.float32))
+            run.append(np.append(o, r))
+            if mode:
+                env.render()
+        obs.append(np.concatenate(run))
+        env.close()
+    np.testing.assert_array_equal(obs[0], obs[1])
+
+
+@pytest.mark.parametrize("camera", look.CAMERAS)
+def test_every_camera_sees_the_snake(camera):
+    env = _env(render_mode="rgb_array", camera=camera, render_width=160, render_height=120)
+    env.reset(seed=1)
+    frame = env.render()
+    body = _close(frame, [round(255 * x) for x in look.BODY_RGBA[:3]], tol=60).mean()
+    assert frame.shape == (120, 160, 3) and body > 0.002, body
