@@ -1,4 +1,4 @@
-"""The ``snake`` command: ``train``, ``evaluate``, ``baseline`` and ``report``.
+"""The ``snake`` command: ``train``, ``evaluate``, ``baseline``, ``compare`` and ``report``.
 
 Errors the user can fix (bad config, missing run folder, unsupported option combination) are
 printed as one line on stderr with exit code 2, never as a traceback.
@@ -40,6 +40,16 @@ def _int_at_least(minimum: int, what: str):
 
 _positive_int = _int_at_least(1, "a positive integer")
 _nonnegative_int = _int_at_least(0, "an integer >= 0")
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT, got {text!r}") from None
+    if not (16 <= w <= 4096 and 16 <= h <= 4096):
+        raise argparse.ArgumentTypeError(f"sizes must be 16..4096 pixels, got {text!r}")
+    return w, h
 
 
 def _build_parser() -> argparse.ArgumentParser:
@@ -119,6 +129,16 @@ def _build_parser() -> argparse.ArgumentParser:
         help="record the first episode to OUT (.gif with Pillow, .mp4 with imageio-ffmpeg)",
     )
     evaluate.add_argument(
+        "--camera",
+        choices=("follow", "top", "side"),
+        help="camera of the video (default: the env's, 'follow')",
+    )
+    evaluate.add_argument(
+        "--fps",
+        type=float,
+        help="frames per second of the video (default: real time, the env's control rate)",
+    )
+    evaluate.add_argument(
         "--n-segments",
         type=_positive_int,
         metavar="M",
@@ -130,6 +150,35 @@ def _build_parser() -> argparse.ArgumentParser:
         type=_nonnegative_int,
         help="seed of the first episode (default: config seed + 10000)",
     )
+
+    compare = sub.add_parser(
+        "compare",
+        help="run several policies on the same seed, side by side in one video",
+        description=(
+            "Run each item on the same reset seed and write one video with a titled panel "
+            "per item, each carrying its time, speed (BL/s) and power. An item is a run "
+            "folder (its trained model), a 'snake baseline --json' file (its scripted gait) "
+            "or a config YAML (a scripted gait tuned now by CMA-ES)."
+        ),
+    )
+    compare.add_argument("items", nargs="+", metavar="RUN_OR_CONFIG", help="panels, in order")
+    compare.add_argument(
+        "--video", type=Path, required=True, metavar="OUT", help="output .gif or .mp4"
+    )
+    compare.add_argument(
+        "--seed", type=_nonnegative_int, default=10_000, help="reset seed (default 10000)"
+    )
+    compare.add_argument("--camera", choices=("follow", "top", "side"), default="follow")
+    compare.add_argument("--fps", type=float, help="frames per second (default: real time)")
+    compare.add_argument(
+        "--size",
+        type=_size,
+        default=(400, 300),
+        metavar="WxH",
+        help="panel size in pixels (default 400x300)",
+    )
+    compare.add_argument("--still", type=Path, metavar="PNG", help="also save the middle frame")
+    compare.add_argument("--json", type=Path, metavar="OUT", help="write the panels' metrics")
 
     baseline = sub.add_parser(
         "baseline",
@@ -240,6 +289,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         n_segments=args.n_segments,
         shape=args.shape,
         video=args.video,
+        camera=args.camera,
+        fps=args.fps,
     )
     title = (
         f"{result['algo']} policy of {args.run_dir} on {result['env_id']} "
@@ -251,6 +302,33 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         print(f"snake evaluate: wrote {args.json}")
     if args.video is not None:
         print(f"snake evaluate: wrote {args.video} ({result['video']['frames']} frames)")
+    return 0
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from agents.compare import compare
+    from agents.evaluate import write_json
+
+    result = compare(
+        args.items,
+        args.video,
+        seed=args.seed,
+        camera=args.camera,
+        fps=args.fps,
+        width=args.size[0],
+        height=args.size[1],
+        still=args.still,
+    )
+    for panel in result["panels"]:
+        m = panel["metrics"]
+        print(
+            f"{panel['title']}: {panel['length']} steps, "
+            f"{m.get('body_lengths_per_s', float('nan')):.3f} BL/s, "
+            f"{m.get('power', float('nan')):.2f} W"
+        )
+    if args.json is not None:
+        write_json(result, args.json)
+    print(f"snake compare: wrote {args.video} ({result['frames']} frames, seed {args.seed})")
     return 0
 
 
@@ -315,6 +393,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_evaluate(args)
         if args.command == "baseline":
             return _cmd_baseline(args)
+        if args.command == "compare":
+            return _cmd_compare(args)
         return _cmd_report(args)
     except SnakeCLIError as exc:
         print(f"snake {args.command}: error: {exc}", file=sys.stderr)

@@ -23,6 +23,7 @@ from agents.envs import make_env
 from agents.errors import SnakeCLIError
 from agents.run import RunDir
 from agents.train import EVAL_SEED_OFFSET
+from agents.video import check_video_path, draw_text, overlay_line, write_video
 
 #: ``info`` keys reported at the top level of the JSON (``None`` when the env lacks them).
 HEADLINE_METRICS: tuple[str, ...] = (
@@ -35,9 +36,6 @@ HEADLINE_METRICS: tuple[str, ...] = (
 
 #: Shape families whose action dimension depends on ``n_segments``.
 LENGTH_DEPENDENT_SHAPES = ("joint",)
-
-#: Video formats ``--video`` can write (by file suffix).
-VIDEO_FORMATS = (".gif", ".mp4")
 
 Policy = Callable[[np.ndarray], np.ndarray]
 
@@ -74,7 +72,8 @@ def run_episodes(
         policy: Maps an observation to an action.
         episodes: Number of episodes.
         seed: Seed of the first episode.
-        record_first: Collect ``env.render()`` frames of the first episode.
+        record_first: Collect ``env.render()`` frames of the first episode, each with a line
+            of its numbers drawn in (time, forward speed in BL/s, power).
 
     Returns:
         Per-episode records (seed, return, length, is_success, per-step-averaged metrics) and
@@ -85,8 +84,9 @@ def run_episodes(
     for episode in range(episodes):
         recording = record_first and episode == 0
         obs, _ = env.reset(seed=seed + episode)
+        dt = float(getattr(env.unwrapped, "dt", 0.0))
         if recording:
-            frames.append(_frame(env))
+            frames.append(draw_text(_frame(env), overlay_line(0.0, {})))
         total = 0.0
         length = 0
         success: bool | None = None
@@ -101,7 +101,7 @@ def run_episodes(
                 elif _is_numeric(value):
                     steps.setdefault(key, []).append(float(value))
             if recording:
-                frames.append(_frame(env))
+                frames.append(draw_text(_frame(env), overlay_line(length * dt, info)))
             if terminated or truncated:
                 break
         metrics = {key: _nanmean(values) for key, values in steps.items()}
@@ -243,40 +243,6 @@ def format_table(result: Mapping[str, Any], title: str) -> str:
     return "\n".join(lines)
 
 
-def write_video(frames: Sequence[np.ndarray], path: Path, fps: float) -> str:
-    """Write frames as ``.gif`` (Pillow) or ``.mp4`` (imageio with imageio-ffmpeg).
-
-    Args:
-        frames: RGB frames (H, W, 3), uint8.
-        path: Output file; the suffix picks the format.
-        fps: Frames per second.
-
-    Returns:
-        The name of the library used.
-    """
-    suffix = path.suffix.lower()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    arrays = [np.ascontiguousarray(f[..., :3], dtype=np.uint8) for f in frames]
-    if suffix == ".gif":
-        from PIL import Image
-
-        images = [Image.fromarray(a) for a in arrays]
-        duration = max(20, round(1000 / fps))
-        images[0].save(path, save_all=True, append_images=images[1:], duration=duration, loop=0)
-        return "Pillow"
-    if suffix == ".mp4":
-        try:
-            import imageio.v2 as imageio
-            import imageio_ffmpeg  # noqa: F401
-        except ImportError:
-            raise SnakeCLIError(
-                "--video: writing .mp4 needs imageio and imageio-ffmpeg; use a .gif path instead"
-            ) from None
-        imageio.mimwrite(path, arrays, fps=fps, macro_block_size=1)
-        return "imageio-ffmpeg"
-    raise SnakeCLIError(f"--video: unsupported format {path.suffix!r} (use .gif or .mp4)")
-
-
 def video_fps(env: gym.Env, env_kwargs: Mapping[str, Any]) -> float:
     """Playback rate: the env's ``render_fps`` metadata, else its ``control_hz``, else 30."""
     fps = env.metadata.get("render_fps") or env_kwargs.get("control_hz") or 30
@@ -373,6 +339,8 @@ def evaluate_run(
     n_segments: int | None = None,
     shape: str | None = None,
     video: Path | None = None,
+    camera: str | None = None,
+    fps: float | None = None,
 ) -> dict[str, Any]:
     """Evaluate a run's final model on deterministic episodes.
 
@@ -383,18 +351,24 @@ def evaluate_run(
         n_segments: Run the policy on a snake with this many segments.
         shape: Override the shape family.
         video: Write the first episode to this ``.gif`` / ``.mp4`` file.
+        camera: The video's camera (``"follow"``, ``"top"``, ``"side"``; env default).
+        fps: The video's frames per second (default: real time, the env's control rate).
 
     Returns:
         The evaluation result (see :func:`summarize`) plus run information.
     """
-    if video is not None and video.suffix.lower() not in VIDEO_FORMATS:
-        raise SnakeCLIError(f"--video: unsupported format {video.suffix!r} (use .gif or .mp4)")
+    if video is not None:
+        check_video_path(video)
+    if fps is not None and not (math.isfinite(fps) and fps > 0):
+        raise SnakeCLIError(f"--fps must be a positive number, got {fps!r}")
     run = RunDir(run_dir).require()
     cfg = run.load_config()
     kwargs = eval_env_kwargs(cfg, n_segments, shape)
     model = load_model(run, cfg)
     if video is not None:
         kwargs_env = {**kwargs, "render_mode": "rgb_array"}
+        if camera is not None:
+            kwargs_env["camera"] = camera
     else:
         kwargs_env = kwargs
     env = make_env(cfg["env_id"], kwargs_env)
@@ -418,7 +392,7 @@ def evaluate_run(
             }
         )
         if video is not None:
-            writer = write_video(frames, video, video_fps(env, kwargs))
+            writer = write_video(frames, video, fps or video_fps(env, kwargs))
             result["video"] = {"path": str(video), "frames": len(frames), "writer": writer}
     finally:
         env.close()

@@ -454,6 +454,53 @@ def test_evaluate_writes_an_mp4(trained_run, tmp_path):
     assert head[4:8] == b"ftyp"
 
 
+def test_evaluate_video_has_its_camera_fps_and_numbers(trained_run, tmp_path):
+    from PIL import Image
+
+    out = tmp_path / "top.gif"
+    args = ["--episodes", "1", "--video", out, "--camera", "top", "--fps", "5"]
+    assert run_cli("evaluate", trained_run, *args) == 0
+    with Image.open(out) as gif:
+        assert gif.info["duration"] == 200  # 5 frames per second
+        gif.seek(EPISODE_STEPS)
+        last = np.asarray(gif.convert("RGB"))
+    # the overlay strip along the bottom: dark with light text
+    strip = last[-12:, :200].astype(int)
+    assert (strip.max(axis=-1) < 40).mean() > 0.5 and (strip.min(axis=-1) > 200).any()
+
+
+def test_overlay_line_carries_time_speed_and_power():
+    from agents.video import overlay_line
+
+    line = overlay_line(2.5, {"body_lengths_per_s": 0.456, "power": 8.04})
+    assert "2.5 s" in line and "+0.46 BL/s" in line and "8.0 W" in line
+
+
+def test_compare_puts_policies_side_by_side_on_one_seed(trained_run, tmp_path, capsys):
+    from PIL import Image
+
+    baseline = tmp_path / "baseline.json"
+    config = write_config(tmp_path / "c.yaml", tiny_config())
+    assert run_cli("baseline", config, "--json", baseline, "--budget", "4", "-q") == 0
+    out, still, meta = tmp_path / "cmp.gif", tmp_path / "cmp.png", tmp_path / "cmp.json"
+    args = ["--video", out, "--size", "160x120", "--still", still, "--json", meta, "--seed", "3"]
+    assert run_cli("compare", trained_run, baseline, *args) == 0
+    text = capsys.readouterr().out
+    assert "PPO serpenoid" in text and "scripted serpenoid" in text
+    with Image.open(out) as gif:
+        assert gif.size == (2 * 160 + 4, 120 + 22)  # two titled panels and the gap
+        assert gif.n_frames == EPISODE_STEPS + 1
+    assert Image.open(still).size == (324, 142)
+    data = json.loads(meta.read_text())
+    assert [p["length"] for p in data["panels"]] == [EPISODE_STEPS, EPISODE_STEPS]
+    # the scripted panel is the baseline's action on the same seed: same return as a replay
+    env = gym.make(ENV_ID, **tiny_config()["env_kwargs"])
+    action = np.asarray(json.loads(baseline.read_text())["tuned_action"], dtype=np.float32)
+    env.reset(seed=3)
+    total = sum(env.step(action)[1] for _ in range(EPISODE_STEPS))
+    assert data["panels"][1]["return"] == pytest.approx(total)
+
+
 # --------------------------------------------------------------- baseline ----------------
 
 
@@ -563,6 +610,13 @@ def test_user_errors_are_one_line_with_exit_code_2(trained_run, tmp_path, capsys
         (["baseline", tmp_path / "missing.yaml"], "baseline", "config file not found"),
         (["evaluate", trained_run, "--video", tmp_path / "x.avi"], "evaluate", "unsupported"),
         (["evaluate", trained_run, "--shape", "joint"], "evaluate", "policy was trained on"),
+        (
+            ["evaluate", trained_run, "--fps", "0", "--video", tmp_path / "v.gif"],
+            "evaluate",
+            "--fps",
+        ),
+        (["compare", trained_run, "--video", tmp_path / "x.avi"], "compare", "unsupported"),
+        (["compare", config, tmp_path / "nope", "--video", tmp_path / "c.gif"], "compare", "nope"),
     ]
     for args, command, fragment in cases:
         assert_one_line_error(capsys, run_cli(*args), command, fragment)
@@ -597,7 +651,8 @@ def test_argument_errors_are_one_line(capsys):
     ("command", "options"),
     [
         ("train", ["--run-dir", "--resume", "--timesteps", "--seed", "--n-envs", "--no-progress"]),
-        ("evaluate", ["--episodes", "--json", "--video", "--n-segments", "--shape"]),
+        ("evaluate", ["--episodes", "--json", "--video", "--camera", "--fps", "--n-segments"]),
+        ("compare", ["RUN_OR_CONFIG", "--video", "--seed", "--camera", "--fps", "--size"]),
         ("baseline", ["--json", "--budget", "--workers"]),
         ("report", ["RUN_DIR"]),
     ],
