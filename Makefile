@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed-dev
 # torch must be pinned and installed first: an unpinned torch pulls a multi-GB CUDA build.
 TORCH  := torch==2.13.0
 
-.PHONY: venv install test lint format train results clean fig2 bench
+.PHONY: venv install test lint format train results clean fig2 fig-shapes bench
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -48,6 +48,9 @@ results: $(STAMP)
 
 fig2: $(STAMP)
 	$(PY) -m snake_env.figures fig2 --out docs/figures/fig2_bezier_chain.png
+
+fig-shapes: $(STAMP)
+	$(PY) -m snake_env.figures shapes --out docs/figures/shape_gallery.png
 
 bench: $(STAMP)
 	$(PY) benchmarks/discretization.py

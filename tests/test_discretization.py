@@ -751,3 +751,22 @@ def test_fig2_command_writes_png(tmp_path):
     joints = distinct(fit.points)
     e = np.diff(joints, axis=0) / 1.25
     np.testing.assert_allclose(frames[:, :, 0], e, atol=1e-9)
+
+
+def test_shape_gallery_draws_every_family_with_chains_on_their_curves(tmp_path):
+    pytest.importorskip("matplotlib")
+    from snake_env import figures
+    from snake_env.control import SHAPES
+
+    for shape in (s for s in SHAPES if s != "joint"):
+        family = figures._controller(shape).family
+        for _, action in figures.gallery_settings(family.dim):
+            _, chains = figures._chains(shape, action, [0.0, 2.0])
+            for pts, joints in chains:
+                # every joint of the fitted chain lies on the drawn curve (to its sampling)
+                gap = np.linalg.norm(joints[:, None, :] - pts[None, :, :], axis=-1).min(axis=1)
+                assert gap.max() < 0.01, (shape, gap.max())
+                assert len(joints) == 9  # head tip + 8 segment ends
+    out = tmp_path / "gallery.png"
+    assert figures.main(["shapes", "--out", str(out), "--dpi", "30"]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
