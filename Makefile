@@ -36,9 +36,10 @@ test-slow: $(STAMP)
 
 train: $(STAMP)
 	$(VENV)/bin/snake train configs/forward_ppo.yaml --run-dir runs/forward_ppo --overwrite
-	$(VENV)/bin/snake evaluate runs/forward_ppo --episodes 5 --json runs/forward_ppo/eval.json
+	$(VENV)/bin/snake evaluate runs/forward_ppo --episodes 10 --json runs/forward_ppo/eval.json
 	$(VENV)/bin/snake baseline configs/forward_ppo.yaml --json runs/forward_ppo/baseline.json
 	$(VENV)/bin/snake report runs/forward_ppo
+	@grep -m1 "scripted gait\*\*" runs/forward_ppo/report.md || true
 	@echo "Report: runs/forward_ppo/report.md"
 
 # Issue 5 experiments (hours of CPU; not part of CI). Resumable: finished runs are skipped.

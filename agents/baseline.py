@@ -1,14 +1,15 @@
 """``snake baseline``: a scripted gait tuned by CMA-ES, evaluated like a trained policy.
 
-For the shape families ``serpenoid``, ``sidewinding`` and ``rolling`` the action is the
-normalized shape-parameter vector and the env advances the gait phase itself, so a constant
-action is a scripted gait. The baseline searches the constant action in ``[-1, 1]^k`` that
+For every shape family with a gait phase (``serpenoid``, ``sidewinding``, ``rolling`` and the
+travelling forms of ``bezier`` and ``modes``, their default) the action is the normalized
+shape-parameter vector and the env advances the gait phase itself, so a constant action is a
+scripted gait. The baseline searches the constant action in ``[-1, 1]^k`` that
 maximizes the mean return of short episodes with CMA-ES (package ``cma``) under a fixed budget
 of objective evaluations, then evaluates the best one on full-length deterministic episodes
 with the same metrics and JSON schema as ``snake evaluate``.
 
-For ``bezier``, ``modes`` and ``joint`` a constant action is one frozen body shape, which cannot
-move the snake, so there is no scripted baseline for them.
+For ``joint`` and the static forms (``shape_kwargs: {travelling: false}``) a constant action is
+one frozen body shape, which cannot move the snake, so there is no scripted baseline for them.
 """
 
 from __future__ import annotations
@@ -26,11 +27,6 @@ from agents.envs import _ignore_termination_signals, make_env
 from agents.errors import SnakeCLIError
 from agents.evaluate import run_episodes, summarize
 from agents.train import EVAL_SEED_OFFSET
-
-#: Shape families where a constant action is a moving gait.
-SCRIPTABLE_SHAPES = ("serpenoid", "sidewinding", "rolling")
-#: Shape families where a constant action is a frozen shape.
-FROZEN_SHAPES = ("bezier", "modes", "joint")
 
 #: Seed offset of the search episodes (distinct from the evaluation episodes).
 SEARCH_SEED_OFFSET = 20_000
@@ -96,19 +92,18 @@ def format_physical(physical: dict[str, dict[str, Any]]) -> str:
 
 
 def check_scriptable(env_id: str, env_kwargs: Mapping[str, Any]) -> str | None:
-    """Raise if the env's shape family has no scripted gait; return the family name."""
-    shape = env_kwargs.get("shape")
-    if shape is None:
-        env = make_env(env_id, env_kwargs)
-        try:
-            shape = getattr(env.unwrapped, "shape", None)
-        finally:
-            env.close()
-    if isinstance(shape, str) and shape in FROZEN_SHAPES:
+    """Raise if the env's action has no gait phase (no scripted gait); return the family."""
+    env = make_env(env_id, env_kwargs)
+    try:
+        shape = getattr(env.unwrapped, "shape", None)
+        controller = getattr(env.unwrapped, "controller", None)
+    finally:
+        env.close()
+    if controller is not None and not controller.has_phase:
         raise SnakeCLIError(
-            f"no scripted baseline for shape {shape!r}: a constant action holds one frozen "
-            "body shape, which cannot move the snake (baselines exist for "
-            f"{', '.join(SCRIPTABLE_SHAPES)})"
+            f"no scripted baseline for shape {shape!r} with shape_kwargs "
+            f"{env_kwargs.get('shape_kwargs') or {}}: a constant action holds one frozen body "
+            "shape, which cannot move the snake (families with a gait phase have one)"
         )
     return shape if isinstance(shape, str) else None
 

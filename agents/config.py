@@ -66,12 +66,12 @@ DEFAULT_CONFIG: dict[str, Any] = {
     "device": "cpu",
     "torch_threads": 1,
     "baseline": {
-        "budget": 64,
+        "budget": 128,
         "popsize": 8,
         "sigma0": 0.5,
-        "episode_steps": 100,
-        "episodes_per_candidate": 1,
-        "eval_episodes": 5,
+        "episode_steps": 200,
+        "episodes_per_candidate": 2,
+        "eval_episodes": 10,
         "n_workers": 2,
     },
 }

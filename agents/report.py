@@ -106,6 +106,57 @@ def _with_std(data: Mapping[str, Any], key: str) -> str:
     return _fmt(value)
 
 
+#: ``make train``'s bar (issue 11): every episode at least this fraction of the scripted mean.
+EPISODE_BAR = 0.9
+#: ... and the mean at least this fraction.
+MEAN_BAR = 1.0
+
+
+def verdict(
+    trained: Mapping[str, Any], baseline: Mapping[str, Any], key: str = "forward_velocity"
+) -> dict[str, Any] | None:
+    """Each trained episode's ``key`` over the scripted gait's mean, and whether the bar holds.
+
+    Returns ``None`` when either side lacks the metric. The bar: every episode >=
+    ``EPISODE_BAR`` x and the mean >= ``MEAN_BAR`` x the scripted gait's mean.
+    """
+    ref = baseline.get(key)
+    episodes = [
+        e.get("metrics", {}).get(key) for e in trained.get("per_episode", []) if isinstance(e, dict)
+    ]
+    if not isinstance(ref, int | float) or ref <= 0 or not episodes:
+        return None
+    if not all(isinstance(v, int | float) for v in episodes):
+        return None
+    ratios = [float(v) / ref for v in episodes]
+    mean = float(np.mean(ratios))
+    return {
+        "metric": key,
+        "scripted_mean": float(ref),
+        "ratios": ratios,
+        "min_ratio": min(ratios),
+        "mean_ratio": mean,
+        "every_episode_ok": min(ratios) >= EPISODE_BAR,
+        "mean_ok": mean >= MEAN_BAR,
+    }
+
+
+def _verdict_lines(v: Mapping[str, Any], n: int) -> list[str]:
+    ok = v["every_episode_ok"] and v["mean_ok"]
+    word = "BEATS" if ok else "DOES NOT BEAT"
+    return [
+        f"**The trained policy {word} the scripted gait** on {v['metric']} "
+        f"(scripted mean {v['scripted_mean']:.3f} m/s): over {n} episodes its mean is "
+        f"{v['mean_ratio']:.2f}x the scripted mean (bar {MEAN_BAR:.1f}x: "
+        f"{'met' if v['mean_ok'] else 'NOT met'}) and its worst episode "
+        f"{v['min_ratio']:.2f}x (bar: every episode >= {EPISODE_BAR:.1f}x: "
+        f"{'met' if v['every_episode_ok'] else 'NOT met'}).",
+        "",
+        "Per episode: " + ", ".join(f"{r:.2f}x" for r in v["ratios"]) + ".",
+        "",
+    ]
+
+
 def _comparison(trained: Mapping[str, Any] | None, baseline: Mapping[str, Any] | None) -> list[str]:
     header = "| metric | trained policy | scripted baseline | trained / baseline |"
     lines = [header, "| --- | ---: | ---: | ---: |"]
@@ -168,6 +219,9 @@ def write_report(run_dir: Path) -> Path:
             "RUN_DIR/eval.json` and `snake baseline CONFIG --json RUN_DIR/baseline.json`."
         )
     else:
+        v = verdict(trained, baseline) if trained and baseline else None
+        if v is not None:
+            lines += _verdict_lines(v, len(v["ratios"]))
         lines += _comparison(trained, baseline)
         lines.append("")
         notes = []

@@ -31,10 +31,10 @@ normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
 device: cpu
 torch_threads: 1
 baseline:                 # `snake baseline`: CMA-ES over a constant action (scripted gait)
-  budget: 64              # objective evaluations (one = episodes_per_candidate short episodes)
+  budget: 128             # objective evaluations (one = episodes_per_candidate episodes)
   popsize: 8
   sigma0: 0.5
-  episode_steps: 100
-  episodes_per_candidate: 1
-  eval_episodes: 5
+  episode_steps: 200       # full-length episodes: a gait that slowly turns is not favoured
+  episodes_per_candidate: 2
+  eval_episodes: 10
   n_workers: 2

@@ -61,12 +61,15 @@ class SnakeEnv(gym.Env, EzPickle):
     | `serpenoid`   | 4         | amplitude, waves per body, turn, frequency                     |
     | `sidewinding` | 5         | horizontal/vertical amplitude, waves, vertical offset, freq.   |
     | `rolling`     | 2         | arc bend, roll frequency (drives theta_x0)                     |
-    | `bezier`      | 3 * degree| control points relative to the head (default degree 4)         |
-    | `modes`       | n_yaw + n_pitch | modal curvature weights (default 3 + 2)                  |
+    | `bezier`      | 3 deg + 1 | control points relative to the head (default degree 4), freq.  |
+    | `modes`       | ny + np + 1 | modal curvature weights (default 3 + 2), frequency           |
     | `joint`       | 2 (M - 1) | joint targets directly, scaled to the joint limits (baseline)  |
 
-    Families with a phase (serpenoid, sidewinding, rolling) advance it by their frequency, so a
-    constant action is a periodic gait. ``theta_x0`` is ``"upright"`` except for ``rolling``.
+    Every curve family has a gait phase that advances by its frequency, so a constant action is
+    a periodic gait: serpenoid and sidewinding travel their waves, rolling rolls, and Bezier and
+    modes travel their curve along the body (``shape_kwargs={"travelling": False}`` gives their
+    static forms, without the frequency, where a constant action is a frozen shape; see
+    ``snake_env.shapes``). ``theta_x0`` is ``"upright"`` except for ``rolling``.
 
     ## Observation space
     ``Box(-high, high, (d,), float32)``, in this order (values are clipped to the bounds):
@@ -87,9 +90,9 @@ class SnakeEnv(gym.Env, EzPickle):
     snakes of other lengths.
 
     ## Rewards (every term is also in ``info``)
-    - forward: ``reward_forward = forward_weight * v`` (COM velocity along the initial heading,
-      m/s) and ``reward_energy = -energy_weight * power`` (``power = sum |tau * omega|``, W,
-      averaged over the substeps).
+    - forward: ``reward_forward = forward_weight * v`` (COM velocity along the heading, the
+      horizontal direction from the COM to the head tip at reset, m/s) and ``reward_energy =
+      -energy_weight * power`` (``power = sum |tau * omega|``, W, averaged over the substeps).
     - goal: ``reward_progress = progress_weight * (d_prev - d) / dt``, ``reward_success =
       success_bonus`` when the head is within ``success_radius`` of the goal, and
       ``reward_energy``; terminates on success.
@@ -98,7 +101,8 @@ class SnakeEnv(gym.Env, EzPickle):
     ``cost_of_transport`` (``power / (m g |v|)``, ``inf`` when the snake does not move),
     ``horizontal_speed`` (horizontal COM speed, m/s), ``slip_ratio`` (``horizontal_speed /
     wave_speed``, with ``wave_speed`` the body-wave speed in m/s; both only for the families
-    with a travelling wave, serpenoid and sidewinding: the keys are absent for the others
+    with a travelling wave, i.e. all but rolling, joint and the static forms: the keys are
+    absent for the others
     rather than NaN, because Gymnasium's checker compares infos with ``==`` and NaN never
     equals itself; tools report them as NaN/null). The per-step ratio is large when the
     commanded wave nearly stops, so over an episode prefer ``mean(horizontal_speed) /
@@ -129,7 +133,8 @@ class SnakeEnv(gym.Env, EzPickle):
     | `render_width`,      | 640, 480      | `rgb_array` frame size in pixels                   |
     | `render_height`      |               |                                                    |
     | `camera`             | `"follow"`    | `"follow"` (oblique), `"top"` or `"side"`          |
-    | `shape_kwargs`       | None          | family options (Bezier `degree`, modes `n_yaw`...) |
+    | `shape_kwargs`       | None          | family options (Bezier `degree`, modes `n_yaw`,    |
+    |                      |               | `travelling` for both, ...)                        |
     | `fixed_obs_segments` | None          | resample the joint observation to this many segs  |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
@@ -161,7 +166,11 @@ class SnakeEnv(gym.Env, EzPickle):
       joints' velocity along the gait; before, a smoothstep that stopped every joint at every
       0.1 s knot). Tuned scripted serpenoid, 5 reset seeds: horizontal speed 0.890 -> 0.933
       m/s, power 11.9 -> 8.7 W; sidewinding 0.387 -> 0.397 m/s, 14.1 -> 12.8 W. The forward
-      task observes its target heading in the head frame (3 more observation entries).
+      task observes its target heading in the head frame (3 more observation entries), and the
+      heading is the body axis at reset (COM to head tip) instead of the head's own heading,
+      which swings with the reset phase (tuned serpenoid: travel 20-45 deg off it). Bezier
+      and modes travel their curve along the body by default (one more action entry, the
+      frequency); ``shape_kwargs={"travelling": False}`` is v1's static form.
     - v1 (2026-12-15): the dynamics changed. The actuator's PyBullet gains are derived from a
       physical position-loop bandwidth (72 /s) and the timestep (before: fixed per-step gains,
       so stiffness and power grew with ``physics_hz``), set points carry their rate as a

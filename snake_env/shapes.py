@@ -29,9 +29,11 @@ rolling         arc bend (total turning angle of the C) [0.5, 3.0] rad, roll fre
                 [-1.0, 1.0] Hz
 bezier          ``degree`` control points P_1..P_n relative to the head, each offset from the
                 straight rest position (i / n * 1.2 L, 0, 0) by [-0.25, 0.25] L in x,
-                [-0.4, 0.4] L in y, [-0.15, 0.15] L in z
+                [-0.4, 0.4] L in y, [-0.15, 0.15] L in z; travelling (default): frequency
+                [-1.5, 1.5] Hz, the Bezier is one period of a curve periodic in arc length
 modes           ``n_yaw`` + ``n_pitch`` modal weights, curvature
-                kappa(s) = sum_i a_i cos(i pi s / L), |a_i| <= 1.2 M / (L n)
+                kappa(s) = sum_i a_i cos(i pi (s - c) / L), |a_i| <= 1.2 M / (L n);
+                travelling (default): frequency [-1.5, 1.5] Hz, ``c`` advances 2 L per cycle
 ==============  ==========================================================================
 
 The serpenoid follows Hirose: the heading along the body is
@@ -153,6 +155,55 @@ class ShapeFamily:
         return IntegratedCurve(omega, EXTENSION * self.length, batch_size=batch)
 
 
+def bishop_bending(
+    points: ArrayF, tangents: ArrayF, accelerations: ArrayF
+) -> tuple[ArrayF, ArrayF]:
+    """Arc length and body-frame bending rates of sampled curves (rotation-minimizing frame).
+
+    Args:
+        points: ``p`` at ``m`` parameter samples, ``(B, m, 3)``.
+        tangents: ``p'`` at the samples.
+        accelerations: ``p''`` at the samples.
+
+    Returns:
+        ``s`` ``(B, m)`` (chord-length arc length from the first sample) and ``omega``
+        ``(B, m, 3)`` with the rates about the frame's y and z axes (x is the tangent), in the
+        convention of :class:`~snake_env.curves.IntegratedCurve`: a curve rebuilt from them
+        starts along +x with the frame's y the first sample's y axis made normal to the
+        tangent. The frame is carried from sample to sample by the rotation that takes one
+        tangent to the next (no twist).
+    """
+    speed = np.linalg.norm(tangents, axis=-1)
+    unit = tangents / speed[..., None]
+    # curvature vector k = (p'' - (p'' . T) T) / |p'|^2
+    along = np.sum(accelerations * unit, axis=-1, keepdims=True)
+    k = (accelerations - along * unit) / (speed**2)[..., None]
+    ds = np.linalg.norm(np.diff(points, axis=1), axis=-1)
+    s = np.concatenate([np.zeros((points.shape[0], 1)), np.cumsum(ds, axis=1)], axis=1)
+    B, m, _ = points.shape
+    y = np.zeros((B, m, 3))
+    first = np.array([0.0, 1.0, 0.0]) - unit[:, 0, 1:2] * unit[:, 0]
+    bad = np.linalg.norm(first, axis=-1) < 1e-6
+    first[bad] = np.array([0.0, 0.0, 1.0]) - unit[bad, 0, 2:3] * unit[bad, 0]
+    y[:, 0] = first / np.linalg.norm(first, axis=-1, keepdims=True)
+    for i in range(1, m):
+        a, b = unit[:, i - 1], unit[:, i]
+        axis = np.cross(a, b)
+        sin = np.linalg.norm(axis, axis=-1, keepdims=True)
+        cos = np.sum(a * b, axis=-1, keepdims=True)
+        n = np.divide(axis, sin, out=np.zeros_like(axis), where=sin > 1e-12)
+        v = y[:, i - 1]
+        # Rodrigues rotation of the previous y about n by the angle between the tangents
+        rot = v * cos + np.cross(n, v) * sin + n * np.sum(n * v, axis=-1, keepdims=True) * (1 - cos)
+        rot -= np.sum(rot * b, axis=-1, keepdims=True) * b  # re-orthogonalize
+        y[:, i] = rot / np.linalg.norm(rot, axis=-1, keepdims=True)
+    z = np.cross(unit, y)
+    omega = np.zeros((B, m, 3))
+    omega[..., 2] = np.sum(k * y, axis=-1)  # turning towards +y is a rotation about +z
+    omega[..., 1] = -np.sum(k * z, axis=-1)  # turning towards +z is a rotation about -y
+    return s, omega
+
+
 class Serpenoid(ShapeFamily):
     """Hirose's planar serpenoid (lateral undulation) with a turning offset."""
 
@@ -238,18 +289,35 @@ class Rolling(ShapeFamily):
 class Bezier(ShapeFamily):
     """Bezier control points relative to the head (degree configurable).
 
+    **Travelling** (default): the Bezier curve is one period of a curve periodic in arc
+    length: its bending rates (curvature in a rotation-minimizing frame, capped at 1.2 rad
+    per segment as in ``modes``) are repeated every ``S`` metres (``S`` the Bezier's arc
+    length) and the body sits on a window that slides along it by ``S`` per cycle of
+    ``frequency`` (Hz, last parameter), so every point of the body follows the path of the
+    head and a constant action is a gait. **Static**
+    (``travelling=False``): the body is fitted to the Bezier curve itself (a constant action
+    is a frozen shape).
+
     Args:
         n_segments: segments of the snake.
         length: body length (m).
-        degree: Bezier degree ``n``; the action has ``3 n`` entries (P_0 is the head).
+        degree: Bezier degree ``n``; the action has ``3 n`` entries (P_0 is the head), plus
+            the frequency when travelling.
+        travelling: the travelling form (see above).
     """
 
     name = "bezier"
+    #: Parameter samples of the Bezier from which the travelling form's bending rates come.
+    SAMPLES = 129
 
-    def __init__(self, n_segments: int, length: float, degree: int = 4) -> None:
+    def __init__(
+        self, n_segments: int, length: float, degree: int = 4, travelling: bool = True
+    ) -> None:
         if degree < 1:
             raise ValueError("degree must be >= 1")
         self.degree = int(degree)
+        self.travelling = bool(travelling)
+        self.has_phase = self.travelling
         super().__init__(n_segments, length)
 
     def _make_params(self) -> tuple[Param, ...]:
@@ -261,39 +329,98 @@ class Bezier(ShapeFamily):
                 out.append(
                     Param(f"p{i}{axis}", rest[k] - half[k], rest[k] + half[k], "m", "control")
                 )
+        if self.travelling:
+            out.append(Param("frequency", -1.5, 1.5, "Hz", "cycles of the period per second"))
         return tuple(out)
 
-    def _curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+    def _bezier(self, p: ArrayF) -> BezierCurve:
         cps = np.zeros((p.shape[0], self.degree + 1, 3))
-        cps[:, 1:] = p.reshape(p.shape[0], self.degree, 3)
+        cps[:, 1:] = p[:, : 3 * self.degree].reshape(p.shape[0], self.degree, 3)
         # a degenerate end tangent (last two points equal) cannot be extended: nudge along x
         d = cps[:, -1] - cps[:, -2]
         bad = np.linalg.norm(d, axis=-1) < 1e-9 * self.length
         cps[bad, -1, 0] += 1e-6 * self.length
         return BezierCurve(cps, extend=self.length)
 
+    def period(self, params: ArrayF) -> ArrayF:
+        """Arc length of the Bezier curve (m), the travelling form's period, ``(B,)``."""
+        bez = self._bezier(np.atleast_2d(np.asarray(params, dtype=float)))
+        s, _ = self._bending(bez)
+        return s[:, -1]
+
+    def _bending(self, bez: BezierCurve) -> tuple[ArrayF, ArrayF]:
+        t = np.broadcast_to(np.linspace(0.0, 1.0, self.SAMPLES), (bez.batch_size, self.SAMPLES))
+        pts, der, acc = bez._eval_d2(np.ascontiguousarray(t))
+        return bishop_bending(pts, der, acc)
+
+    def wave_speed(self, params: ArrayF) -> ArrayF:
+        """Travelling: ``frequency * period`` (m/s; > 0 head to tail); static: NaN."""
+        if not self.travelling:
+            return super().wave_speed(params)
+        return self._column(params, "frequency") * self.period(params)
+
+    def _curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+        bez = self._bezier(p)
+        if not self.travelling:
+            return bez
+        arc, rates = self._bending(bez)
+        # a cusp of the Bezier has unbounded curvature: cap the bend at 1.2 rad per segment,
+        # the modes family's bound (the joints cannot follow more)
+        kmax = 1.2 * self.n_segments / self.length
+        mag = np.linalg.norm(rates, axis=-1, keepdims=True)
+        rates = rates * np.minimum(1.0, kmax / np.maximum(mag, 1e-12))
+        period = arc[:, -1:]
+        shift = (phase[:, None] / (2.0 * np.pi)) * period
+        B = p.shape[0]
+
+        def omega(s: ArrayF) -> ArrayF:
+            out = np.zeros((B, s.size, 3))
+            local = np.mod(s[None, :] - shift, period)  # the pattern moves towards the tail
+            for b in range(B):
+                out[b, :, 1] = np.interp(local[b], arc[b], rates[b, :, 1])
+                out[b, :, 2] = np.interp(local[b], arc[b], rates[b, :, 2])
+            return out
+
+        return self._integrated(omega, B)
+
 
 class Modes(ShapeFamily):
     """Curvature as a weighted sum of mode shapes along arc length (Chirikjian-Burdick).
 
-    ``kappa_z(s) = sum_i a_i cos(i pi s / L)`` (yaw) and ``kappa_y(s) = sum_j c_j cos(j pi s/L)``
-    (pitch), ``i = 0 .. n_yaw - 1``, ``j = 0 .. n_pitch - 1``. Two body-frame bending rates are
-    the twist-free (Bishop) form of curvature and torsion. Bounds keep the bend per segment
-    below 1.2 rad.
+    ``kappa_z(s) = sum_i a_i cos(i pi (s - c) / L)`` (yaw) and ``kappa_y(s) = sum_j c_j
+    cos(j pi (s - c) / L)`` (pitch), ``i = 0 .. n_yaw - 1``, ``j = 0 .. n_pitch - 1``. Two
+    body-frame bending rates are the twist-free (Bishop) form of curvature and torsion. Bounds
+    keep the bend per segment below 1.2 rad.
+
+    **Travelling** (default): the modes are periodic in arc length (period ``2 L``) and the
+    shift ``c = 2 L phase / 2 pi`` advances by ``2 L`` per cycle of ``frequency`` (Hz, last
+    parameter): the pattern travels from head to tail and the body follows the path of the
+    head, so a constant action is a gait. **Static** (``travelling=False``): ``c = 0``, a
+    constant action is a frozen shape.
 
     Args:
         n_segments: segments of the snake.
         length: body length (m).
         n_yaw: number of yaw modes.
         n_pitch: number of pitch modes.
+        travelling: the travelling form (see above).
     """
 
     name = "modes"
 
-    def __init__(self, n_segments: int, length: float, n_yaw: int = 3, n_pitch: int = 2) -> None:
+    def __init__(
+        self,
+        n_segments: int,
+        length: float,
+        n_yaw: int = 3,
+        n_pitch: int = 2,
+        travelling: bool = True,
+    ) -> None:
         if n_yaw < 1 or n_pitch < 0:
             raise ValueError("need n_yaw >= 1 and n_pitch >= 0")
         self.n_yaw, self.n_pitch = int(n_yaw), int(n_pitch)
+        self.travelling = bool(travelling)
+        self.has_phase = self.travelling
         super().__init__(n_segments, length)
 
     def _make_params(self) -> tuple[Param, ...]:
@@ -313,20 +440,34 @@ class Modes(ShapeFamily):
                 )
                 for j in range(self.n_pitch)
             ]
+        if self.travelling:
+            out.append(Param("frequency", -1.5, 1.5, "Hz", "cycles of the 2 L period per second"))
         return tuple(out)
 
+    def wave_speed(self, params: ArrayF) -> ArrayF:
+        """Travelling: ``frequency * 2 L`` (m/s; > 0 head to tail); static: NaN."""
+        if not self.travelling:
+            return super().wave_speed(params)
+        return self._column(params, "frequency") * 2.0 * self.length
+
     def _curve(self, p: ArrayF, phase: ArrayF) -> Curve:
-        a, c = p[:, : self.n_yaw], p[:, self.n_yaw :]
-        length = self.length
         ny, npitch = self.n_yaw, self.n_pitch
+        a, c = p[:, :ny], p[:, ny : ny + npitch]
+        length = self.length
+        shift = (phase / np.pi * length)[:, None, None] if self.travelling else 0.0
 
         def omega(s: ArrayF) -> ArrayF:
             out = np.zeros((p.shape[0], s.size, 3))
-            basis_y = np.cos(np.arange(ny)[:, None] * np.pi * s[None, :] / length)
-            out[..., 2] = a @ basis_y
+            arg = np.pi * (s[None, None, :] - shift) / length  # (B or 1, 1, m)
+            basis_y = np.cos(np.arange(ny)[None, :, None] * arg)  # (B or 1, ny, m)
+            out[..., 2] = np.einsum(
+                "bi,bim->bm", a, np.broadcast_to(basis_y, (p.shape[0], ny, s.size))
+            )
             if npitch:
-                basis_p = np.cos(np.arange(npitch)[:, None] * np.pi * s[None, :] / length)
-                out[..., 1] = c @ basis_p
+                basis_p = np.cos(np.arange(npitch)[None, :, None] * arg)
+                out[..., 1] = np.einsum(
+                    "bj,bjm->bm", c, np.broadcast_to(basis_p, (p.shape[0], npitch, s.size))
+                )
             return out
 
         return self._integrated(omega, p.shape[0])

@@ -27,6 +27,18 @@ class SnakeState:
     dt: float  # control period, s
 
 
+def body_axis(state: SnakeState) -> ArrayF:
+    """Horizontal unit vector from the centre of mass to the head tip: where the body points.
+
+    Unlike the head's own heading, it does not swing with the gait phase (a serpenoid head
+    swings by the winding angle, 40 deg for the tuned gait). Falls back to the head's heading
+    when the head tip is within 1 cm of the COM horizontally (a coiled body).
+    """
+    d = np.array([state.head[0] - state.com[0], state.head[1] - state.com[1], 0.0])
+    n = np.linalg.norm(d)
+    return d / n if n > 0.01 else heading_of(state.head_rotation)
+
+
 def heading_of(rotation: ArrayF) -> ArrayF:
     """Horizontal unit vector the head points to (the head frame's -x projected on the ground)."""
     fwd = -rotation[:, 0]
@@ -36,7 +48,7 @@ def heading_of(rotation: ArrayF) -> ArrayF:
 
 
 class Task:
-    """Base task: forward velocity along the initial heading minus an energy cost."""
+    """Base task: forward velocity along the initial body axis minus an energy cost."""
 
     name = ""
     obs_dim = 0
@@ -50,15 +62,15 @@ class Task:
         self.heading = np.array([1.0, 0.0, 0.0])
 
     def reset(self, np_random: np.random.Generator, state: SnakeState) -> None:
-        """Start an episode from ``state``."""
-        self.heading = heading_of(state.head_rotation)
+        """Start an episode from ``state``: the heading is the body axis (:func:`body_axis`)."""
+        self.heading = body_axis(state)
 
     def observation(self, state: SnakeState) -> ArrayF:
         """Task part of the observation (``obs_dim`` floats)."""
         return np.zeros(0)
 
     def forward_velocity(self, state: SnakeState) -> float:
-        """Centre-of-mass velocity along the episode's initial heading (m/s)."""
+        """Centre-of-mass velocity along the episode's heading, the initial body axis (m/s)."""
         return float(state.com_velocity @ self.heading)
 
     def reward(self, state: SnakeState) -> tuple[float, dict]:
@@ -77,9 +89,9 @@ class Task:
 class ForwardTask(Task):
     """Move forward as fast as possible; ``reward = v_forward - energy_weight * power``.
 
-    The observation is the target heading (the episode's initial heading, a horizontal unit
-    vector) in the head frame, so a policy can see that it has drifted off course and steer
-    back, as the goal task sees its goal vector.
+    The observation is the target heading (the episode's initial body axis, from the centre of
+    mass to the head tip, a horizontal unit vector) in the head frame, so a policy can see
+    that it has drifted off course and steer back, as the goal task sees its goal vector.
     """
 
     name = "forward"

@@ -558,6 +558,8 @@ def test_goal_task_reports_success_rate(tmp_path):
 @pytest.mark.parametrize("shape", ["bezier", "modes", "joint"])
 def test_baseline_refuses_frozen_shape_families(shape, tmp_path, capsys):
     kwargs = {"shape": shape, "n_segments": N_SEGMENTS}
+    if shape != "joint":  # the static forms; the default travelling forms are gaits
+        kwargs["shape_kwargs"] = {"travelling": False}
     config = write_config(tmp_path / "c.yaml", tiny_config(env_kwargs=kwargs))
     code = run_cli("baseline", config)
     assert_one_line_error(capsys, code, "baseline", f"no scripted baseline for shape '{shape}'")
@@ -584,6 +586,31 @@ def test_report_compares_the_policy_with_the_baseline(run_copy, capsys):
     row = next(line for line in text.splitlines() if line.startswith("| episode return |"))
     assert f"{trained['mean_return']:.4g}" in row and f"{baseline['mean_return']:.4g}" in row
     assert run.learning_curve.read_bytes()[:4] == b"\x89PNG"
+    # the plain verdict: each episode's speed over the scripted mean, against the bar
+    from agents.report import verdict
+
+    v = verdict(trained, baseline)
+    fwd = trained["per_episode"][0]["metrics"]["forward_velocity"]
+    assert v["ratios"] == [pytest.approx(fwd / baseline["forward_velocity"])]
+    word = "BEATS" if v["every_episode_ok"] and v["mean_ok"] else "DOES NOT BEAT"
+    assert f"**The trained policy {word} the scripted gait**" in text
+
+
+def test_verdict_applies_both_bars():
+    from agents.report import verdict
+
+    baseline = {"forward_velocity": 0.5}
+
+    def trained(*v):
+        return {"per_episode": [{"metrics": {"forward_velocity": x}} for x in v]}
+
+    assert verdict(trained(0.5, 0.55), baseline)["mean_ok"]
+    good = verdict(trained(0.5, 0.55), baseline)
+    assert good["every_episode_ok"] and good["mean_ratio"] == pytest.approx(1.05)
+    low = verdict(trained(0.44, 0.7), baseline)  # mean 1.14x but one episode at 0.88x
+    assert low["mean_ok"] and not low["every_episode_ok"]
+    assert not verdict(trained(0.46, 0.47), baseline)["mean_ok"]
+    assert verdict(trained(0.5), {"forward_velocity": 0.0}) is None
 
 
 def test_report_without_eval_files_says_what_to_run(run_copy):

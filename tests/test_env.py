@@ -56,7 +56,8 @@ def test_spaces_info_and_reward_terms(shape):
     assert info["body_lengths_per_s"] == pytest.approx(
         info["forward_velocity"] / env.unwrapped.body_length
     )
-    assert ("slip_ratio" in info) == (shape in ("serpenoid", "sidewinding"))
+    # every family with a travelling wave reports its slip (rolling and joint have none)
+    assert ("slip_ratio" in info) == (shape not in ("rolling", "joint"))
     assert ("wave_speed" in info) == ("slip_ratio" in info)
     if "slip_ratio" in info:
         assert info["slip_ratio"] == pytest.approx(info["horizontal_speed"] / info["wave_speed"])

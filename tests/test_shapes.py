@@ -16,8 +16,13 @@ KWARGS = {
     "serpenoid": [{}],
     "sidewinding": [{}],
     "rolling": [{}],
-    "bezier": [{}, {"degree": 1}, {"degree": 2}, {"degree": 6}],
-    "modes": [{}, {"n_yaw": 1, "n_pitch": 0}, {"n_yaw": 5, "n_pitch": 4}],
+    "bezier": [{}, {"degree": 1}, {"degree": 2}, {"degree": 6}, {"travelling": False}],
+    "modes": [
+        {},
+        {"n_yaw": 1, "n_pitch": 0},
+        {"n_yaw": 5, "n_pitch": 4},
+        {"travelling": False},
+    ],
 }
 CASES = [(name, kw) for name in sorted(FAMILIES) for kw in KWARGS[name]]
 
@@ -56,15 +61,18 @@ def test_dimensions_and_flags(case):
     assert fam.dim == len(fam.params) > 0
     assert all(p.low < p.high for p in fam.params)
     assert len({p.name for p in fam.params}) == fam.dim
+    travelling = kw.get("travelling", True)
     expected_dim = {
         "serpenoid": 4,
         "sidewinding": 5,
         "rolling": 2,
-        "bezier": 3 * kw.get("degree", 4),
-        "modes": kw.get("n_yaw", 3) + kw.get("n_pitch", 2),
+        "bezier": 3 * kw.get("degree", 4) + travelling,
+        "modes": kw.get("n_yaw", 3) + kw.get("n_pitch", 2) + travelling,
     }[name]
     assert fam.dim == expected_dim
-    assert fam.has_phase == (name in ("serpenoid", "sidewinding", "rolling"))
+    # every family has a gait phase except the static forms
+    assert fam.has_phase == travelling
+    assert (fam.params[-1].name == "frequency") == travelling
     assert fam.phase_drives_roll == (name == "rolling")
 
 
@@ -261,7 +269,7 @@ def test_sidewinding_waves_travel_together(freq):
 
 def test_families_without_phase():
     for name in ("bezier", "modes"):
-        fam = make_family(name, 8, 1.0)
+        fam = make_family(name, 8, 1.0, travelling=False)
         p = fam.from_normalized(np.zeros(fam.dim))
         assert not fam.has_phase
         np.testing.assert_array_equal(fam.phase_rate(p), [0.0])
@@ -289,7 +297,7 @@ def test_rolling_is_an_arc_with_the_given_bend():
 
 
 def test_bezier_family_control_points():
-    fam = make_family("bezier", 8, 2.0, degree=3)
+    fam = make_family("bezier", 8, 2.0, degree=3, travelling=False)
     u = np.zeros(9)
     curve = fam.curve(fam.from_normalized(u))
     assert isinstance(curve, BezierCurve)
@@ -306,7 +314,7 @@ def test_bezier_family_control_points():
 
 
 def test_modes_curvature_is_the_modal_sum():
-    fam = make_family("modes", 8, 1.0, n_yaw=3, n_pitch=2)
+    fam = make_family("modes", 8, 1.0, n_yaw=3, n_pitch=2, travelling=False)
     a = np.array([2.0, -1.0, 0.5, 1.5, -0.7])
     curve = fam.curve(a)
     h = curve.length / curve.n_steps
@@ -320,7 +328,7 @@ def test_modes_curvature_is_the_modal_sum():
     np.testing.assert_allclose(w[:, 1], pitch, atol=5e-3)
     np.testing.assert_allclose(w[:, 0], 0.0, atol=5e-3)
     # yaw only: exact step means of the modal sum
-    planar = make_family("modes", 8, 1.0, n_yaw=3, n_pitch=0).curve(a[:3])
+    planar = make_family("modes", 8, 1.0, n_yaw=3, n_pitch=0, travelling=False).curve(a[:3])
     nodes = np.arange(planar.n_steps + 1) * h
     integral = a[0] * nodes + a[1] * np.sin(np.pi * nodes) / np.pi
     integral = integral + a[2] * np.sin(2 * np.pi * nodes) / (2 * np.pi)
@@ -328,3 +336,50 @@ def test_modes_curvature_is_the_modal_sum():
     kmax = 1.2 * 8 / 1.0
     assert fam.params[0].high == pytest.approx(kmax / 3)
     assert fam.params[3].high == pytest.approx(kmax / 2)
+
+
+def bending_rates(fam, params, phase, s):
+    """The family's bending-rate function ``omega(s)`` for ``params`` at ``phase``."""
+    captured = {}
+    fam._integrated = lambda omega, batch: captured.setdefault("omega", omega)
+    try:
+        fam.curve(params, phase)
+    finally:
+        del fam._integrated
+    return captured["omega"](np.asarray(s, dtype=float))
+
+
+def test_travelling_modes_shift_the_static_pattern_towards_the_tail():
+    static = make_family("modes", 8, 1.0, travelling=False)
+    moving = make_family("modes", 8, 1.0)
+    a = np.array([2.0, -1.0, 0.5, 1.5, -0.7])
+    s = np.linspace(0.3, 1.9, 40)
+    for phase in (0.0, 1.0, np.pi):
+        shift = phase / np.pi  # 2 L per cycle, L = 1
+        w_moving = bending_rates(moving, np.append(a, 0.5), phase, s)
+        w_static = bending_rates(static, a, 0.0, s - shift)
+        np.testing.assert_allclose(w_moving, w_static, atol=1e-9)
+    p = moving.from_normalized(np.full(moving.dim, 0.5))
+    assert moving.wave_speed(p)[0] == pytest.approx(p[-1] * 2.0)
+    assert moving.phase_rate(p)[0] == pytest.approx(2 * np.pi * p[-1])
+
+
+def test_travelling_bezier_starts_as_the_bezier_and_repeats_its_bend():
+    fam = make_family("bezier", 8, 1.0)
+    rng = np.random.default_rng(2)
+    for _ in range(3):
+        p = fam.from_normalized(rng.uniform(-0.7, 0.7, fam.dim))
+        p[1] = p[2] = 0.0  # P_1 on the x axis: the Bezier starts along +x like the rebuilt curve
+        bez = fam._bezier(p[None])
+        t = np.linspace(0.0, 1.0, 60)
+        pts = np.asarray(bez(t)).reshape(-1, 3)
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+        rebuilt = np.asarray(fam.curve(p, 0.0)(arc)).reshape(-1, 3)
+        # at phase 0 the travelling curve is the Bezier (to its sampling), in 3-D
+        np.testing.assert_allclose(rebuilt, pts, atol=2e-3)
+        period = fam.period(p)[0]
+        assert period == pytest.approx(arc[-1], rel=1e-3)
+        # a full cycle of phase shifts the pattern by one period: the same curve again
+        t2 = np.linspace(0.0, 1.5, 40)
+        np.testing.assert_allclose(fam.curve(p, 2 * np.pi)(t2), fam.curve(p, 0.0)(t2), atol=1e-9)
+        assert fam.wave_speed(p)[0] == pytest.approx(p[-1] * period)
