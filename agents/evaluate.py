@@ -24,6 +24,7 @@ from agents.errors import SnakeCLIError
 from agents.run import RunDir
 from agents.train import EVAL_SEED_OFFSET
 from agents.video import check_video_path, draw_text, overlay_line, write_video
+from snake_env.metrics import rollout
 
 #: ``info`` keys reported at the top level of the JSON (``None`` when the env lacks them).
 HEADLINE_METRICS: tuple[str, ...] = (
@@ -38,12 +39,6 @@ HEADLINE_METRICS: tuple[str, ...] = (
 LENGTH_DEPENDENT_SHAPES = ("joint",)
 
 Policy = Callable[[np.ndarray], np.ndarray]
-
-
-def _is_numeric(value: Any) -> bool:
-    return isinstance(value, int | float | np.integer | np.floating) and not isinstance(
-        value, bool | np.bool_
-    )
 
 
 def _nanmean(values: Sequence[float]) -> float:
@@ -65,7 +60,7 @@ def run_episodes(
     seed: int,
     record_first: bool = False,
 ) -> tuple[list[dict[str, Any]], list[np.ndarray]]:
-    """Run ``episodes`` episodes, episode ``i`` reset with seed ``seed + i``.
+    """Run ``episodes`` episodes with :func:`snake_env.metrics.rollout` (seeds ``seed + i``).
 
     Args:
         env: The environment (created with ``render_mode="rgb_array"`` if recording).
@@ -76,66 +71,32 @@ def run_episodes(
             of its numbers drawn in (time, forward speed in BL/s, power).
 
     Returns:
-        Per-episode records (seed, return, length, is_success, per-step-averaged metrics) and
-        the frames of the first episode (empty unless ``record_first``).
+        Per-episode records (seed, return, length, is_success, metrics as defined in
+        :mod:`snake_env.metrics`) and the frames of the first episode (empty unless
+        ``record_first``).
     """
     records: list[dict[str, Any]] = []
     frames: list[np.ndarray] = []
+    dt = float(getattr(env.unwrapped, "dt", 0.0))
+
+    def first_frame(e: gym.Env) -> None:
+        frames.append(draw_text(_frame(e), overlay_line(0.0, {})))
+
+    def frame(e: gym.Env, i: int, info: Mapping[str, Any]) -> None:
+        frames.append(draw_text(_frame(e), overlay_line((i + 1) * dt, info)))
+
     for episode in range(episodes):
         recording = record_first and episode == 0
-        obs, _ = env.reset(seed=seed + episode)
-        dt = float(getattr(env.unwrapped, "dt", 0.0))
-        if recording:
-            frames.append(draw_text(_frame(env), overlay_line(0.0, {})))
-        total = 0.0
-        length = 0
-        success: bool | None = None
-        steps: dict[str, list[float]] = {}
-        while True:
-            obs, reward, terminated, truncated, info = env.step(policy(obs))
-            total += float(reward)
-            length += 1
-            for key, value in info.items():
-                if key == "is_success":
-                    success = bool(value)
-                elif _is_numeric(value):
-                    steps.setdefault(key, []).append(float(value))
-            if recording:
-                frames.append(draw_text(_frame(env), overlay_line(length * dt, info)))
-            if terminated or truncated:
-                break
-        metrics = {key: _nanmean(values) for key, values in steps.items()}
-        _episode_ratios(env, metrics)
-        records.append(
-            {
-                "seed": seed + episode,
-                "return": total,
-                "length": length,
-                "is_success": success,
-                "metrics": metrics,
-            }
+        record = rollout(
+            env,
+            policy,
+            seed + episode,
+            on_reset=first_frame if recording else None,
+            on_step=frame if recording else None,
         )
+        record.pop("final_info")
+        records.append(record)
     return records, frames
-
-
-def _episode_ratios(env: gym.Env, metrics: dict[str, float]) -> None:
-    """Replace per-step mean ratios by ratios of the episode means.
-
-    Cost of transport becomes ``mean(P) / (m g |mean(v)|)`` and the slip ratio
-    ``mean(horizontal_speed) / mean(wave_speed)``: the per-step values are infinite or huge
-    whenever the snake (or the commanded wave) stands still for a step, so their means say
-    little.
-    """
-    if "slip_ratio" in metrics and "wave_speed" in metrics and "horizontal_speed" in metrics:
-        wave = metrics["wave_speed"]
-        metrics["slip_ratio"] = metrics["horizontal_speed"] / wave if wave > 1e-9 else math.inf
-    mass = getattr(getattr(env.unwrapped, "robot", None), "mass", None)
-    if mass is None or "power" not in metrics or "forward_velocity" not in metrics:
-        return
-    speed = abs(metrics["forward_velocity"])
-    metrics["cost_of_transport"] = (
-        metrics["power"] / (mass * 9.81 * speed) if speed > 1e-6 else float("inf")
-    )
 
 
 def _frame(env: gym.Env) -> np.ndarray:

@@ -52,6 +52,8 @@ import yaml
 
 from agents.config import DEFAULT_CONFIG
 from agents.evaluate import json_ready
+from snake_env.metrics import cost_of_transport, rollout
+from snake_env.robot import SEA_SNAKE
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG_DIR = ROOT / "configs" / "experiments"
@@ -71,9 +73,6 @@ DEFAULT_TIMESTEPS = 100_000
 EVAL_EPISODES = 10  # final evaluation of every forward policy and baseline
 GOAL_EVAL_EPISODES = 20
 EVAL_FIRST_SEED = 10_000  # the same episodes for every run (= seed 0's snake evaluate seeds)
-MAX_SPEED = 2.209  # rad/s, module speed limit (snake_env.robot.SEA_SNAKE)
-MAX_TORQUE = 7.0  # N m
-GRAVITY = 9.81
 #: Throughput assumed for scheduling before any run has been measured (env steps/s).
 ASSUMED_STEPS_PER_S = 120.0
 #: Below this speed on 8 segments (BL/s) a "speed kept" percentage means nothing.
@@ -272,21 +271,17 @@ def _check_stop() -> None:
 # ----------------------------------------------------------------------------------------------
 
 
-def _numeric(value: Any) -> bool:
-    return isinstance(value, int | float | np.integer | np.floating) and not isinstance(
-        value, bool | np.bool_
-    )
-
-
 def run_eval_episodes(
     env: Any, policy: Callable[[np.ndarray], np.ndarray], episodes: int, first_seed: int
 ) -> list[dict[str, Any]]:
-    """Deterministic episodes; per-step info means as in ``snake evaluate``, plus extras.
+    """Deterministic episodes by :func:`snake_env.metrics.rollout` (the metrics of ``snake
+    evaluate``), plus extras measured by a step hook.
 
     Extras per episode (joint states read with ``env.unwrapped.robot.joint_state()`` after
     every env step, i.e. sampled at the control rate):
 
-    - ``cot_episode``: mean power / (m g |mean forward velocity|) (``None`` if not moving).
+    - ``cot_episode`` and ``slip_ratio_episode``: the episode's cost of transport and slip
+      ratio as :mod:`snake_env.metrics` defines them (ratios of the episode means).
     - ``joint_jerk``: mean over joints and steps of |d^3 q / dt^3| by third differences of
       the joint angles at the control rate (rad/s^3).
     - ``max_joint_speed`` (rad/s) and ``max_torque`` (N m): maxima over joints and samples.
@@ -297,73 +292,41 @@ def run_eval_episodes(
     records = []
     for i in range(episodes):
         _check_stop()
-        obs, _ = env.reset(seed=first_seed + i)
-        q0, _, _ = u.robot.joint_state()
-        qs, dq_max, tau_max, over, samples = [q0], 0.0, 0.0, 0, 0
-        waves: list[float] = []
-        speeds: list[float] = []
-        steps: dict[str, list[float]] = {}
-        total, length, success = 0.0, 0, None
-        final_distance = None
-        while True:
-            obs, reward, terminated, truncated, info = env.step(policy(obs))
-            total += float(reward)
-            length += 1
-            q, dq, tau = u.robot.joint_state()
-            qs.append(q)
-            dq_max = max(dq_max, float(np.max(np.abs(dq))))
-            over += int(np.sum(np.abs(dq) > 1.05 * MAX_SPEED))
-            samples += dq.size
-            wave = float(u.controller.wave_speed())
-            if np.isfinite(wave):
-                waves.append(abs(wave))
-                speeds.append(float(np.linalg.norm(u.robot.com_state()[1][:2])))
-            tau_max = max(tau_max, float(np.max(np.abs(tau))))
-            for key, value in info.items():
-                if key == "is_success":
-                    success = bool(value)
-                elif isinstance(value, bool | np.bool_):  # fit_failed, limit_clipped, ...
-                    steps.setdefault(key, []).append(float(value))
-                elif _numeric(value):
-                    steps.setdefault(key, []).append(float(value))
-            if "distance_to_goal" in info:
-                final_distance = float(info["distance_to_goal"])
-            if terminated or truncated:
-                break
-        metrics = {}
-        for key, values in steps.items():
-            arr = np.asarray(values, float)
-            finite = arr[~np.isnan(arr)]
-            metrics[key] = float(finite.mean()) if finite.size else float("nan")
-        q_arr = np.asarray(qs)
+        probe: dict[str, Any] = {"qs": [], "dq_max": 0.0, "tau_max": 0.0, "over": 0, "n": 0}
+
+        def on_reset(e: Any, probe: dict[str, Any] = probe) -> None:
+            probe["qs"].append(e.unwrapped.robot.joint_state()[0])
+
+        def on_step(e: Any, _i: int, _info: Mapping[str, Any], probe: dict = probe) -> None:
+            q, dq, tau = e.unwrapped.robot.joint_state()
+            probe["qs"].append(q)
+            probe["dq_max"] = max(probe["dq_max"], float(np.max(np.abs(dq))))
+            probe["over"] += int(np.sum(np.abs(dq) > 1.05 * SEA_SNAKE.max_speed))
+            probe["n"] += dq.size
+            probe["tau_max"] = max(probe["tau_max"], float(np.max(np.abs(tau))))
+
+        rec = rollout(env, policy, first_seed + i, on_reset=on_reset, on_step=on_step)
+        final = rec.pop("final_info")
+        q_arr = np.asarray(probe["qs"])
         jerk = (
             float(np.mean(np.abs(np.diff(q_arr, 3, axis=0)))) / dt**3
             if len(q_arr) > 3
             else float("nan")
         )
-        v = metrics.get("forward_velocity", float("nan"))
-        power = metrics.get("power", float("nan"))
-        weight = float(u.robot.mass) * GRAVITY
-        cot = power / (weight * abs(v)) if abs(v) > 1e-6 else float("nan")
-        records.append(
+        metrics = rec["metrics"]
+        rec.update(
             {
-                "seed": first_seed + i,
-                "return": total,
-                "length": length,
-                "is_success": success,
-                "time_to_goal_s": length * dt if success else None,
-                "final_distance": final_distance,
-                "metrics": metrics,
-                "cot_episode": cot,
-                "slip_ratio_episode": float(np.mean(speeds) / np.mean(waves))
-                if waves and np.mean(waves) > 1e-9
-                else None,
+                "time_to_goal_s": rec["length"] * dt if rec["is_success"] else None,
+                "final_distance": final.get("distance_to_goal"),
+                "cot_episode": metrics.get("cost_of_transport"),
+                "slip_ratio_episode": metrics.get("slip_ratio"),
                 "joint_jerk": jerk,
-                "max_joint_speed": dq_max,
-                "joint_speed_over_limit_frac": over / max(samples, 1),
-                "max_torque": tau_max,
+                "max_joint_speed": probe["dq_max"],
+                "joint_speed_over_limit_frac": probe["over"] / max(probe["n"], 1),
+                "max_torque": probe["tau_max"],
             }
         )
+        records.append(rec)
     return records
 
 
@@ -374,10 +337,10 @@ def _nanmean(values: Sequence[Any]) -> float:
 
 
 def _cot(power: float | None, mass: float, v: float | None) -> float:
-    """Cost of transport of a policy: mean power / (m g |mean forward velocity|)."""
-    if power is None or v is None or not math.isfinite(v) or abs(v) <= 1e-6:
+    """Cost of transport (:func:`snake_env.metrics.cost_of_transport`; NaN when unknown)."""
+    if power is None or v is None or not math.isfinite(v):
         return float("nan")
-    return float(power) / (mass * GRAVITY * abs(float(v)))
+    return cost_of_transport(float(power), mass, float(v))
 
 
 def _std_error(e: Mapping[str, Any]) -> float | None:
@@ -1604,7 +1567,7 @@ def limits_line(runs: Sequence[Mapping[str, Any]]) -> str:
     over = []
     for r in runs:
         e = r.get("evaluation") or {}
-        if (e.get("max_joint_speed") or 0) > 1.05 * MAX_SPEED:
+        if (e.get("max_joint_speed") or 0) > 1.05 * SEA_SNAKE.max_speed:
             over.append(
                 f"{r['_file'][:-5]} {_fmt(e['max_joint_speed'], 2)} rad/s "
                 f"({100 * (e.get('joint_speed_over_limit_frac') or 0):.1f}% of samples)"
@@ -1612,12 +1575,13 @@ def limits_line(runs: Sequence[Mapping[str, Any]]) -> str:
     torque = max(((r.get("evaluation") or {}).get("max_torque") or 0) for r in runs)
     if not over:
         return (
-            f"- **Limits.** Every measured joint speed stayed within 1.05 x {MAX_SPEED} rad/s; "
-            f"the largest motor torque was {_fmt(torque, 2)} N m (limit {MAX_TORQUE})."
+            "- **Limits.** Every measured joint speed stayed within 1.05 x "
+            f"{SEA_SNAKE.max_speed} rad/s; "
+            f"the largest motor torque was {_fmt(torque, 2)} N m (limit {SEA_SNAKE.max_torque})."
         )
     return (
-        f"- **Limits.** The motor torque never exceeded {MAX_TORQUE} N m (largest "
-        f"{_fmt(torque, 2)}); the motors aim for at most {MAX_SPEED} rad/s (PyBullet "
+        f"- **Limits.** The motor torque never exceeded {SEA_SNAKE.max_torque} N m (largest "
+        f"{_fmt(torque, 2)}); the motors aim for at most {SEA_SNAKE.max_speed} rad/s (PyBullet "
         "`maxVelocity`) and the set points are rate-limited to it. The *measured* joint "
         "speeds (PyBullet joint velocity after each control step) still exceed the limit "
         "now and then: "

@@ -20,12 +20,12 @@ from gymnasium.utils import EzPickle
 from snake_env import render as look
 from snake_env.bullet import connect, pybullet, quiet_stdout
 from snake_env.control import SETPOINTS, SHAPES, TargetInterpolator, make_controller
+from snake_env.metrics import GRAVITY, cost_of_transport, slip_ratio
 from snake_env.robot import SEA_SNAKE, SnakeRobot
 from snake_env.tasks import TASKS, SnakeState
 
 ArrayF = np.ndarray
 
-GRAVITY = 9.81
 MAX_SPEED = 5.0  # m/s: faster than this is a physics blow-up
 MAX_RISE = 0.5  # m: a COM this far above its height at reset is a physics blow-up
 MAX_JOINT_SPEED_OBS = 20.0  # rad/s, observation bound (motors top out at 2.2 rad/s)
@@ -35,13 +35,6 @@ RESET_CLEARANCE = 0.002  # m, gap between the ground and the body's lowest point
 GLOBAL_CFM = 1e-6
 #: ``solver`` argument -> PyBullet ``constraintSolverType`` (``None``: PyBullet's default).
 SOLVERS = {"dantzig": pybullet.CONSTRAINT_SOLVER_LCP_DANTZIG, "pgs": None}
-
-
-def _ratio(num: float, den: float) -> float:
-    """``num / den`` that is ``inf`` (or 0 for ``0 / 0``) when the denominator vanishes."""
-    if den > 1e-9:
-        return float(num / den)
-    return 0.0 if abs(num) < 1e-9 else float("inf")
 
 
 class SnakeEnv(gym.Env, EzPickle):
@@ -463,13 +456,13 @@ class SnakeEnv(gym.Env, EzPickle):
             "body_lengths_per_s": v / self.body_length,
             "power": power,
             "horizontal_speed": speed,
-            "cost_of_transport": _ratio(power, self.robot.mass * GRAVITY * abs(v)),
+            "cost_of_transport": cost_of_transport(power, self.robot.mass, v),
             "physics_blowup": blown,
             **cinfo,
         }
         if np.isfinite(wave):
             info["wave_speed"] = abs(wave)
-            info["slip_ratio"] = _ratio(speed, abs(wave))
+            info["slip_ratio"] = slip_ratio(speed, wave)
         terminated = False
         if self.task_name == "goal":
             info["distance_to_goal"] = self.task.distance(state)

@@ -691,20 +691,3 @@ def test_help_lists_the_options(command, options, capsys):
     out = capsys.readouterr().out
     for option in options:
         assert option in out, option
-
-
-def test_episode_slip_and_cost_of_transport_are_ratios_of_episode_means():
-    from types import SimpleNamespace
-
-    from agents.evaluate import _episode_ratios
-
-    env = SimpleNamespace(unwrapped=SimpleNamespace(robot=SimpleNamespace(mass=2.0)))
-    # a wave that nearly stopped for one step made the per-step slip mean huge
-    metrics = {"slip_ratio": 250.0, "horizontal_speed": 0.3, "wave_speed": 0.6,
-               "power": 3.0, "forward_velocity": -0.25, "cost_of_transport": 99.0}  # fmt: skip
-    _episode_ratios(env, metrics)
-    assert metrics["slip_ratio"] == pytest.approx(0.5)
-    assert metrics["cost_of_transport"] == pytest.approx(3.0 / (2.0 * 9.81 * 0.25))
-    still = {"slip_ratio": 1.0, "horizontal_speed": 0.1, "wave_speed": 0.0}
-    _episode_ratios(env, still)
-    assert still["slip_ratio"] == float("inf")

@@ -1,0 +1,83 @@
+"""One definition of every metric and one episode runner (snake_env.metrics)."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import snake_env  # noqa: F401  (registers the ids)
+from snake_env.metrics import (
+    GRAVITY,
+    cost_of_transport,
+    episode_metrics,
+    ratio,
+    rollout,
+    slip_ratio,
+)
+
+
+def test_ratio_convention_standing_still_is_infinite():
+    assert ratio(3.0, 2.0) == 1.5
+    assert ratio(1.0, 0.0) == math.inf
+    assert ratio(0.0, 0.0) == 0.0
+    assert cost_of_transport(3.0, 2.0, -0.25) == pytest.approx(3.0 / (2.0 * GRAVITY * 0.25))
+    assert cost_of_transport(3.0, 2.0, 0.0) == math.inf
+    assert slip_ratio(0.3, -0.6) == pytest.approx(0.5)
+    assert slip_ratio(0.1, 0.0) == math.inf
+
+
+def test_episode_slip_and_cost_of_transport_are_ratios_of_episode_means():
+    # a wave that nearly stopped for one step makes the per-step slip mean huge
+    steps = {
+        "slip_ratio": [0.5, 500.0],
+        "horizontal_speed": [0.3, 0.3],
+        "wave_speed": [0.6, 0.6],
+        "power": [2.0, 4.0],
+        "forward_velocity": [-0.25, -0.25],
+        "cost_of_transport": [1.0, 197.0],
+        "fit_failed": [0.0, 1.0],
+        "distance_to_goal": [float("nan"), 0.4],
+    }
+    m = episode_metrics(steps, mass=2.0)
+    assert m["slip_ratio"] == pytest.approx(0.5)
+    assert m["cost_of_transport"] == pytest.approx(3.0 / (2.0 * GRAVITY * 0.25))
+    assert m["fit_failed"] == 0.5  # booleans are fractions of steps
+    assert m["distance_to_goal"] == 0.4  # NaN steps are ignored
+    still = episode_metrics({"power": [1.0], "forward_velocity": [0.0]}, mass=2.0)
+    assert still["cost_of_transport"] == math.inf
+
+
+def test_rollout_is_the_step_means_of_info_and_calls_its_hooks():
+    env = gym.make("snake_env:SnakeForward-v2", n_segments=4, max_episode_steps=12)
+    action = np.full(env.action_space.shape, 0.3, dtype=np.float32)
+    seen = []
+    rec = rollout(
+        env,
+        lambda _obs: action,
+        5,
+        on_reset=lambda e: seen.append("reset"),
+        on_step=lambda e, i, info: seen.append(i),
+    )
+    assert seen == ["reset", *range(12)]
+    env.reset(seed=5)
+    infos, total = [], 0.0
+    for _ in range(12):
+        _, reward, _, _, info = env.step(action)
+        infos.append(info)
+        total += reward
+    assert rec["length"] == 12 and rec["return"] == pytest.approx(total)
+    fwd = np.mean([i["forward_velocity"] for i in infos])
+    assert rec["metrics"]["forward_velocity"] == pytest.approx(fwd)
+    assert rec["metrics"]["limit_clipped"] == pytest.approx(
+        np.mean([i["limit_clipped"] for i in infos])
+    )
+    power = np.mean([i["power"] for i in infos])
+    mass = env.unwrapped.robot.mass
+    assert rec["metrics"]["cost_of_transport"] == pytest.approx(power / (mass * GRAVITY * abs(fwd)))
+    # the env's per-step value is the same definition
+    last = infos[-1]
+    assert last["cost_of_transport"] == pytest.approx(
+        cost_of_transport(last["power"], mass, last["forward_velocity"])
+    )
+    assert rec["is_success"] is None  # the forward task reports no success
