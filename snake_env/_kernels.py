@@ -632,3 +632,35 @@ def speed_limited_hermite(
                 d = -max_step
             c += d
             out[i, j] = c
+
+
+@njit(**_JIT)
+def parallel_transport(unit: np.ndarray, first: np.ndarray, out: np.ndarray) -> None:
+    """Carry the normal ``first`` ``(B, 3)`` along unit tangents ``unit`` ``(B, m, 3)``.
+
+    ``out[b, i]`` is ``out[b, i - 1]`` rotated by the rotation that takes tangent ``i - 1`` to
+    tangent ``i`` (Rodrigues, about their cross product), re-orthogonalized against tangent
+    ``i`` and normalized: the y axis of a rotation-minimizing (Bishop) frame.
+    """
+    B, m = unit.shape[0], unit.shape[1]
+    for b in range(B):
+        vx, vy, vz = first[b, 0], first[b, 1], first[b, 2]
+        out[b, 0, 0], out[b, 0, 1], out[b, 0, 2] = vx, vy, vz
+        for i in range(1, m):
+            ax, ay, az = unit[b, i - 1, 0], unit[b, i - 1, 1], unit[b, i - 1, 2]
+            bx, by, bz = unit[b, i, 0], unit[b, i, 1], unit[b, i, 2]
+            nx, ny, nz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+            sin = math.sqrt(nx * nx + ny * ny + nz * nz)
+            cos = ax * bx + ay * by + az * bz
+            if sin > 1e-12:
+                nx, ny, nz = nx / sin, ny / sin, nz / sin
+                dot = nx * vx + ny * vy + nz * vz
+                cx, cy, cz = ny * vz - nz * vy, nz * vx - nx * vz, nx * vy - ny * vx
+                vx = vx * cos + cx * sin + nx * dot * (1.0 - cos)
+                vy = vy * cos + cy * sin + ny * dot * (1.0 - cos)
+                vz = vz * cos + cz * sin + nz * dot * (1.0 - cos)
+            d = vx * bx + vy * by + vz * bz
+            vx, vy, vz = vx - d * bx, vy - d * by, vz - d * bz
+            n = math.sqrt(vx * vx + vy * vy + vz * vz)
+            vx, vy, vz = vx / n, vy / n, vz / n
+            out[b, i, 0], out[b, i, 1], out[b, i, 2] = vx, vy, vz

@@ -49,6 +49,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from snake_env._kernels import parallel_transport
 from snake_env.curves import BezierCurve, Curve, IntegratedCurve
 
 ArrayF = np.ndarray
@@ -181,22 +182,12 @@ def bishop_bending(
     ds = np.linalg.norm(np.diff(points, axis=1), axis=-1)
     s = np.concatenate([np.zeros((points.shape[0], 1)), np.cumsum(ds, axis=1)], axis=1)
     B, m, _ = points.shape
-    y = np.zeros((B, m, 3))
     first = np.array([0.0, 1.0, 0.0]) - unit[:, 0, 1:2] * unit[:, 0]
     bad = np.linalg.norm(first, axis=-1) < 1e-6
     first[bad] = np.array([0.0, 0.0, 1.0]) - unit[bad, 0, 2:3] * unit[bad, 0]
-    y[:, 0] = first / np.linalg.norm(first, axis=-1, keepdims=True)
-    for i in range(1, m):
-        a, b = unit[:, i - 1], unit[:, i]
-        axis = np.cross(a, b)
-        sin = np.linalg.norm(axis, axis=-1, keepdims=True)
-        cos = np.sum(a * b, axis=-1, keepdims=True)
-        n = np.divide(axis, sin, out=np.zeros_like(axis), where=sin > 1e-12)
-        v = y[:, i - 1]
-        # Rodrigues rotation of the previous y about n by the angle between the tangents
-        rot = v * cos + np.cross(n, v) * sin + n * np.sum(n * v, axis=-1, keepdims=True) * (1 - cos)
-        rot -= np.sum(rot * b, axis=-1, keepdims=True) * b  # re-orthogonalize
-        y[:, i] = rot / np.linalg.norm(rot, axis=-1, keepdims=True)
+    first /= np.linalg.norm(first, axis=-1, keepdims=True)
+    y = np.empty((B, m, 3))
+    parallel_transport(np.ascontiguousarray(unit), first, y)
     z = np.cross(unit, y)
     omega = np.zeros((B, m, 3))
     omega[..., 2] = np.sum(k * y, axis=-1)  # turning towards +y is a rotation about +z
@@ -318,6 +309,7 @@ class Bezier(ShapeFamily):
         self.degree = int(degree)
         self.travelling = bool(travelling)
         self.has_phase = self.travelling
+        self._cache: tuple[bytes, tuple[ArrayF, ArrayF]] | None = None
         super().__init__(n_segments, length)
 
     def _make_params(self) -> tuple[Param, ...]:
@@ -349,9 +341,20 @@ class Bezier(ShapeFamily):
         return s[:, -1]
 
     def _bending(self, bez: BezierCurve) -> tuple[ArrayF, ArrayF]:
+        """Arc length and capped bending rates of the Bezier curves (cached for the last)."""
+        key = bez.control_points.tobytes()
+        if self._cache is not None and self._cache[0] == key:
+            return self._cache[1]
         t = np.broadcast_to(np.linspace(0.0, 1.0, self.SAMPLES), (bez.batch_size, self.SAMPLES))
         pts, der, acc = bez._eval_d2(np.ascontiguousarray(t))
-        return bishop_bending(pts, der, acc)
+        arc, rates = bishop_bending(pts, der, acc)
+        # a cusp of the Bezier has unbounded curvature: cap the bend at 1.2 rad per segment,
+        # the modes family's bound (the joints cannot follow more)
+        kmax = 1.2 * self.n_segments / self.length
+        mag = np.linalg.norm(rates, axis=-1, keepdims=True)
+        rates = rates * np.minimum(1.0, kmax / np.maximum(mag, 1e-12))
+        self._cache = (key, (arc, rates))
+        return arc, rates
 
     def wave_speed(self, params: ArrayF) -> ArrayF:
         """Travelling: ``frequency * period`` (m/s; > 0 head to tail); static: NaN."""
@@ -364,11 +367,6 @@ class Bezier(ShapeFamily):
         if not self.travelling:
             return bez
         arc, rates = self._bending(bez)
-        # a cusp of the Bezier has unbounded curvature: cap the bend at 1.2 rad per segment,
-        # the modes family's bound (the joints cannot follow more)
-        kmax = 1.2 * self.n_segments / self.length
-        mag = np.linalg.norm(rates, axis=-1, keepdims=True)
-        rates = rates * np.minimum(1.0, kmax / np.maximum(mag, 1e-12))
         period = arc[:, -1:]
         shift = (phase[:, None] / (2.0 * np.pi)) * period
         B = p.shape[0]
