@@ -6,8 +6,10 @@ PIP    := $(PY) -m pip
 STAMP  := $(VENV)/.installed-dev
 # torch must be pinned and installed first: an unpinned torch pulls a multi-GB CUDA build.
 TORCH  := torch==2.13.0
+# The scripted gait make train compares with: tuned once by CMA-ES (make tune-gait), committed.
+GAIT   := benchmarks/results/scripted/forward_serpenoid.json
 
-.PHONY: venv install test lint format train results clean fig2 fig-shapes bench
+.PHONY: venv install test lint format train tune-gait results clean fig2 fig-shapes bench
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -37,10 +39,14 @@ test-slow: $(STAMP)
 train: $(STAMP)
 	$(VENV)/bin/snake train configs/forward_ppo.yaml --run-dir runs/forward_ppo --overwrite
 	$(VENV)/bin/snake evaluate runs/forward_ppo --episodes 10 --json runs/forward_ppo/eval.json
-	$(VENV)/bin/snake baseline configs/forward_ppo.yaml --json runs/forward_ppo/baseline.json
+	$(VENV)/bin/snake baseline configs/forward_ppo.yaml --from $(GAIT) --json runs/forward_ppo/baseline.json
 	$(VENV)/bin/snake report runs/forward_ppo
 	@grep -m1 "scripted gait\*\*" runs/forward_ppo/report.md || true
 	@echo "Report: runs/forward_ppo/report.md"
+
+# Search the scripted reference gait again (128 CMA-ES evaluations of 2 full episodes; minutes).
+tune-gait: $(STAMP)
+	$(VENV)/bin/snake baseline configs/forward_ppo.yaml --json $(GAIT)
 
 # Issue 5 experiments (hours of CPU; not part of CI). Resumable: finished runs are skipped.
 results: $(STAMP)

@@ -281,3 +281,61 @@ def run_baseline(
         }
     )
     return result
+
+
+def evaluate_tuned(
+    cfg: Mapping[str, Any], tuned: Mapping[str, Any], *, episodes: int | None = None
+) -> dict[str, Any]:
+    """Evaluate a gait tuned earlier (a ``snake baseline --json`` result) without a search.
+
+    The tuned action is re-run on this config's evaluation seeds; the file must have been made
+    for the same env id and env kwargs (a gait tuned on another version or family is refused).
+
+    Args:
+        cfg: A resolved config (its ``seed`` and ``baseline.eval_episodes``).
+        tuned: The earlier result (``tuned_action``, ``env_id``, ``env_kwargs``, ...).
+        episodes: Override of ``baseline.eval_episodes``.
+
+    Returns:
+        The evaluation (schema of ``snake evaluate``) with the tuned parameters, optimizer and
+        budget of the earlier search, and ``"tuned_from"`` naming where they came from.
+    """
+    env_id, env_kwargs = cfg["env_id"], dict(cfg["env_kwargs"])
+    if tuned.get("env_id") != env_id or dict(tuned.get("env_kwargs") or {}) != env_kwargs:
+        raise SnakeCLIError(
+            f"the tuned gait was made for {tuned.get('env_id')} {tuned.get('env_kwargs')}, "
+            f"not {env_id} {env_kwargs}: tune it again with 'snake baseline CONFIG --json'"
+        )
+    if "tuned_action" not in tuned:
+        raise SnakeCLIError("not a 'snake baseline --json' result (no tuned_action)")
+    shape = check_scriptable(env_id, env_kwargs)
+    env = make_env(env_id, env_kwargs)
+    try:
+        action = np.asarray(tuned["tuned_action"], dtype=env.action_space.dtype)
+        if action.shape != env.action_space.shape:
+            raise SnakeCLIError(
+                f"the tuned action has shape {action.shape}, the env's is {env.action_space.shape}"
+            )
+        n = int(episodes or cfg["baseline"]["eval_episodes"])
+        first_seed = int(cfg["seed"] or 0) + EVAL_SEED_OFFSET
+        t0 = time.monotonic()
+        records, _ = run_episodes(env, lambda _obs: action, n, first_seed)
+    finally:
+        env.close()
+    result = summarize(records, env_id, env_kwargs)
+    keep = ("tuned_parameters", "tuned_action", "tuned_physical_parameters", "optimizer")
+    result.update({k: tuned[k] for k in keep if k in tuned})
+    result.update(
+        {
+            "policy": "scripted gait: constant action tuned by CMA-ES (re-evaluated)",
+            "shape": shape,
+            "first_seed": first_seed,
+            "budget": tuned.get("budget"),
+            "best_search_return": tuned.get("best_search_return"),
+            "search_time_s": 0.0,
+            "tuned_search_time_s": tuned.get("search_time_s"),
+            "tuned_provenance": tuned.get("provenance"),
+            "time_s": round(time.monotonic() - t0, 3),
+        }
+    )
+    return result

@@ -217,6 +217,13 @@ def _build_parser() -> argparse.ArgumentParser:
         help="parallel search processes (overrides baseline.n_workers)",
     )
     baseline.add_argument("--seed", type=_nonnegative_int, help="random seed (overrides seed)")
+    baseline.add_argument(
+        "--from",
+        dest="tuned",
+        type=Path,
+        metavar="JSON",
+        help="skip the search: re-evaluate the gait tuned in this 'snake baseline --json' file",
+    )
     baseline.add_argument("-q", "--quiet", action="store_true", help="no per-generation lines")
 
     report = sub.add_parser(
@@ -338,18 +345,33 @@ def _cmd_baseline(args: argparse.Namespace) -> int:
 
     cfg, _ = _load_cfg(args.config)
     cfg = _apply_overrides(cfg, seed=args.seed)
-    result = run_baseline(
-        cfg,
-        budget=args.budget,
-        episodes=args.episodes,
-        n_workers=args.workers,
-        verbose=not args.quiet,
-    )
-    budget = result["budget"]
+    if args.tuned is not None:
+        import json
+
+        from agents.baseline import evaluate_tuned
+
+        if not args.tuned.is_file():
+            raise SnakeCLIError(f"--from: file not found: {args.tuned}")
+        try:
+            tuned = json.loads(args.tuned.read_text(encoding="utf-8"))
+        except json.JSONDecodeError as exc:
+            raise SnakeCLIError(f"--from: {args.tuned} is not JSON ({exc.msg})") from None
+        result = evaluate_tuned(cfg, tuned, episodes=args.episodes)
+        result["tuned_from"] = str(args.tuned)
+    else:
+        result = run_baseline(
+            cfg,
+            budget=args.budget,
+            episodes=args.episodes,
+            n_workers=args.workers,
+            verbose=not args.quiet,
+        )
+    budget = result.get("budget") or {}
+    how = "search" if args.tuned is None else f"re-evaluated from {args.tuned}, tuned with"
     title = (
-        f"scripted baseline on {result['env_id']} {result['env_kwargs']}: CMA-ES, "
-        f"{budget['evaluations_used']}/{budget['max_evaluations']} evaluations in "
-        f"{result['search_time_s']:.1f} s; {result['episodes']} deterministic episodes"
+        f"scripted baseline on {result['env_id']} {result['env_kwargs']}: CMA-ES {how} "
+        f"{budget.get('evaluations_used')}/{budget.get('max_evaluations')} evaluations; "
+        f"{result['episodes']} deterministic episodes"
     )
     print(format_table(result, title))
     params = ", ".join(f"{p:.3f}" for p in result["tuned_parameters"])

@@ -57,7 +57,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
         },
     },
     "n_envs": 2,
-    "total_timesteps": 32768,
+    "total_timesteps": 49152,
     "seed": 0,
     "eval_freq": 8192,
     "eval_episodes": 3,

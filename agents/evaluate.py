@@ -109,6 +109,31 @@ def _frame(env: gym.Env) -> np.ndarray:
     return frame
 
 
+def provenance() -> dict[str, Any]:
+    """What made a result: date (UTC), snake_env's commit (``git``, if a checkout) and version."""
+    import datetime as dt
+    import subprocess
+    from importlib.metadata import PackageNotFoundError, version
+
+    root = Path(__file__).resolve().parents[1]
+    try:
+        commit = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        commit = "unknown"
+    try:
+        pkg = version("snake_env")
+    except PackageNotFoundError:
+        pkg = "unknown"
+    now = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+    return {"date": now, "commit": commit, "snake_env": pkg}
+
+
 def summarize(
     records: Sequence[Mapping[str, Any]], env_id: str, env_kwargs: Mapping[str, Any]
 ) -> dict[str, Any]:
@@ -145,6 +170,7 @@ def summarize(
     out["metrics"] = metrics
     out["metrics_std"] = metrics_std
     out["per_episode"] = [dict(r) for r in records]
+    out["provenance"] = provenance()
     return out
 
 

@@ -538,6 +538,24 @@ def test_baseline_tunes_a_constant_action_and_reports_like_evaluate(tmp_path, ca
     assert data["returns"][0] == pytest.approx(total)
 
 
+def test_baseline_from_a_tuned_file_reevaluates_without_searching(tmp_path, capsys):
+    config = write_config(tmp_path / "c.yaml", tiny_config())
+    tuned, again = tmp_path / "tuned.json", tmp_path / "again.json"
+    assert run_cli("baseline", config, "--json", tuned, "--budget", "4", "-q") == 0
+    assert run_cli("baseline", config, "--from", tuned, "--json", again) == 0
+    a, b = json.loads(tuned.read_text()), json.loads(again.read_text())
+    assert b["returns"] == a["returns"]  # the same gait on the same seeds
+    assert b["tuned_action"] == a["tuned_action"] and b["search_time_s"] == 0.0
+    assert b["provenance"]["commit"] and b["tuned_provenance"] == a["provenance"]
+    # a gait tuned for another family is refused in one line
+    other = write_config(
+        tmp_path / "o.yaml", tiny_config(env_kwargs={"shape": "rolling", "n_segments": 3})
+    )
+    capsys.readouterr()
+    code = run_cli("baseline", other, "--from", tuned)
+    assert_one_line_error(capsys, code, "baseline", "tune it again")
+
+
 def test_baseline_search_is_the_same_with_parallel_workers():
     cfg = validate_config(tiny_config())
     serial = run_baseline(cfg, budget=8, episodes=1, n_workers=1, verbose=False)
