@@ -10,7 +10,7 @@ SnakeForward-v2:
     n_segments: 8
   normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
   n_envs: 2
-  n_timesteps: 32768
+  n_timesteps: 49152
   policy: MlpPolicy
   n_steps: 512
   batch_size: 128
