@@ -178,6 +178,13 @@ def _build_parser() -> argparse.ArgumentParser:
         help="panel size in pixels (default 400x300)",
     )
     compare.add_argument("--still", type=Path, metavar="PNG", help="also save the middle frame")
+    compare.add_argument(
+        "--stride",
+        type=_positive_int,
+        default=1,
+        metavar="K",
+        help="keep every K-th frame (smaller files; playback stays real time)",
+    )
     compare.add_argument("--json", type=Path, metavar="OUT", help="write the panels' metrics")
 
     baseline = sub.add_parser(
@@ -325,6 +332,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         width=args.size[0],
         height=args.size[1],
         still=args.still,
+        stride=args.stride,
     )
     for panel in result["panels"]:
         m = panel["metrics"]

@@ -108,6 +108,7 @@ def compare(
     width: int = 400,
     height: int = 300,
     still: Path | None = None,
+    stride: int = 1,
 ) -> dict[str, Any]:
     """Run every item on reset seed ``seed`` and write the side-by-side video.
 
@@ -120,6 +121,7 @@ def compare(
         width: Panel width in pixels.
         height: Panel height in pixels (a title strip is added above).
         still: Also write the middle frame as a PNG here.
+        stride: Keep every ``stride``-th frame (the default fps stays real time).
 
     Returns:
         ``{"video", "frames", "panels": [{"title", "env_id", "metrics", "length"}]}``.
@@ -159,9 +161,12 @@ def compare(
                 "metrics": rec["metrics"],
             }
         )
+    if stride < 1:
+        raise SnakeCLIError(f"--stride must be >= 1, got {stride}")
     n = max(len(p) for p in panels)
-    frames = [side_by_side([p[min(i, len(p) - 1)] for p in panels]) for i in range(n)]
-    writer = write_video(frames, video, fps or rate or 10.0)
+    frames = [side_by_side([p[min(i, len(p) - 1)] for p in panels]) for i in range(0, n, stride)]
+    n = len(frames)
+    writer = write_video(frames, video, fps or (rate or 10.0) / stride)
     if still is not None:
         from PIL import Image
 

@@ -499,6 +499,13 @@ def test_compare_puts_policies_side_by_side_on_one_seed(trained_run, tmp_path, c
     env.reset(seed=3)
     total = sum(env.step(action)[1] for _ in range(EPISODE_STEPS))
     assert data["panels"][1]["return"] == pytest.approx(total)
+    # a stride keeps every k-th frame and the playback real time
+    short = tmp_path / "short.gif"
+    args = ["--video", short, "--size", "64x48", "--stride", "4"]
+    assert run_cli("compare", baseline, *args) == 0
+    with Image.open(short) as gif:
+        assert gif.n_frames == len(range(0, EPISODE_STEPS + 1, 4))
+        assert gif.info["duration"] == 400  # 4 control steps of 0.1 s per frame
 
 
 # --------------------------------------------------------------- baseline ----------------
