@@ -91,14 +91,10 @@ def format_physical(physical: dict[str, dict[str, Any]]) -> str:
     return ", ".join(parts)
 
 
-def check_scriptable(env_id: str, env_kwargs: Mapping[str, Any]) -> str | None:
-    """Raise if the env's action has no gait phase (no scripted gait); return the family."""
-    env = make_env(env_id, env_kwargs)
-    try:
-        shape = getattr(env.unwrapped, "shape", None)
-        controller = getattr(env.unwrapped, "controller", None)
-    finally:
-        env.close()
+def check_scriptable(env: gym.Env, env_kwargs: Mapping[str, Any]) -> str | None:
+    """Raise if ``env``'s action has no gait phase (no scripted gait); return the family."""
+    shape = getattr(env.unwrapped, "shape", None)
+    controller = getattr(env.unwrapped, "controller", None)
     if controller is not None and not controller.has_phase:
         raise SnakeCLIError(
             f"no scripted baseline for shape {shape!r} with shape_kwargs "
@@ -142,12 +138,13 @@ def run_baseline(
     if opts["budget"] < 2:
         raise SnakeCLIError(f"--budget must be >= 2, got {opts['budget']}")
     env_id, env_kwargs = cfg["env_id"], dict(cfg["env_kwargs"])
-    shape = check_scriptable(env_id, env_kwargs)
-
     probe = make_env(env_id, env_kwargs)
-    action_space = probe.action_space
-    family = _shape_family(probe)
-    probe.close()
+    try:
+        shape = check_scriptable(probe, env_kwargs)
+        action_space = probe.action_space
+        family = _shape_family(probe)
+    finally:
+        probe.close()
     if not isinstance(action_space, gym.spaces.Box):
         raise SnakeCLIError(f"{env_id}: the baseline needs a Box action space, got {action_space}")
     low = np.broadcast_to(action_space.low, action_space.shape).astype(float).ravel()
@@ -308,9 +305,9 @@ def evaluate_tuned(
         )
     if "tuned_action" not in tuned:
         raise SnakeCLIError("not a 'snake baseline --json' result (no tuned_action)")
-    shape = check_scriptable(env_id, env_kwargs)
     env = make_env(env_id, env_kwargs)
     try:
+        shape = check_scriptable(env, env_kwargs)
         action = np.asarray(tuned["tuned_action"], dtype=env.action_space.dtype)
         if action.shape != env.action_space.shape:
             raise SnakeCLIError(
