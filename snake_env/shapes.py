@@ -454,18 +454,17 @@ class Modes(ShapeFamily):
         length = self.length
         shift = (phase / np.pi * length)[:, None, None] if self.travelling else 0.0
 
+        def modal(weights: ArrayF, arg: ArrayF) -> ArrayF:
+            # sum_i w_i cos(i arg): weights (B, n), arg (B or 1, 1, m) -> (B, m)
+            basis = np.cos(np.arange(weights.shape[1])[None, :, None] * arg)
+            return np.sum(weights[:, :, None] * basis, axis=1)
+
         def omega(s: ArrayF) -> ArrayF:
             out = np.zeros((p.shape[0], s.size, 3))
-            arg = np.pi * (s[None, None, :] - shift) / length  # (B or 1, 1, m)
-            basis_y = np.cos(np.arange(ny)[None, :, None] * arg)  # (B or 1, ny, m)
-            out[..., 2] = np.einsum(
-                "bi,bim->bm", a, np.broadcast_to(basis_y, (p.shape[0], ny, s.size))
-            )
+            arg = np.pi * (s[None, None, :] - shift) / length
+            out[..., 2] = modal(a, arg)
             if npitch:
-                basis_p = np.cos(np.arange(npitch)[None, :, None] * arg)
-                out[..., 1] = np.einsum(
-                    "bj,bjm->bm", c, np.broadcast_to(basis_p, (p.shape[0], npitch, s.size))
-                )
+                out[..., 1] = modal(c, arg)
             return out
 
         return self._integrated(omega, p.shape[0])
