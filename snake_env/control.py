@@ -91,6 +91,8 @@ class ShapeController(Controller):
         link_lengths: the chain's ``L_1..L_{N-1}``.
         joint_limits: ``(lower, upper)`` of the ``2 (M - 1)`` physical joints.
         theta_x0: roll objective for families whose phase does not drive the roll.
+        gait_rate: compute :attr:`target_rate` (one more fit per step); off when the set
+            points do not use it (``"smoothstep"``).
     """
 
     def __init__(
@@ -99,8 +101,10 @@ class ShapeController(Controller):
         link_lengths: ArrayF,
         joint_limits: tuple[ArrayF, ArrayF],
         theta_x0: float | str = "upright",
+        gait_rate: bool = True,
     ) -> None:
         self.family = family
+        self.gait_rate = bool(gait_rate)
         self.name = family.name
         self.action_dim = family.dim
         self.has_phase = family.has_phase
@@ -154,9 +158,10 @@ class ShapeController(Controller):
         """Joint velocity along the gait at ``targets``: ``d targets / d phase * phase rate``.
 
         A forward difference over a phase step of ``PHASE_STEP`` rad (one more fit, warm
-        started from the current one); None without a phase or at zero frequency.
+        started from the current one); None without a phase, at zero frequency or when
+        ``gait_rate`` is off.
         """
-        if not self.has_phase:
+        if not (self.has_phase and self.gait_rate):
             return None
         rate = float(self.family.phase_rate(params)[0])
         if rate == 0.0:
@@ -206,8 +211,13 @@ def make_controller(
     link_lengths: ArrayF,
     joint_limits: tuple[ArrayF, ArrayF],
     shape_kwargs: dict | None = None,
+    gait_rate: bool = True,
 ) -> Controller:
-    """Build the controller for ``shape`` (one of :data:`SHAPES`)."""
+    """Build the controller for ``shape`` (one of :data:`SHAPES`).
+
+    ``gait_rate``: shape controllers report the joints' velocity along the gait
+    (:attr:`Controller.target_rate`), which only ``"continuous"`` set points use.
+    """
     if shape not in SHAPES:
         raise ValueError(f"unknown shape {shape!r}; choose from {SHAPES}")
     if shape == "joint":
@@ -215,7 +225,7 @@ def make_controller(
             raise ValueError(f"shape 'joint' takes no shape_kwargs, got {sorted(shape_kwargs)}")
         return JointController(joint_limits)
     family = make_family(shape, n_segments, body_length, **(shape_kwargs or {}))
-    return ShapeController(family, link_lengths, joint_limits)
+    return ShapeController(family, link_lengths, joint_limits, gait_rate=gait_rate)
 
 
 #: Set-point profiles between control knots (the env's ``setpoints`` argument).

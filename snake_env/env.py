@@ -284,6 +284,7 @@ class SnakeEnv(gym.Env, EzPickle):
             robot.link_lengths,
             robot.joint_limits,
             shape_kwargs,
+            gait_rate=setpoints == "continuous",
         )
         self.interp = TargetInterpolator(
             self.frame_skip, 1.0 / self.physics_hz, robot.spec.max_speed, setpoints
@@ -485,7 +486,7 @@ class SnakeEnv(gym.Env, EzPickle):
         c = self.client
         c.resetDebugVisualizerCamera(dist, yaw, pitch, target)
         if len(self._trail) >= 2:
-            a, b = (np.array([p[0], p[1], 0.003]) for p in list(self._trail)[-2:])
+            a, b = (np.array([p[0], p[1], look.TRAIL_HEIGHT]) for p in list(self._trail)[-2:])
             rgb = [x / 255 for x in look.TRAIL_RGB]
             c.addUserDebugLine(a, b, rgb, lineWidth=2, lifeTime=look.TRAIL_SECONDS)
 
@@ -499,21 +500,27 @@ class SnakeEnv(gym.Env, EzPickle):
         self._check_open()
         if self.render_mode != "rgb_array":
             return None
-        state = self._state if self._state is not None else self._measure(0.0, None)
-        target, dist, yaw, pitch = look.camera_pose(self.camera, state.com, self.body_length)
         c, w, h = self.client, self.render_width, self.render_height
-        view = c.computeViewMatrixFromYawPitchRoll(target, dist, yaw, pitch, 0.0, 2)
-        proj = c.computeProjectionMatrixFOV(60.0, w / h, look.NEAR, look.FAR)
+        view, proj = self.camera_matrices()
         _, _, rgba, depth, _ = c.getCameraImage(
             w, h, view, proj, renderer=pybullet.ER_TINY_RENDERER
         )
         frame = np.asarray(rgba, dtype=np.uint8).reshape(h, w, 4)[:, :, :3].copy()
         if len(self._trail) >= 2:
             pts = np.array(self._trail)
-            pts[:, 2] = 0.003  # on the ground, under the body
+            pts[:, 2] = look.TRAIL_HEIGHT  # on the ground, under the body
             pix = look.project(pts, view, proj, w, h)
             look.draw_trail(frame, look.linear_depth(depth).reshape(h, w), pix)
         return frame
+
+    def camera_matrices(self) -> tuple[list, list]:
+        """PyBullet view and projection matrices of the ``rgb_array`` camera right now."""
+        state = self._state if self._state is not None else self._measure(0.0, None)
+        target, dist, yaw, pitch = look.camera_pose(self.camera, state.com, self.body_length)
+        c = self.client
+        view = c.computeViewMatrixFromYawPitchRoll(target, dist, yaw, pitch, 0.0, 2)
+        aspect = self.render_width / self.render_height
+        return view, c.computeProjectionMatrixFOV(60.0, aspect, look.NEAR, look.FAR)
 
     # -- lifetime --------------------------------------------------------------------------------
     def _check_open(self) -> None:

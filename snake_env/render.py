@@ -34,6 +34,7 @@ CHECKER = 0.1  # m, side of one checker square
 MAJOR = 1.0  # m, spacing of the dark grid lines
 GROUND_HALF = 50.0  # m, half side of the drawn ground
 TRAIL_SECONDS = 5.0
+TRAIL_HEIGHT = 0.003  # m: the trail is drawn on the ground, under the body
 CAMERAS = ("follow", "top", "side")
 HEAD_RGBA = (0.95, 0.45, 0.1, 1.0)
 BODY_RGBA = (0.35, 0.55, 0.25, 1.0)

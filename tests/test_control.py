@@ -131,3 +131,15 @@ def test_continuous_set_points_follow_the_gait_without_stopping():
     # and the velocity is continuous across knots (no jump larger than within a step)
     jumps = np.abs(np.diff(rate, axis=0)).max(axis=1)
     assert jumps[11::12].max() <= 1.5 * np.delete(jumps, np.s_[11::12]).max()
+
+
+def test_gait_rate_is_skipped_when_the_set_points_do_not_use_it():
+    links = np.zeros(15)
+    links[0::2] = SEA_SNAKE.length
+    lim = np.full(14, SEA_SNAKE.joint_limit)
+    ctrl = make_controller(
+        "serpenoid", 8, 8 * SEA_SNAKE.length, links, (-lim, lim), gait_rate=False
+    )
+    ctrl.reset(0.0)
+    ctrl.step(np.array([0.3, -0.2, 0.0, 0.6]), 0.1)
+    assert ctrl.target_rate is None

@@ -16,12 +16,7 @@ def _env(env_id="SnakeForward-v2", **kwargs):
 
 def _view(env):
     """The view and projection matrices ``render`` uses, for projecting known points."""
-    u = env.unwrapped
-    target, dist, yaw, pitch = look.camera_pose(u.camera, u._state.com, u.body_length)
-    view = u.client.computeViewMatrixFromYawPitchRoll(target, dist, yaw, pitch, 0.0, 2)
-    aspect = u.render_width / u.render_height
-    proj = u.client.computeProjectionMatrixFOV(60.0, aspect, look.NEAR, look.FAR)
-    return view, proj
+    return env.unwrapped.camera_matrices()
 
 
 def _pixel(env, point):
