@@ -6,13 +6,13 @@ with ``snake train --resume``; so later sessions can add seeds or parts):
 ``configs``    (re)write ``configs/experiments/*.yaml`` from the template below (``--check``
                only compares). All configs share one ``algo`` section (PPO hyperparameters
                of ``configs/forward_ppo.yaml``, total_timesteps 100000, n_envs 1).
-``learning``   PPO on SnakeForward-v2 per family and seed; copies the policy to
+``learning``   PPO on SnakeForward-v3 per family and seed; copies the policy to
                ``benchmarks/results/policies/forward_<family>_s<seed>/`` and evaluates it.
 ``baselines``  ``snake baseline`` (CMA-ES over a constant action) per phase family.
 ``transfer``   the seed's forward policies of the shape families on 5, 12, 16 segments
                (``fixed_obs_segments`` = 8, the same code path as ``snake evaluate
                --n-segments``).
-``goal``       PPO on SnakeGoal-v2; success rate and time to goal.
+``goal``       PPO on SnakeGoal-v3; success rate and time to goal.
 ``report``     ``docs/RESULTS.md`` and ``docs/figures/exp_*.png`` from the JSON files.
 ``all``        the priority queue (learning seed 0, baselines, transfer, goal, more seeds),
                ``--jobs`` runs in parallel, stopped at ``--deadline``, then ``report``.
@@ -121,7 +121,7 @@ _HEADER = """\
 
 def experiment_config(task: str, family: str) -> dict[str, Any]:
     """The config of one run family (``task`` is ``forward`` or ``goal``)."""
-    env_id = {"forward": "snake_env:SnakeForward-v2", "goal": "snake_env:SnakeGoal-v2"}[task]
+    env_id = {"forward": "snake_env:SnakeForward-v3", "goal": "snake_env:SnakeGoal-v3"}[task]
     cfg: dict[str, Any] = {
         "env_id": env_id,
         "env_kwargs": {"shape": family, "n_segments": TRAINED_SEGMENTS, "energy_weight": 0.01},
@@ -1018,7 +1018,7 @@ def _fig_learning(paths: Paths, runs: Sequence[dict], out: Path) -> bool:
         ax1.legend(fontsize=8, loc="upper left")
     elif ax2.get_legend_handles_labels()[0]:
         ax2.legend(fontsize=8, loc="upper left")
-    fig.suptitle("PPO on SnakeForward-v2: mean over seeds, band = min-max over seeds", fontsize=10)
+    fig.suptitle("PPO on SnakeForward-v3: mean over seeds, band = min-max over seeds", fontsize=10)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out)
@@ -1219,8 +1219,8 @@ def build_report(paths: Paths, args: argparse.Namespace) -> str:
         + ", ".join(f"`{i}`" for i in _env_ids([*learning_all, *baselines_all, *goals_all]))
         + " (a different version than the one named below means other dynamics).",
         "",
-        "**Setup.** SnakeForward-v2 (reward `v - 0.01 W^-1 * power`, 200 steps of 0.1 s) and "
-        "SnakeGoal-v2, 8 segments (16 SEA Snake modules, 1.02 m, 3.37 kg), the env's "
+        "**Setup.** SnakeForward-v3 (reward `v - 0.01 W^-1 * power`, 200 steps of 0.1 s) and "
+        "SnakeGoal-v3, 8 segments (16 SEA Snake modules, 1.02 m, 3.37 kg), the env's "
         "actuator limits (7 N m, 2.209 rad/s) for every action space. PPO with one shared "
         "hyperparameter set (`configs/experiments/*.yaml`, the algo section of "
         "`configs/forward_ppo.yaml`: lr 1e-3, rollout 1024, batch 128, 10 epochs, 64x64 tanh, "
@@ -1248,7 +1248,7 @@ def build_report(paths: Paths, args: argparse.Namespace) -> str:
     L += _env_cost_section(learning)
 
     # -- 3. learning ----------------------------------------------------------------------------
-    L += ["## 3. Learning curves on SnakeForward-v2", ""]
+    L += ["## 3. Learning curves on SnakeForward-v3", ""]
     by_family: dict[str, list[dict]] = {}
     for r in learning:
         by_family.setdefault(r["family"], []).append(r)
@@ -1433,7 +1433,7 @@ def build_report(paths: Paths, args: argparse.Namespace) -> str:
         L += ["No transfer evaluation has been run yet.", ""]
 
     # -- 6. goal --------------------------------------------------------------------------------
-    L += ["## 6. Goal task (SnakeGoal-v2)", ""]
+    L += ["## 6. Goal task (SnakeGoal-v3)", ""]
     if goals:
         L += [
             "Reach a goal 0.5-1.0 m away at a random bearing (seeded), 400 steps (40 s) at "
@@ -1550,9 +1550,9 @@ def _goal_choice(fs: Mapping[str, dict], goals: Sequence[dict]) -> str:
     best = max(shapes, key=lambda f: fs[f]["return"]["mean"])
     used = sorted({g["family"] for g in goals if g["family"] != "joint"})
     if used == [best]:
-        return f"{best} is the shape family with the best SnakeForward-v2 return (section 3)."
+        return f"{best} is the shape family with the best SnakeForward-v3 return (section 3)."
     return (
-        f"The best shape family on SnakeForward-v2 is {best}; the goal runs here use "
+        f"The best shape family on SnakeForward-v3 is {best}; the goal runs here use "
         f"{', '.join(used) or 'no shape family'}."
     )
 

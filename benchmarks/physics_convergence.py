@@ -39,7 +39,7 @@ import numpy as np
 from snake_env.env import SnakeEnv
 
 ROOT = Path(__file__).resolve().parent
-ENV_ID = "snake_env:SnakeForward-v2"
+ENV_ID = "snake_env:SnakeForward-v3"
 
 #: The tuned constant gaits of docs/RESULTS.md section 4 (physical parameters).
 GAITS = {

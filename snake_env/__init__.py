@@ -1,7 +1,7 @@
 """snake_env: Gymnasium snake-robot environments driven by curve-shape primitives.
 
 ``import snake_env`` registers the environments; use them as
-``gym.make("snake_env:SnakeForward-v2", shape="sidewinding")`` (the ``module:`` prefix imports
+``gym.make("snake_env:SnakeForward-v3", shape="sidewinding")`` (the ``module:`` prefix imports
 the package first, which also works inside ``SubprocVecEnv`` workers).
 
 Where things go: a new shape family -> :mod:`snake_env.shapes`; a new task ->
@@ -17,11 +17,11 @@ from snake_env.control import SHAPES
 __version__ = "0.1.0"
 
 #: Registered environment ids (without the ``snake_env:`` prefix).
-ENV_IDS = ("SnakeForward-v2", "SnakeGoal-v2")
+ENV_IDS = ("SnakeForward-v3", "SnakeGoal-v3")
 
 _SPECS = {
-    "SnakeForward-v2": {"kwargs": {"task": "forward"}, "max_episode_steps": 200},
-    "SnakeGoal-v2": {"kwargs": {"task": "goal"}, "max_episode_steps": 400},
+    "SnakeForward-v3": {"kwargs": {"task": "forward"}, "max_episode_steps": 200},
+    "SnakeGoal-v3": {"kwargs": {"task": "goal"}, "max_episode_steps": 400},
 }
 
 for _id, _spec in _SPECS.items():

@@ -491,7 +491,7 @@ def arc_length_guess(pts: np.ndarray, grid: np.ndarray, arcs: np.ndarray, out: n
 
 # -- the robot's chain (no PyBullet: the same kinematics PyBullet integrates) --------------------
 @njit(**_JIT)
-def chain_com_state(
+def chain_kinematics(
     base_pos: np.ndarray,
     base_rot: np.ndarray,
     base_vel: np.ndarray,
@@ -499,19 +499,21 @@ def chain_com_state(
     q: np.ndarray,
     dq: np.ndarray,
     length: float,
-    weights: np.ndarray,
-    out: np.ndarray,
+    segments: np.ndarray,
+    cross: np.ndarray,
 ) -> None:
-    """Centre-of-mass position and velocity of the pitch-yaw chain from its joint state.
+    """Every link's pose and velocity in the pitch-yaw chain from the head's and the joints'.
 
     Segment frames sit at the joint points with x along the segment, the segment's centre of
     mass at ``x = length / 2``; the cross link between pitch ``q[2k]`` (about the parent's y)
-    and yaw ``q[2k + 1]`` (about the cross link's z) has its mass at the joint point.
-    ``base_pos`` / ``base_vel`` are the head segment's centre of mass and its velocity,
-    ``base_rot`` its rotation, ``base_omega`` its angular velocity (world frame). Velocities
-    follow ``v_b = v_a + w_a x (p_b - p_a)`` and ``w_child = w_parent + dq * axis``.
-    ``weights`` are the link masses over the total, base first then PyBullet link order
-    (cross, segment, cross, ...). ``out`` ``(2, 3)``: the position, then the velocity.
+    and yaw ``q[2k + 1]`` (about the cross link's z) sits at the joint point. ``base_pos`` /
+    ``base_vel`` are the head segment's centre of mass and its velocity, ``base_rot`` its
+    rotation, ``base_omega`` its angular velocity (world frame). Velocities follow
+    ``v_b = v_a + w_a x (p_b - p_a)`` and ``w_child = w_parent + dq * axis``.
+
+    ``segments`` ``(M, 12)`` receives, per segment from the head, its centre of mass, its
+    x-axis, the centre of mass's velocity and the angular velocity; ``cross`` ``(M - 1, 6)``
+    the cross links' positions and velocities.
     """
     half = 0.5 * length
     R = base_rot.copy()
@@ -526,8 +528,10 @@ def chain_com_state(
     v[1] = base_vel[1] - (w[2] * half * R[0, 0] - w[0] * half * R[2, 0])
     v[2] = base_vel[2] - (w[0] * half * R[1, 0] - w[1] * half * R[0, 0])
     for r in range(3):
-        out[0, r] = weights[0] * base_pos[r]
-        out[1, r] = weights[0] * base_vel[r]
+        segments[0, r] = base_pos[r]
+        segments[0, 3 + r] = R[r, 0]
+        segments[0, 6 + r] = base_vel[r]
+        segments[0, 9 + r] = w[r]
     n_pairs = q.shape[0] // 2
     for k in range(n_pairs):
         # move to the next joint point: length along x
@@ -546,10 +550,9 @@ def chain_com_state(
             tmp[r, 0] = c * x0 - s * z0
             tmp[r, 2] = s * x0 + c * z0
             tmp[r, 1] = R[r, 1]
-        wc = weights[1 + 2 * k]
         for r in range(3):
-            out[0, r] += wc * p[r]
-            out[1, r] += wc * v[r]
+            cross[k, r] = p[r]
+            cross[k, 3 + r] = v[r]
         # yaw about the cross link's z axis
         c, s = math.cos(q[2 * k + 1]), math.sin(q[2 * k + 1])
         for r in range(3):
@@ -560,13 +563,48 @@ def chain_com_state(
             R[r, 2] = tmp[r, 2]
         # the segment's centre of mass
         hx, hy, hz = half * R[0, 0], half * R[1, 0], half * R[2, 0]
-        ws = weights[2 + 2 * k]
-        out[0, 0] += ws * (p[0] + hx)
-        out[0, 1] += ws * (p[1] + hy)
-        out[0, 2] += ws * (p[2] + hz)
-        out[1, 0] += ws * (v[0] + w[1] * hz - w[2] * hy)
-        out[1, 1] += ws * (v[1] + w[2] * hx - w[0] * hz)
-        out[1, 2] += ws * (v[2] + w[0] * hy - w[1] * hx)
+        seg = segments[k + 1]
+        seg[0] = p[0] + hx
+        seg[1] = p[1] + hy
+        seg[2] = p[2] + hz
+        for r in range(3):
+            seg[3 + r] = R[r, 0]
+            seg[9 + r] = w[r]
+        seg[6] = v[0] + w[1] * hz - w[2] * hy
+        seg[7] = v[1] + w[2] * hx - w[0] * hz
+        seg[8] = v[2] + w[0] * hy - w[1] * hx
+
+
+@njit(**_JIT)
+def chain_com_state(
+    base_pos: np.ndarray,
+    base_rot: np.ndarray,
+    base_vel: np.ndarray,
+    base_omega: np.ndarray,
+    q: np.ndarray,
+    dq: np.ndarray,
+    length: float,
+    weights: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """Centre-of-mass position and velocity of the pitch-yaw chain from its joint state.
+
+    The links' states are :func:`chain_kinematics`'s; ``weights`` are the link masses over the
+    total, base first then PyBullet link order (cross, segment, cross, ...). ``out``
+    ``(2, 3)``: the position, then the velocity.
+    """
+    n_pairs = q.shape[0] // 2
+    segments = np.empty((n_pairs + 1, 12))
+    cross = np.empty((n_pairs, 6))
+    chain_kinematics(base_pos, base_rot, base_vel, base_omega, q, dq, length, segments, cross)
+    for r in range(3):
+        out[0, r] = weights[0] * segments[0, r]
+        out[1, r] = weights[0] * segments[0, 6 + r]
+    for k in range(n_pairs):
+        wc, ws = weights[1 + 2 * k], weights[2 + 2 * k]
+        for r in range(3):
+            out[0, r] += wc * cross[k, r] + ws * segments[k + 1, r]
+            out[1, r] += wc * cross[k, 3 + r] + ws * segments[k + 1, 6 + r]
 
 
 @njit(**_JIT)
@@ -664,3 +702,71 @@ def parallel_transport(unit: np.ndarray, first: np.ndarray, out: np.ndarray) -> 
             n = math.sqrt(vx * vx + vy * vy + vz * vz)
             vx, vy, vz = vx / n, vy / n, vz / n
             out[b, i, 0], out[b, i, 1], out[b, i, 2] = vx, vy, vz
+
+
+@njit(**_JIT)
+def coulomb_friction(
+    contacts: np.ndarray,
+    segments: np.ndarray,
+    mu_axial: float,
+    mu_lateral: float,
+    eps: float,
+    out: np.ndarray,
+) -> None:
+    """Anisotropic Coulomb friction at each contact, per axis of the segment, regularized.
+
+    Row ``i`` of ``contacts`` ``(k, 8)`` is one contact: the PyBullet link index of the segment
+    it touches, the point (world), the surface normal (into the snake) and the normal force
+    ``N`` (N). Row ``r`` of ``segments`` ``(M, 12)`` is segment ``r`` (PyBullet link
+    ``2 r - 1``, the head ``-1``) as :func:`chain_kinematics` gives it: its centre of mass
+    ``c``, x-axis, velocity ``v_s`` and angular velocity ``w_s``. The point's velocity
+    ``v = v_s + w_s x (p - c)`` is split in the tangent plane along the segment's axis ``t``
+    (its frame's x projected on the plane) and across it ``s = n x t``; each part meets its
+    own coefficient,
+
+        f = -N (mu_axial sat(v_t) t + mu_lateral sat(v_s) s),  sat(v) = v / sqrt(v^2 + eps^2),
+
+    Coulomb's law with the sign smoothed over ``eps`` (m/s). A segment standing on its end (its
+    axis within 1e-6 of the normal) gets ``mu_lateral`` in every tangent direction.
+    ``out`` ``(k, 3)`` receives the world-frame forces.
+    """
+    for i in range(contacts.shape[0]):
+        r = (int(contacts[i, 0]) + 1) // 2
+        nx, ny, nz = contacts[i, 4], contacts[i, 5], contacts[i, 6]
+        dx = contacts[i, 1] - segments[r, 0]
+        dy = contacts[i, 2] - segments[r, 1]
+        dz = contacts[i, 3] - segments[r, 2]
+        wx, wy, wz = segments[r, 9], segments[r, 10], segments[r, 11]
+        vx = segments[r, 6] + wy * dz - wz * dy
+        vy = segments[r, 7] + wz * dx - wx * dz
+        vz = segments[r, 8] + wx * dy - wy * dx
+        vn = vx * nx + vy * ny + vz * nz
+        vx -= vn * nx
+        vy -= vn * ny
+        vz -= vn * nz
+        ax, ay, az = segments[r, 3], segments[r, 4], segments[r, 5]
+        an = ax * nx + ay * ny + az * nz
+        ax -= an * nx
+        ay -= an * ny
+        az -= an * nz
+        a = math.sqrt(ax * ax + ay * ay + az * az)
+        f = contacts[i, 7]
+        if a < 1e-6:
+            g = -f * mu_lateral / math.sqrt(vx * vx + vy * vy + vz * vz + eps * eps)
+            out[i, 0] = g * vx
+            out[i, 1] = g * vy
+            out[i, 2] = g * vz
+            continue
+        ax /= a
+        ay /= a
+        az /= a
+        sx = ny * az - nz * ay
+        sy = nz * ax - nx * az
+        sz = nx * ay - ny * ax
+        vt = vx * ax + vy * ay + vz * az
+        vs = vx * sx + vy * sy + vz * sz
+        ft = -f * mu_axial * vt / math.sqrt(vt * vt + eps * eps)
+        fs = -f * mu_lateral * vs / math.sqrt(vs * vs + eps * eps)
+        out[i, 0] = ft * ax + fs * sx
+        out[i, 1] = ft * ay + fs * sy
+        out[i, 2] = ft * az + fs * sz

@@ -3,7 +3,7 @@
 ``SnakeEnv`` composes a :class:`~snake_env.robot.SnakeRobot` (physics), a
 :class:`~snake_env.control.Controller` (action -> joint targets) and a
 :class:`~snake_env.tasks.Task` (reward). Registered ids (``snake_env.ENV_IDS``):
-``SnakeForward-v2`` (task ``"forward"``) and ``SnakeGoal-v2`` (task ``"goal"``).
+``SnakeForward-v3`` (task ``"forward"``) and ``SnakeGoal-v3`` (task ``"goal"``).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from snake_env import render as look
 from snake_env.bullet import connect, pybullet, quiet_stdout
 from snake_env.control import SETPOINTS, SHAPES, TargetInterpolator, make_controller
 from snake_env.metrics import GRAVITY, cost_of_transport, slip_ratio
-from snake_env.robot import SEA_SNAKE, SnakeRobot
+from snake_env.robot import FRICTION_MODELS, SEA_SNAKE, SnakeRobot
 from snake_env.tasks import TASKS, SnakeState
 
 ArrayF = np.ndarray
@@ -111,6 +111,10 @@ class SnakeEnv(gym.Env, EzPickle):
     | `shape`              | `"serpenoid"` | one of `snake_env.SHAPES`                          |
     | `n_segments`         | 8             | rigid segments (8 = the 16-module SEA Snake)       |
     | `friction_ratio`     | 10.0          | lateral / longitudinal friction                    |
+    | `friction`           | `"coulomb"`   | ground friction model: `"coulomb"` (the env's own  |
+    |                      |               | anisotropic Coulomb law, see "Physics") or         |
+    |                      |               | `"pybullet"` (PyBullet's anisotropic friction,     |
+    |                      |               | v2's; depends on the world heading)                |
     | `control_hz`         | 10.0          | env steps per second (`frame_skip = physics_hz /   |
     |                      |               | control_hz`)                                       |
     | `physics_hz`         | 120.0         | physics rate (Hz); see "Physics" below             |
@@ -133,6 +137,20 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
 
     ## Physics
+    Ground friction (``friction="coulomb"``, default) is anisotropic Coulomb friction in each
+    segment's frame, computed by the env and applied as external forces at PyBullet's contact
+    points every substep (``snake_env.robot``): ``mu = 0.3`` across the segment,
+    ``0.3 / friction_ratio`` along it, each axis its own Coulomb law with the sign smoothed
+    over 0.01 m/s, from the normal forces of the step before. PyBullet's own anisotropic
+    friction (``friction="pybullet"``) scales friction directions fixed to the world's x and
+    y axes, so the same gait is faster or slower depending on where it heads, with a 90 deg
+    period: one reset seed of the make-train reference serpenoid ran 0.75 m/s facing one way
+    and 0.98 m/s turned by 45 deg (``benchmarks/friction_heading.py``: up to 15 % per seed for
+    the benchmark's serpenoid), which made reset seeds that set off in different directions
+    look like good and bad episodes. The Coulomb law is the same in every direction (the
+    tests check a serpenoid's velocity to 1e-6 m/s after turning it; the benchmark's
+    sidewinding gait, whose lifted contacts amplify rounding, varies by 1 %).
+
     With ``solver="dantzig"`` (default) the contact and motor constraints of each substep are
     solved as one mixed LCP by PyBullet's direct Dantzig solver
     (``constraintSolverType=CONSTRAINT_SOLVER_LCP_DANTZIG``, global CFM 1e-6), and
@@ -154,6 +172,12 @@ class SnakeEnv(gym.Env, EzPickle):
     5 m/s, truncates the episode with ``info["physics_blowup"] = True``.
 
     ## Version history
+    - v3 (2026-12-16): ground friction is the env's anisotropic Coulomb law (``friction=
+      "coulomb"``; see "Physics"), the same in every direction, instead of PyBullet's, whose
+      friction depended on the heading relative to the world axes (one reset seed of the
+      tuned serpenoid: 0.75 or 0.98 m/s depending on the heading). Also fixed: 7 of 8 segments had PyBullet's default friction 0.5
+      instead of 0.3 (a damping argument in the same ``changeDynamics`` call made PyBullet
+      drop the friction). ``friction="pybullet"`` keeps PyBullet's law (with the 0.3 fix).
     - v2 (2026-12-16): the set points between control knots are continuous in velocity along
       a gait (``setpoints="continuous"``: a cubic Hermite segment through each knot at the
       joints' velocity along the gait; before, a smoothstep that stopped every joint at every
@@ -187,6 +211,7 @@ class SnakeEnv(gym.Env, EzPickle):
         shape: str = "serpenoid",
         n_segments: int = 8,
         friction_ratio: float = 10.0,
+        friction: str = "coulomb",
         control_hz: float = 10.0,
         physics_hz: float = 120.0,
         solver_iterations: int = 50,
@@ -207,6 +232,7 @@ class SnakeEnv(gym.Env, EzPickle):
             shape=shape,
             n_segments=n_segments,
             friction_ratio=friction_ratio,
+            friction=friction,
             control_hz=control_hz,
             physics_hz=physics_hz,
             solver_iterations=solver_iterations,
@@ -242,6 +268,8 @@ class SnakeEnv(gym.Env, EzPickle):
             )
         if solver not in SOLVERS:
             raise ValueError(f"unknown solver {solver!r}; choose from {sorted(SOLVERS)}")
+        if friction not in FRICTION_MODELS:
+            raise ValueError(f"unknown friction {friction!r}; choose from {list(FRICTION_MODELS)}")
         if setpoints not in SETPOINTS:
             raise ValueError(f"unknown setpoints {setpoints!r}; choose from {list(SETPOINTS)}")
         frame_skip = physics_hz / control_hz
@@ -274,6 +302,7 @@ class SnakeEnv(gym.Env, EzPickle):
         self.client = connect(mode)
         self._closed = False
         self._n_segments, self._friction_ratio = int(n_segments), float(friction_ratio)
+        self.friction = friction
         self._build_world()
         robot = self.robot
         self.n_segments = robot.n_segments
@@ -325,7 +354,13 @@ class SnakeEnv(gym.Env, EzPickle):
         vis = look.ground_visual(c)  # visual only: rendering does not change the physics
         self.ground = c.createMultiBody(0, plane, vis, basePosition=[0, 0, 0])
         c.changeDynamics(self.ground, -1, lateralFriction=1.0)
-        self.robot = SnakeRobot(c, self._n_segments, SEA_SNAKE, friction_ratio=self._friction_ratio)
+        self.robot = SnakeRobot(
+            c,
+            self._n_segments,
+            SEA_SNAKE,
+            friction_ratio=self._friction_ratio,
+            friction=self.friction,
+        )
         if self.render_mode is not None:  # visual-only additions (snake_env.render)
             look.texture(c, self.ground)
             c.changeVisualShape(self.robot.body_id, -1, rgbaColor=list(look.HEAD_RGBA))

@@ -36,13 +36,19 @@ at every rate up to 480 Hz with this chain (measured 2026-12-15: every tuned-gai
 up at 120 and 240 Hz, and at 480 Hz with damping 0.5; with 0.05 N m s/rad and realistic cross
 link inertia it stayed bounded but chattered at the torque limit, 63 W instead of ~12 W).
 
-Ground contact uses PyBullet's anisotropic friction in each segment's frame: the lateral
-coefficient ``mu_lateral = 0.3`` acts across the body and ``mu_lateral / friction_ratio`` along
-it. The default ratio 10 stands for a snake on passive wheels (as Hirose's ACM robots) or a
-skin with strongly directional scales; biological snake scales are nearer 2-3 (about 0.3
-across vs 0.1 forward), where lateral undulation is slow: with the default body, a serpenoid of
-amplitude 0.7 rad, one wave and 0.3 Hz reaches about 0.17 m/s at ratio 10, 0.03 m/s at ratio 3
-and nothing at ratio 1 (isotropic friction cannot propel it).
+Ground contact (``friction="coulomb"``, default): anisotropic Coulomb friction in each
+segment's frame, computed here and applied as external forces at PyBullet's contact points
+before every physics step (PyBullet's own contact friction is off). The lateral coefficient
+``mu_lateral = 0.3`` acts across the segment and ``mu_lateral / friction_ratio`` along it,
+each axis its own Coulomb law ``-N mu sat(v)`` with the sign smoothed over
+:data:`FRICTION_EPS` = 0.01 m/s (a wheel or a scale that grips sideways whatever the speed
+along it; :func:`snake_env._kernels.coulomb_friction`), with the normal forces ``N`` of the step
+before. ``friction="pybullet"`` uses PyBullet's anisotropic friction instead, which scales two
+friction directions fixed to the world's x and y axes: the same gait is then faster or slower
+depending on its heading (``benchmarks/friction_heading.py``). The default ratio 10 stands for a
+snake on passive wheels (as Hirose's ACM robots) or a skin with strongly directional scales;
+biological snake scales are nearer 2-3 (about 0.3 across vs 0.1 forward), where lateral
+undulation is slow; isotropic friction (ratio 1) cannot propel a planar wave.
 """
 
 from __future__ import annotations
@@ -54,7 +60,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from snake_env._kernels import chain_com_state
+from snake_env._kernels import chain_com_state, chain_kinematics, coulomb_friction
 from snake_env.bullet import BulletClient, pybullet
 
 ArrayF = np.ndarray
@@ -79,6 +85,11 @@ SEA_SNAKE = ModuleSpec()
 
 #: Mass of the (massless in the model) cross link between the pitch and yaw joint of a pair.
 _CROSS_MASS = 0.01
+
+#: ``friction`` argument of :class:`SnakeRobot`: how the ground's friction is computed.
+FRICTION_MODELS = ("coulomb", "pybullet")
+#: Velocity (m/s) over which the Coulomb friction's sign is smoothed (see :class:`SnakeRobot`).
+FRICTION_EPS = 0.01
 
 
 def _urdf(n_segments: int, spec: ModuleSpec) -> str:
@@ -144,6 +155,8 @@ class SnakeRobot:
         spec: segment dimensions and actuator limits.
         friction_ratio: lateral / longitudinal friction coefficient ratio (>= 1).
         mu_lateral: friction coefficient across the body.
+        friction: ``"coulomb"`` (the module's own anisotropic Coulomb law, applied in
+            :meth:`run`) or ``"pybullet"`` (PyBullet's anisotropic friction; heading-dependent).
 
     The PyBullet motor gains are derived from ``spec.tracking_bandwidth`` and the client's
     time step, which must therefore be set (``setTimeStep``) before the robot is built.
@@ -156,11 +169,15 @@ class SnakeRobot:
         spec: ModuleSpec = SEA_SNAKE,
         friction_ratio: float = 10.0,
         mu_lateral: float = 0.3,
+        friction: str = "coulomb",
     ) -> None:
         if int(n_segments) != n_segments or n_segments < 2:
             raise ValueError(f"n_segments must be an integer >= 2, got {n_segments!r}")
         if not friction_ratio >= 1.0:
             raise ValueError(f"friction_ratio must be >= 1, got {friction_ratio!r}")
+        if friction not in FRICTION_MODELS:
+            raise ValueError(f"friction must be one of {FRICTION_MODELS}, got {friction!r}")
+        self.friction = friction
         self.client = client
         self.n_segments = int(n_segments)
         self.spec = spec
@@ -193,6 +210,9 @@ class SnakeRobot:
         self._kd = [1.0] * self.n_joints
         self._forces = [spec.max_torque] * self.n_joints
         self.body_id = self._build()
+        # chain-kinematics buffers of the friction model (per segment / per cross link)
+        self._segments = np.empty((self.n_segments, 12))
+        self._cross = np.empty((self.n_segments - 1, 6))
 
     # -- construction ---------------------------------------------------------------------
     def _build(self) -> int:
@@ -206,19 +226,22 @@ class SnakeRobot:
         finally:
             os.unlink(path)
         c = self.client
+        # Damping is the multibody's, set through the base. A call of its own: PyBullet drops
+        # every other argument of a link's changeDynamics call that names a damping (before
+        # v3 this left 7 of 8 segments at the URDF's default friction 0.5 instead of 0.3).
+        c.changeDynamics(body, -1, linearDamping=0.0, angularDamping=0.0)
+        own = self.friction == "coulomb"  # PyBullet's contact friction off; ours in run()
         aniso = [1.0 / self.friction_ratio, 1.0, 1.0]
         for link in [-1, *range(self.n_joints)]:
             c.changeDynamics(
                 body,
                 link,
-                lateralFriction=self.mu_lateral,
+                lateralFriction=0.0 if own else self.mu_lateral,
                 rollingFriction=0.0,
                 spinningFriction=0.0,
-                linearDamping=0.0,
-                angularDamping=0.0,
             )
-            # a call of its own: combined with the coefficients above PyBullet drops it
-            c.changeDynamics(body, link, anisotropicFriction=aniso)
+            if not own:  # a call of its own too: combined with the above PyBullet drops it
+                c.changeDynamics(body, link, anisotropicFriction=aniso)
         # Motor speed limit: the POSITION_CONTROL ``maxVelocity`` clamps the velocity the motor
         # constraint aims for (PyBullet keeps it across later setJointMotorControlArray calls,
         # which cannot set it). Without it the position loop asks for kp * error / dt: a joint
@@ -273,6 +296,19 @@ class SnakeRobot:
         for j, q in zip(self.joint_indices, joint_positions, strict=True):
             c.resetJointState(self.body_id, j, float(q), 0.0)
 
+    def turn(self, yaw: float) -> None:
+        """Rotate the whole body by ``yaw`` (rad) about the world's vertical through the origin.
+
+        Joint angles and the base's velocity are kept as they are (velocities rotate with
+        the body only when they are zero, as at a reset).
+        """
+        c = self.client
+        pos, quat = c.getBasePositionAndOrientation(self.body_id)
+        spin = c.getQuaternionFromEuler([0.0, 0.0, float(yaw)])
+        c.resetBasePositionAndOrientation(
+            self.body_id, *c.multiplyTransforms([0, 0, 0], spin, pos, quat)
+        )
+
     def lowest_point(self) -> float:
         """World height of the lowest point of the body's surface (m).
 
@@ -320,8 +356,11 @@ class SnakeRobot:
         """
         cid, body, idx = self.client._client, self.body_id, self.joint_indices
         forces, kp, kd = self._forces, self._kp, self._kd
+        own_friction = self.friction == "coulomb"
         energy = 0.0
         states = None
+        if own_friction:
+            states = pybullet.getJointStates(body, idx, physicsClientId=cid)
         for row, rate in zip(set_points.tolist(), set_point_rates.tolist(), strict=True):
             pybullet.setJointMotorControlArray(
                 body,
@@ -334,6 +373,8 @@ class SnakeRobot:
                 velocityGains=kd,
                 physicsClientId=cid,
             )
+            if own_friction:
+                self._apply_friction(cid, states)
             pybullet.stepSimulation(physicsClientId=cid)
             states = pybullet.getJointStates(body, idx, physicsClientId=cid)
             for s in states:
@@ -343,6 +384,51 @@ class SnakeRobot:
             return 0.0, q, dq
         q, dq, _ = _joint_arrays(states)
         return energy / len(set_points), q, dq
+
+    def _apply_friction(self, cid: int, joint_states: list) -> None:
+        """Push the Coulomb friction of the current contacts for the next physics step.
+
+        The contacts and their normal forces are those PyBullet solved in the step before (one
+        physics step of lag); the links' velocities are the chain's kinematics from the head's
+        state and ``joint_states`` (PyBullet's ``getJointStates`` of this instant). The forces
+        act at the contact points and are cleared by the step.
+        """
+        body = self.body_id
+        contacts = [
+            ct
+            for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid)
+            if ct[9] > 0.0 and ct[2] != body
+        ]
+        if not contacts:
+            return
+        table = np.array([(ct[3], *ct[5], *ct[7], ct[9]) for ct in contacts])
+        pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
+        vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
+        rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
+        q, dq, _ = _joint_arrays(joint_states)
+        chain_kinematics(
+            np.array(pos),
+            rot,
+            np.array(vel),
+            np.array(omega),
+            q,
+            dq,
+            self.spec.length,
+            self._segments,
+            self._cross,
+        )
+        out = np.empty((len(contacts), 3))
+        coulomb_friction(
+            table,
+            self._segments,
+            self.mu_lateral / self.friction_ratio,
+            self.mu_lateral,
+            FRICTION_EPS,
+            out,
+        )
+        frame = pybullet.WORLD_FRAME
+        for ct, f in zip(contacts, out.tolist(), strict=True):
+            pybullet.applyExternalForce(body, ct[3], f, ct[5], frame, physicsClientId=cid)
 
     def joint_state(self) -> tuple[ArrayF, ArrayF, ArrayF]:
         """Joint positions, velocities and applied motor torques."""

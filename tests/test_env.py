@@ -16,12 +16,12 @@ from snake_env.env import RESET_CLEARANCE
 IDS = [f"snake_env:{i}" for i in snake_env.ENV_IDS]
 
 
-def make(env_id="snake_env:SnakeForward-v2", **kw):
+def make(env_id="snake_env:SnakeForward-v3", **kw):
     return gym.make(env_id, **kw)
 
 
 def test_ids_and_shapes_are_exported():
-    assert snake_env.ENV_IDS == ("SnakeForward-v2", "SnakeGoal-v2")
+    assert snake_env.ENV_IDS == ("SnakeForward-v3", "SnakeGoal-v3")
     assert snake_env.SHAPES == ("serpenoid", "sidewinding", "rolling", "bezier", "modes", "joint")
     for env_id in snake_env.ENV_IDS:
         assert gym.spec(env_id).max_episode_steps > 0
@@ -193,7 +193,7 @@ def test_unfittable_curve_keeps_the_last_targets():
 
 
 def test_goal_task_terminates_on_success():
-    env = make("snake_env:SnakeGoal-v2")
+    env = make("snake_env:SnakeGoal-v3")
     obs, info = env.reset(seed=4)
     assert info == {"is_success": False}
     task = env.unwrapped.task
@@ -264,7 +264,7 @@ def test_subproc_vec_env_children_make_the_prefixed_id():
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     venv = make_vec_env(
-        "snake_env:SnakeForward-v2",
+        "snake_env:SnakeForward-v3",
         n_envs=2,
         seed=0,
         vec_env_cls=SubprocVecEnv,
@@ -282,7 +282,7 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
     # no part of the body starts inside the ground, which would launch it (before this test:
     # up to 6 m/s upwards at 8 segments, 77 m/s at 32): the lowest point sits at the
     # clearance and the first steps only let the body settle (fall), never throw it up
-    env = gym.make("snake_env:SnakeForward-v2", shape=shape, n_segments=n_segments)
+    env = gym.make("snake_env:SnakeForward-v3", shape=shape, n_segments=n_segments)
     for seed in range(3):
         env.reset(seed=seed)
         u = env.unwrapped
@@ -300,7 +300,7 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
 
 def test_rolling_starts_with_its_arc_flat_on_the_ground():
     # the rolling phase is the head's roll: the arc lies on the ground whatever the phase
-    env = gym.make("snake_env:SnakeForward-v2", shape="rolling")
+    env = gym.make("snake_env:SnakeForward-v3", shape="rolling")
     heights = []
     for phase in (0.0, np.pi / 2, np.pi, 4.0):
         env.reset(seed=0, options={"phase": phase, "joint_noise": 0.0})

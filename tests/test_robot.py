@@ -57,33 +57,77 @@ def _rot(axis, a):
 
 
 def _decel(client, robot, velocity):
+    """Deceleration (m/s^2) of the straight body launched at ``velocity``, over 0.025 s.
+
+    Short enough that a body pushed across does not yet roll without slipping (a round body
+    sliding sideways spins up; from 0.3 m/s it stops slipping after a third of the speed).
+    """
     robot.reset(np.zeros(robot.n_joints), [0, 0, robot.spec.radius], 0.0)
-    robot.command(np.zeros(robot.n_joints))
+    hold = np.zeros((1, robot.n_joints))
+    robot.command(hold[0])
     for _ in range(5):
-        client.stepSimulation()
+        robot.run(hold, hold)
     client.resetBaseVelocity(robot.body_id, list(velocity), [0, 0, 0])
     for j in robot.joint_indices:
         client.resetJointState(robot.body_id, j, 0.0, 0.0)
+    robot.run(hold, hold)  # one step for the contacts' normal forces to settle
     v0 = np.linalg.norm(robot.com_state()[1])
-    for _ in range(12):
-        client.stepSimulation()
-    return (v0 - np.linalg.norm(robot.com_state()[1])) / (12 / 240)
+    robot.run(np.zeros((6, robot.n_joints)), np.zeros((6, robot.n_joints)))
+    return (v0 - np.linalg.norm(robot.com_state()[1])) / (6 / 240)
 
 
-def test_friction_is_low_along_the_body_and_set_by_the_ratio(client):
-    robot = SnakeRobot(client, 4, friction_ratio=10.0)
+@pytest.mark.parametrize("friction", ["coulomb", "pybullet"])
+def test_friction_is_low_along_the_body_and_set_by_the_ratio(client, friction):
+    robot = SnakeRobot(client, 4, friction_ratio=10.0, friction=friction)
     along = _decel(client, robot, [0.3, 0, 0])  # the body lies along world x
-    iso = SnakeRobot(client, 4, friction_ratio=1.0)
+    across = _decel(client, robot, [0, 0.3, 0])
     client.removeBody(robot.body_id)
+    iso = SnakeRobot(client, 4, friction_ratio=1.0, friction=friction)
     iso_along = _decel(client, iso, [0.3, 0, 0])
-    # sliding decelerates at about mu g: >= 0.3 g when isotropic (Bullet's contact adds a
-    # little), far less along a ratio-10 body (mu = 0.03)
-    assert iso_along > 0.3 * 9.81 * 0.9
-    assert along < 0.06 * 9.81 and along < iso_along / 5
+    g = 9.81
+    # sliding decelerates at about mu g: 0.3 g across the body and when isotropic, 0.03 g
+    # along a ratio-10 body
+    assert 0.9 * 0.3 * g < iso_along < 1.1 * 0.3 * g
+    assert 0.9 * 0.3 * g < across < 1.1 * 0.3 * g
+    assert along < 0.06 * g and along < iso_along / 5
+    if friction == "coulomb":  # exactly the law's coefficient
+        assert along == pytest.approx(0.03 * g, rel=0.1)
+
+
+def test_every_segment_has_the_documented_friction_coefficient(client):
+    # a damping argument in a link's changeDynamics call makes PyBullet drop the friction
+    # (before v3: 0.5, the URDF default, on every segment but the head)
+    robot = SnakeRobot(client, 4, mu_lateral=0.3, friction="pybullet")
+    links = robot.segment_links
+    assert [client.getDynamicsInfo(robot.body_id, k)[1] for k in links] == [0.3] * 4
+    own = SnakeRobot(client, 4, friction="coulomb")  # PyBullet's contact friction off
+    assert [client.getDynamicsInfo(own.body_id, k)[1] for k in links] == [0.0] * 4
+
+
+def _velocity_at_heading(friction, degrees, steps=40):
+    """Mean COM velocity of a fixed serpenoid gait turned by ``degrees`` about z at reset,
+    expressed back in the unturned frame."""
+    env = gym.make("snake_env:SnakeForward-v3", shape="serpenoid", friction=friction)
+    action = np.array([-0.26, -0.32, 0.0, 0.83], dtype=np.float32)
+    env.reset(seed=3)
+    robot = env.unwrapped.robot
+    robot.turn(np.radians(degrees))
+    v = np.mean([robot.com_state()[1] for _ in range(steps) if env.step(action)], axis=0)
+    env.close()
+    return _rot("z", -np.radians(degrees)) @ v
+
+
+def test_coulomb_friction_is_the_same_in_every_direction():
+    # PyBullet's anisotropic friction scales friction directions fixed to the world axes, so
+    # the same gait runs faster or slower with its heading (benchmarks/friction_heading.py)
+    ref = _velocity_at_heading("coulomb", 0.0)
+    for degrees in (30.0, 45.0):
+        assert np.allclose(_velocity_at_heading("coulomb", degrees), ref, atol=1e-6)
+    assert np.linalg.norm(ref[:2]) > 0.3
 
 
 def _mean_forward_velocity(frequency):
-    env = gym.make("snake_env:SnakeForward-v2", shape="serpenoid")
+    env = gym.make("snake_env:SnakeForward-v3", shape="serpenoid")
     family = env.unwrapped.controller.family
     action = family.to_normalized(np.array([0.7, 1.0, 0.0, frequency])).astype(np.float32)
     env.reset(seed=0)

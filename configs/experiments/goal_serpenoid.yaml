@@ -4,7 +4,7 @@
 # configs/forward_ppo.yaml, rollout 1024 steps with one env), the same budget, the env's
 # default actuator limits (7 N m, 2.209 rad/s) and energy_weight 0.01; only env_id and
 # env_kwargs.shape differ.
-env_id: snake_env:SnakeGoal-v2
+env_id: snake_env:SnakeGoal-v3
 env_kwargs:
   shape: serpenoid
   n_segments: 8

@@ -1,10 +1,10 @@
 # Hyperparameters for RL Baselines3 Zoo, keyed by env id:
-#   python -m rl_zoo3.train --algo ppo --env SnakeForward-v2 --gym-packages snake_env \
+#   python -m rl_zoo3.train --algo ppo --env SnakeForward-v3 --gym-packages snake_env \
 #       --conf-file configs/rl_zoo3/ppo.yml
 # Same settings as configs/forward_ppo.yaml and configs/goal_ppo.yaml, in the zoo's format
 # (read with yaml.safe_load; policy_kwargs is a plain mapping; the zoo cannot name an
 # activation function in YAML, and PPO's default, tanh, is the one the snake configs use).
-SnakeForward-v2:
+SnakeForward-v3:
   env_kwargs:
     shape: serpenoid
     n_segments: 8
@@ -24,7 +24,7 @@ SnakeForward-v2:
     net_arch: {pi: [64, 64], vf: [64, 64]}
     log_std_init: -1.0
 
-SnakeGoal-v2:
+SnakeGoal-v3:
   env_kwargs:
     shape: serpenoid
     n_segments: 8
