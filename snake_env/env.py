@@ -139,17 +139,19 @@ class SnakeEnv(gym.Env, EzPickle):
     ## Physics
     Ground friction (``friction="coulomb"``, default) is anisotropic Coulomb friction in each
     segment's frame, computed by the env and applied as external forces at PyBullet's contact
-    points every substep (``snake_env.robot``): ``mu = 0.3`` across the segment,
-    ``0.3 / friction_ratio`` along it, each axis its own Coulomb law with the sign smoothed
-    over 0.01 m/s, from the normal forces of the step before. PyBullet's own anisotropic
-    friction (``friction="pybullet"``) scales friction directions fixed to the world's x and
-    y axes, so the same gait is faster or slower depending on where it heads, with a 90 deg
-    period: one reset seed of the make-train reference serpenoid ran 0.75 m/s facing one way
-    and 0.98 m/s turned by 45 deg (``benchmarks/friction_heading.py``: up to 15 % per seed for
-    the benchmark's serpenoid), which made reset seeds that set off in different directions
-    look like good and bad episodes. The Coulomb law is the same in every direction (the
-    tests check a serpenoid's velocity to 1e-6 m/s after turning it; the benchmark's
-    sidewinding gait, whose lifted contacts amplify rounding, varies by 1 %).
+    points every substep (``snake_env.robot``): ``mu = 0.3`` across the segment, ``0.3 /
+    friction_ratio`` along it, each axis its own Coulomb law with the sign smoothed over 0.01
+    m/s, from the normal forces of the step before, for the velocity the step is predicted to
+    end with (explicit friction for the start-of-step velocity lags the motors by a step and was
+    15 % off at 120 Hz). PyBullet's own anisotropic friction (``friction="pybullet"``) scales
+    friction directions fixed to the world's x and y axes, so the same gait is faster or slower
+    depending on where it heads, with a 90 deg period: one reset seed of the make-train
+    reference serpenoid ran 0.75 m/s facing one way and 0.98 m/s turned by 45 deg
+    (``benchmarks/friction_heading.py``: up to 15 % per seed for the benchmark's serpenoid),
+    which made reset seeds that set off in different directions look like good and bad episodes.
+    The Coulomb law is the same in every direction (the tests check a serpenoid's velocity to
+    1e-6 m/s after turning it; the benchmark's sidewinding gait, whose lifted contacts amplify
+    rounding, varies by 1 %).
 
     With ``solver="dantzig"`` (default) the contact and motor constraints of each substep are
     solved as one mixed LCP by PyBullet's direct Dantzig solver
@@ -175,9 +177,10 @@ class SnakeEnv(gym.Env, EzPickle):
     - v3 (2026-12-16): ground friction is the env's anisotropic Coulomb law (``friction=
       "coulomb"``; see "Physics"), the same in every direction, instead of PyBullet's, whose
       friction depended on the heading relative to the world axes (one reset seed of the
-      tuned serpenoid: 0.75 or 0.98 m/s depending on the heading). Also fixed: 7 of 8 segments had PyBullet's default friction 0.5
-      instead of 0.3 (a damping argument in the same ``changeDynamics`` call made PyBullet
-      drop the friction). ``friction="pybullet"`` keeps PyBullet's law (with the 0.3 fix).
+      tuned serpenoid: 0.75 or 0.98 m/s depending on the heading). Also fixed: 7 of 8
+      segments had PyBullet's default friction 0.5 instead of 0.3 (a damping argument in the
+      same ``changeDynamics`` call made PyBullet drop the friction). ``friction="pybullet"``
+      keeps PyBullet's law (with the 0.3 fix).
     - v2 (2026-12-16): the set points between control knots are continuous in velocity along
       a gait (``setpoints="continuous"``: a cubic Hermite segment through each knot at the
       joints' velocity along the gait; before, a smoothstep that stopped every joint at every

@@ -36,19 +36,19 @@ at every rate up to 480 Hz with this chain (measured 2026-12-15: every tuned-gai
 up at 120 and 240 Hz, and at 480 Hz with damping 0.5; with 0.05 N m s/rad and realistic cross
 link inertia it stayed bounded but chattered at the torque limit, 63 W instead of ~12 W).
 
-Ground contact (``friction="coulomb"``, default): anisotropic Coulomb friction in each
-segment's frame, computed here and applied as external forces at PyBullet's contact points
-before every physics step (PyBullet's own contact friction is off). The lateral coefficient
-``mu_lateral = 0.3`` acts across the segment and ``mu_lateral / friction_ratio`` along it,
-each axis its own Coulomb law ``-N mu sat(v)`` with the sign smoothed over
-:data:`FRICTION_EPS` = 0.01 m/s (a wheel or a scale that grips sideways whatever the speed
-along it; :func:`snake_env._kernels.coulomb_friction`), with the normal forces ``N`` of the step
-before. ``friction="pybullet"`` uses PyBullet's anisotropic friction instead, which scales two
-friction directions fixed to the world's x and y axes: the same gait is then faster or slower
-depending on its heading (``benchmarks/friction_heading.py``). The default ratio 10 stands for a
-snake on passive wheels (as Hirose's ACM robots) or a skin with strongly directional scales;
-biological snake scales are nearer 2-3 (about 0.3 across vs 0.1 forward), where lateral
-undulation is slow; isotropic friction (ratio 1) cannot propel a planar wave.
+Ground contact (``friction="coulomb"``, default): anisotropic Coulomb friction in each segment's
+frame, computed here and applied as external forces at PyBullet's contact points before every
+physics step (PyBullet's own contact friction is off). The lateral coefficient ``mu_lateral = 0.3``
+acts across the segment and ``mu_lateral / friction_ratio`` along it, each axis its own Coulomb law
+``-N mu sat(v)`` with the sign smoothed over :data:`FRICTION_EPS` = 0.01 m/s (a wheel or a scale
+that grips sideways whatever the speed along it; :func:`snake_env._kernels.coulomb_friction`), with
+the normal forces ``N`` of the step before and the velocity the step is predicted to end with
+(:meth:`SnakeRobot._apply_friction`). ``friction="pybullet"`` uses PyBullet's anisotropic friction
+instead, which scales two friction directions fixed to the world's x and y axes: the same gait is
+then faster or slower depending on its heading (``benchmarks/friction_heading.py``). The default
+ratio 10 stands for a snake on passive wheels (as Hirose's ACM robots) or a skin with strongly
+directional scales; biological snake scales are nearer 2-3 (about 0.3 across vs 0.1 forward), where
+lateral undulation is slow; isotropic friction (ratio 1) cannot propel a planar wave.
 """
 
 from __future__ import annotations
@@ -213,6 +213,8 @@ class SnakeRobot:
         # chain-kinematics buffers of the friction model (per segment / per cross link)
         self._segments = np.empty((self.n_segments, 12))
         self._cross = np.empty((self.n_segments - 1, 6))
+        self._kp_rate = gain * self.physics_hz  # position loop: joint rate per rad of error
+        self._prev_twist: tuple[ArrayF, ArrayF] | None = None  # head twist, step before
 
     # -- construction ---------------------------------------------------------------------
     def _build(self) -> int:
@@ -293,6 +295,7 @@ class SnakeRobot:
             self.body_id, (np.asarray(base_position) + rot @ com_local).tolist(), quat
         )
         c.resetBaseVelocity(self.body_id, [0, 0, 0], [0, 0, 0])
+        self._prev_twist = None
         for j, q in zip(self.joint_indices, joint_positions, strict=True):
             c.resetJointState(self.body_id, j, float(q), 0.0)
 
@@ -374,7 +377,7 @@ class SnakeRobot:
                 physicsClientId=cid,
             )
             if own_friction:
-                self._apply_friction(cid, states)
+                self._apply_friction(cid, states, row, rate)
             pybullet.stepSimulation(physicsClientId=cid)
             states = pybullet.getJointStates(body, idx, physicsClientId=cid)
             for s in states:
@@ -385,15 +388,27 @@ class SnakeRobot:
         q, dq, _ = _joint_arrays(states)
         return energy / len(set_points), q, dq
 
-    def _apply_friction(self, cid: int, joint_states: list) -> None:
+    def _apply_friction(
+        self, cid: int, joint_states: list, set_point: list, set_point_rate: list
+    ) -> None:
         """Push the Coulomb friction of the current contacts for the next physics step.
 
-        The contacts and their normal forces are those PyBullet solved in the step before (one
-        physics step of lag); the links' velocities are the chain's kinematics from the head's
-        state and ``joint_states`` (PyBullet's ``getJointStates`` of this instant). The forces
-        act at the contact points and are cleared by the step.
+        Friction is explicit (PyBullet's implicit friction is biased by the world axes, see the
+        module docstring), so it is computed for the velocity the step will end with rather
+        than the one it starts with: the joints at the rate their motors aim for (the set
+        point's rate plus the position loop's correction, clamped at the speed limit) and the
+        head's twist extrapolated linearly from the last two steps. With the start-of-step
+        velocity instead, friction lagged the motors by one step: the tuned serpenoid ran 15 %
+        faster at 120 Hz than at 960 Hz; predicted, the two agree to 2 % (2026-12-16).
+        The contacts and their normal forces are those PyBullet solved in the step before; the
+        forces act at the contact points and are cleared by the step.
         """
         body = self.body_id
+        vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
+        vel, omega = np.array(vel), np.array(omega)
+        prev, self._prev_twist = self._prev_twist, (vel, omega)
+        if prev is not None:
+            vel, omega = 2.0 * vel - prev[0], 2.0 * omega - prev[1]
         contacts = [
             ct
             for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid)
@@ -403,19 +418,12 @@ class SnakeRobot:
             return
         table = np.array([(ct[3], *ct[5], *ct[7], ct[9]) for ct in contacts])
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
-        vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
         rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
-        q, dq, _ = _joint_arrays(joint_states)
+        q, _, _ = _joint_arrays(joint_states)
+        aim = np.asarray(set_point_rate) + self._kp_rate * (np.asarray(set_point) - q)
+        dq = np.clip(aim, -self.spec.max_speed, self.spec.max_speed)
         chain_kinematics(
-            np.array(pos),
-            rot,
-            np.array(vel),
-            np.array(omega),
-            q,
-            dq,
-            self.spec.length,
-            self._segments,
-            self._cross,
+            np.array(pos), rot, vel, omega, q, dq, self.spec.length, self._segments, self._cross
         )
         out = np.empty((len(contacts), 3))
         coulomb_friction(
