@@ -1,8 +1,9 @@
-"""Physics convergence: the scripted gaits at 1x / 2x / 4x the physics rate.
+"""Physics convergence: the scripted gaits at 1x / 2x / 8x the physics rate.
 
 The tuned scripted serpenoid and sidewinding gaits (docs/RESULTS.md section 4, fixed below in
-physical units) run 200 steps from 5 reset seeds at ``physics_hz`` = 1x, 2x and 4x the setting
-under test; 1x and 2x use its ``solver_iterations``, the 4x reference uses 100. Per gait and
+physical units) run 200 steps from 5 reset seeds at ``physics_hz`` = 1x, 2x and 8x the setting
+under test (:data:`REF_MULTIPLIER`; 4x before v3); 1x and 2x use its ``solver_iterations``, the
+reference uses 100. Per gait and
 setting the table gives the mean forward velocity (m/s, along the initial heading: what the
 reward pays), the mean horizontal COM speed (m/s), the mean power (W) and env steps/s. Target
 (issue 10): at the env's defaults, both gaits within 5 % of the reference's speed and 10 % of
@@ -13,12 +14,15 @@ initial head heading, depending on the reset phase; the tuned serpenoid turns, s
 direction drifts), where a change of a few degrees of direction moves the cosine by several
 per cent (the ``--spread`` section prints the angles).
 
-``--scan`` also tries other (physics_hz, solver_iterations) pairs, each against its own 4x
+``--ladder`` runs both gaits at 1x, 2x, 4x, 8x and 16x the default rate, against the 16x
+rung, to see whether the reference itself has converged.
+
+``--scan`` also tries other (physics_hz, solver_iterations) pairs, each against its own 8x
 reference, to show the defaults are the cheapest pair that passes. ``--spread`` runs the
 sidewinding gait from 10 reset seeds and reports the spread of its speed and of the angle
 between the initial heading and the direction of travel (issue 10, item 5).
 
-Usage: ``python benchmarks/physics_convergence.py [--scan] [--spread] [--out FILE]``
+Usage: ``python benchmarks/physics_convergence.py [--scan] [--spread] [--ladder] [--out FILE]``
 """
 
 from __future__ import annotations
@@ -54,6 +58,11 @@ GAITS = {
 }
 SPEED_TOL, POWER_TOL = 0.05, 0.10
 REF_ITERATIONS = 100
+#: The reference rate, as a multiple of the setting under test. 8x since v3: with the env's
+#: explicit Coulomb friction the 4x rung was itself 7.7 % off the 16x one for the serpenoid
+#: (the rates 1x..16x scatter by a few per cent around the limit instead of converging
+#: monotonically; ``--ladder`` shows it), so 4x was no reference.
+REF_MULTIPLIER = 8
 
 
 def env_defaults(*names: str) -> dict[str, object]:
@@ -115,13 +124,14 @@ def run_gait(
 
 
 def convergence(hz: float, iterations: int, seeds: list[int]) -> list[dict]:
-    """The 1x / 2x / 4x table for both gaits at base setting ``(hz, iterations)``."""
+    """The 1x / 2x / 8x table for both gaits at base setting ``(hz, iterations)``."""
     out = []
     for shape in GAITS:
-        settings = [(hz, iterations), (2 * hz, iterations), (4 * hz, REF_ITERATIONS)]
+        settings = [(hz, iterations), (2 * hz, iterations), (REF_MULTIPLIER * hz, REF_ITERATIONS)]
         res = [run_gait(shape, seeds, physics_hz=h, solver_iterations=i) for h, i in settings]
         ref = res[-1]
-        for (h, i), r, mult in zip(settings, res, ("1x", "2x", "4x"), strict=True):
+        labels = ("1x", "2x", f"{REF_MULTIPLIER}x")
+        for (h, i), r, mult in zip(settings, res, labels, strict=True):
             row = {
                 "shape": shape,
                 "rate": mult,
@@ -173,6 +183,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scan", action="store_true", help="also try other (hz, iterations) pairs")
     ap.add_argument("--spread", action="store_true", help="sidewinding over 10 reset seeds")
+    ap.add_argument(
+        "--ladder", action="store_true", help="also 1x..16x the default rate (slow: 16x is 1920 Hz)"
+    )
     ap.add_argument("--seeds", type=int, default=5)
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "physics_convergence.json")
     args = ap.parse_args()
@@ -207,6 +220,27 @@ def main() -> None:
             print_table(r)
             scan[f"{hz:.0f}/{it}"] = r
         result["scan"] = scan
+    if args.ladder:
+        print("\nladder: the default rate doubled up to 16x (100 iterations above 1x)")
+        ladder = []
+        hz0, it0 = defaults["physics_hz"], defaults["solver_iterations"]
+        for shape in GAITS:
+            rungs = [(hz0 * 2**k, it0 if k == 0 else REF_ITERATIONS) for k in range(5)]
+            res = [run_gait(shape, seeds, physics_hz=h, solver_iterations=i) for h, i in rungs]
+            top = res[-1]
+            for (h, i), r in zip(rungs, res, strict=True):
+                row = {"shape": shape, "physics_hz": h, "solver_iterations": i}
+                row.update({k: r[k] for k in ("forward_velocity", "speed", "power")})
+                row["speed_vs_16x"] = r["speed"] / top["speed"] - 1
+                row["power_vs_16x"] = r["power"] / top["power"] - 1
+                ladder.append(row)
+                print(
+                    f"  {shape} {h:.0f} Hz: speed {r['speed']:.3f} m/s "
+                    f"({100 * row['speed_vs_16x']:+.1f} % vs 16x), power {r['power']:.2f} W "
+                    f"({100 * row['power_vs_16x']:+.1f} %)",
+                    flush=True,
+                )
+        result["ladder"] = ladder
     if args.spread:
         spread_seeds = list(range(10))
         print("\nsidewinding over 10 reset seeds (defaults)")

@@ -311,9 +311,9 @@ def test_rolling_starts_with_its_arc_flat_on_the_ground():
 
 
 @pytest.mark.slow
-def test_default_physics_is_converged_against_4x_the_rate():
+def test_default_physics_is_converged_against_8x_the_rate():
     # issue 10's tolerance at the defaults: the scripted serpenoid and sidewinding gaits (5
-    # reset seeds) within 5 % of speed and 10 % of power of 4x the rate at 100 iterations
+    # reset seeds) within 5 % of speed and 10 % of power of 8x the rate at 100 iterations
     import sys
     from pathlib import Path
 
