@@ -24,9 +24,9 @@ import gymnasium as gym
 import numpy as np
 
 from agents.envs import _ignore_termination_signals, make_env
+from agents.episodes import run_episodes, summarize
 from agents.errors import SnakeCLIError
-from agents.evaluate import run_episodes, summarize
-from agents.train import EVAL_SEED_OFFSET
+from agents.seeds import EVAL_SEED_OFFSET
 
 #: Seed offset of the search episodes (distinct from the evaluation episodes).
 SEARCH_SEED_OFFSET = 20_000
@@ -79,16 +79,6 @@ def physical_parameters(family: Any, unit_params: np.ndarray) -> dict[str, dict[
         }
     except (TypeError, ValueError, AttributeError):
         return None
-
-
-def format_physical(physical: dict[str, dict[str, Any]]) -> str:
-    """``"amplitude = 0.96 rad, waves = 1.07, ..."`` (dimensionless units are left out)."""
-    parts = []
-    for name, item in physical.items():
-        unit = str(item.get("unit", ""))
-        unit = "" if unit in ("", "1") else f" {unit}"
-        parts.append(f"{name} = {item.get('value', float('nan')):.3g}{unit}")
-    return ", ".join(parts)
 
 
 def check_scriptable(env: gym.Env, env_kwargs: Mapping[str, Any]) -> str | None:

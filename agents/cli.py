@@ -294,7 +294,8 @@ def _cmd_train(args: argparse.Namespace, command: Sequence[str]) -> int:
 
 
 def _cmd_evaluate(args: argparse.Namespace) -> int:
-    from agents.evaluate import evaluate_run, format_table, write_json
+    from agents.evaluate import evaluate_run
+    from agents.formatting import format_table, write_json
 
     result = evaluate_run(
         args.run_dir,
@@ -321,7 +322,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
 def _cmd_compare(args: argparse.Namespace) -> int:
     from agents.compare import compare
-    from agents.evaluate import write_json
+    from agents.formatting import write_json
 
     result = compare(
         args.items,
@@ -348,8 +349,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_baseline(args: argparse.Namespace) -> int:
-    from agents.baseline import format_physical, run_baseline
-    from agents.evaluate import format_table, write_json
+    from agents.baseline import run_baseline
+    from agents.formatting import format_physical, format_table, write_json
 
     cfg, _ = _load_cfg(args.config)
     cfg = _apply_overrides(cfg, seed=args.seed)

@@ -23,8 +23,9 @@ from typing import Any
 import numpy as np
 
 from agents.envs import make_env
+from agents.episodes import Policy, run_episodes
 from agents.errors import SnakeCLIError
-from agents.evaluate import Policy, load_model, make_policy, run_episodes
+from agents.evaluate import load_model, make_policy
 from agents.run import RunDir
 from agents.video import check_video_path, side_by_side, titled, write_video
 

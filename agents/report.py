@@ -4,18 +4,17 @@ from __future__ import annotations
 
 import datetime as _dt
 import json
-import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from agents.baseline import format_physical
 from agents.config import dump_config
 from agents.errors import SnakeCLIError
-from agents.run import RunDir
-from agents.train import load_eval_history
+from agents.formatting import fmt, format_physical
+from agents.plots import plot_learning_curve
+from agents.run import RunDir, load_eval_history
 
 #: Rows of the comparison table: (JSON key, label).
 REPORT_METRICS: tuple[tuple[str, str], ...] = (
@@ -42,58 +41,6 @@ def _read_json(path: Path) -> dict[str, Any] | None:
     return data
 
 
-def plot_learning_curve(run: RunDir, baseline_return: float | None = None) -> Path:
-    """Draw the evaluation history (mean ± std return vs timesteps) to ``learning_curve.png``.
-
-    Args:
-        run: The run folder.
-        baseline_return: Mean return of the scripted baseline, drawn as a dashed line.
-
-    Returns:
-        The PNG path.
-    """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    history = load_eval_history(run.evaluations_npz)
-    fig = Figure(figsize=(7, 4.2), dpi=110)
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot(1, 1, 1)
-    if history["timesteps"]:
-        steps = np.asarray(history["timesteps"])
-        returns = [np.asarray(r, dtype=float) for r in history["results"]]
-        mean = np.array([r.mean() for r in returns])
-        std = np.array([r.std() for r in returns])
-        ax.plot(steps, mean, marker="o", label="trained policy (deterministic eval)")
-        ax.fill_between(steps, mean - std, mean + std, alpha=0.25, label="± 1 std")
-    else:
-        ax.text(
-            0.5, 0.5, "no evaluations recorded\n(eval_freq = 0 or run too short)",
-            ha="center", va="center", transform=ax.transAxes,
-        )  # fmt: skip
-    if baseline_return is not None and math.isfinite(baseline_return):
-        ax.axhline(baseline_return, color="tab:red", linestyle="--", label="scripted baseline")
-    ax.set_xlabel("timesteps")
-    ax.set_ylabel("episode return")
-    ax.set_title(f"Learning curve: {run.root.name}")
-    ax.grid(True, alpha=0.3)
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(loc="best")
-    fig.tight_layout()
-    fig.savefig(run.learning_curve)
-    return run.learning_curve
-
-
-def _fmt(value: Any) -> str:
-    if value is None:
-        return "n/a"
-    if isinstance(value, bool | int):
-        return str(value)
-    if isinstance(value, float):
-        return "n/a" if not math.isfinite(value) else f"{value:.4g}"
-    return str(value)
-
-
 def _with_std(data: Mapping[str, Any], key: str) -> str:
     value = data.get(key)
     std = None
@@ -102,8 +49,8 @@ def _with_std(data: Mapping[str, Any], key: str) -> str:
     elif key in data.get("metrics_std", {}):
         std = data["metrics_std"][key]
     if value is not None and std is not None:
-        return f"{_fmt(value)} ± {_fmt(std)}"
-    return _fmt(value)
+        return f"{fmt(value)} ± {fmt(std)}"
+    return fmt(value)
 
 
 #: ``make train``'s bar (issue 11): every episode at least this fraction of the scripted mean.
@@ -200,7 +147,7 @@ def write_report(run_dir: Path) -> Path:
     lines.append(f"| env_kwargs | `{json.dumps(cfg['env_kwargs'])}` |")
     lines.append(f"| algorithm | {cfg['algo']} ({cfg['policy']}) |")
     done = state.get("model_num_timesteps")
-    lines.append(f"| timesteps | {_fmt(done)} of {cfg['total_timesteps']} |")
+    lines.append(f"| timesteps | {fmt(done)} of {cfg['total_timesteps']} |")
     lines.append(f"| status | {state.get('status', 'unknown')} |")
     wall = state.get("wall_time_s")
     if isinstance(wall, int | float):
@@ -230,7 +177,7 @@ def write_report(run_dir: Path) -> Path:
                 f"Trained policy: {trained.get('episodes')} deterministic episodes of "
                 f"`{trained.get('env_id')}` with env_kwargs "
                 f"`{json.dumps(trained.get('env_kwargs'))}` "
-                f"(model at {_fmt(trained.get('model_num_timesteps'))} timesteps)."
+                f"(model at {fmt(trained.get('model_num_timesteps'))} timesteps)."
             )
             if trained.get("env_kwargs") != cfg["env_kwargs"]:
                 notes.append("Note: the evaluation used other env_kwargs than training.")
@@ -270,7 +217,7 @@ def _baseline_note(baseline: Mapping[str, Any]) -> str:
         f"({optimizer.get('package', '?')}), {budget.get('evaluations_used', '?')} of "
         f"{budget.get('max_evaluations', '?')} evaluations in {budget.get('generations', '?')} "
         f"generations of popsize {optimizer.get('popsize', '?')}, episodes of "
-        f"{budget.get('episode_steps', '?')} steps, {_fmt(baseline.get('time_s'))} s; "
+        f"{budget.get('episode_steps', '?')} steps, {fmt(baseline.get('time_s'))} s; "
         f"evaluated on {baseline.get('episodes')} full episodes. "
         f"Tuned normalized parameters: [{params_text}]."
     )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 import os
 import re
@@ -9,6 +10,8 @@ import shutil
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from agents.config import load_config
 from agents.errors import SnakeCLIError
@@ -198,3 +201,73 @@ class RunDir:
         """The saved model with the most timesteps, or ``None``."""
         models = self.saved_models()
         return models[-1] if models else None
+
+
+def load_eval_history(path: Path, max_timesteps: int | None = None) -> dict[str, list[Any]]:
+    """Read an ``evaluations.npz``; keep entries up to ``max_timesteps`` if given.
+
+    Args:
+        path: The ``evaluations.npz`` written by ``EvalCallback``.
+        max_timesteps: Drop evaluations made after this timestep (they belong to a part of the
+            run that a resume from an older checkpoint discards).
+
+    Returns:
+        Lists ``timesteps``, ``results``, ``ep_lengths`` and ``successes`` (may be empty).
+    """
+    empty: dict[str, list[Any]] = {
+        "timesteps": [],
+        "results": [],
+        "ep_lengths": [],
+        "successes": [],
+    }
+    if not path.is_file():
+        return empty
+    with np.load(path) as data:
+        timesteps = [int(t) for t in data["timesteps"]]
+        keep = [i for i, t in enumerate(timesteps) if max_timesteps is None or t <= max_timesteps]
+        out = {
+            "timesteps": [timesteps[i] for i in keep],
+            "results": [[float(x) for x in data["results"][i]] for i in keep],
+            "ep_lengths": [[int(x) for x in data["ep_lengths"][i]] for i in keep],
+            "successes": [],
+        }
+        if "successes" in data and len(data["successes"]) == len(timesteps):
+            out["successes"] = [[bool(x) for x in data["successes"][i]] for i in keep]
+    return out
+
+
+def write_eval_history(run: RunDir, callback: Any) -> None:
+    """Write the callback's evaluation history to ``evaluations.npz`` and ``evaluations.csv``."""
+    timesteps = callback.evaluations_timesteps
+    results = callback.evaluations_results
+    lengths = callback.evaluations_length
+    successes = callback.evaluations_successes
+    has_success = len(successes) == len(timesteps) and len(timesteps) > 0
+    extra = {"successes": successes} if has_success else {}
+    np.savez(run.evaluations_npz, timesteps=timesteps, results=results, ep_lengths=lengths, **extra)
+    header = [
+        "timesteps",
+        "mean_return",
+        "std_return",
+        "min_return",
+        "max_return",
+        "mean_ep_length",
+    ]
+    if has_success:
+        header.append("success_rate")
+    with run.evaluations_csv.open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        for i, step in enumerate(timesteps):
+            returns = np.asarray(results[i], dtype=float)
+            row: list[Any] = [
+                step,
+                f"{returns.mean():.6g}",
+                f"{returns.std():.6g}",
+                f"{returns.min():.6g}",
+                f"{returns.max():.6g}",
+                f"{np.mean(lengths[i]):.6g}",
+            ]
+            if has_success:
+                row.append(f"{np.mean(successes[i]):.6g}")
+            writer.writerow(row)

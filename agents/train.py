@@ -9,74 +9,34 @@ counter, optimizer state, normalization statistics and TensorBoard run.
 
 from __future__ import annotations
 
-import csv
-import datetime as _dt
 import platform
 import shlex
-import signal
-import sys
 import time
-import warnings
-from collections.abc import Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from types import FrameType
 from typing import Any
 
 import numpy as np
 
+from agents.callbacks import (
+    OFF_POLICY,
+    EvalHook,
+    RunState,
+    StopRequest,
+    make_callbacks,
+    save_model,
+    sb3_callbacks,
+    utc_now,
+)
 from agents.config import algo_class, build_algo_kwargs, dump_config, vecnormalize_kwargs
 from agents.envs import EnvFactory, check_env, make_vec_env
 from agents.errors import ConfigError, SnakeCLIError
-from agents.run import CHECKPOINT_PREFIX, Checkpoint, RunDir
+from agents.plots import plot_learning_curve
+from agents.run import Checkpoint, RunDir
+from agents.seeds import EVAL_SEED_OFFSET
 
 #: Exit code of a run stopped by SIGINT/SIGTERM after saving a checkpoint.
 EXIT_INTERRUPTED = 130
-
-#: Offset added to the seed for the evaluation environment (so it sees other episodes).
-EVAL_SEED_OFFSET = 10_000
-
-_OFF_POLICY = ("SAC", "TD3", "DDPG")
-
-
-class StopRequest:
-    """Set by SIGINT/SIGTERM; a second signal aborts at once with ``KeyboardInterrupt``."""
-
-    def __init__(self) -> None:
-        self.signum: int | None = None
-
-    @property
-    def requested(self) -> bool:
-        """Whether a stop signal arrived."""
-        return self.signum is not None
-
-    def _handle(self, signum: int, frame: FrameType | None) -> None:
-        if self.signum is not None:
-            raise KeyboardInterrupt
-        self.signum = signum
-        name = signal.Signals(signum).name
-        print(
-            f"\nsnake train: {name} received, saving a checkpoint and stopping "
-            "(send it again to abort without saving)",
-            file=sys.stderr,
-            flush=True,
-        )
-
-    @contextmanager
-    def installed(self) -> Iterator[StopRequest]:
-        """Install the handler for SIGINT and SIGTERM, restoring the previous ones after."""
-        previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
-        for sig in previous:
-            signal.signal(sig, self._handle)
-        try:
-            yield self
-        finally:
-            for sig, handler in previous.items():
-                signal.signal(sig, handler)
-
-
-def _now() -> str:
-    return _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
 
 
 def _versions() -> dict[str, str]:
@@ -102,212 +62,6 @@ def progress_bar_available() -> bool:
     return True
 
 
-def _callbacks_module() -> Any:
-    from stable_baselines3.common import callbacks
-
-    return callbacks
-
-
-def save_model(
-    model: Any, model_path: Path, vecnorm_path: Path | None, replay: Path | None
-) -> None:
-    """Save model, VecNormalize statistics and (off-policy) replay buffer."""
-    model.save(model_path)
-    vec_normalize = model.get_vec_normalize_env()
-    if vec_normalize is not None and vecnorm_path is not None:
-        vec_normalize.save(vecnorm_path)
-    if replay is not None and getattr(model, "replay_buffer", None) is not None:
-        model.save_replay_buffer(replay)
-
-
-class _RunState:
-    """Keeps ``state.json`` current during one training session."""
-
-    def __init__(self, run: RunDir, state: dict[str, Any]) -> None:
-        self.run = run
-        self.state = state
-        self.session_start = time.monotonic()
-        self.wall_before = float(state.get("wall_time_s", 0.0))
-
-    def update(self, **fields: Any) -> None:
-        self.state.update(fields)
-        self.state["wall_time_s"] = round(
-            self.wall_before + time.monotonic() - self.session_start, 3
-        )
-        self.state["updated"] = _now()
-        self.run.write_state(self.state)
-
-
-def _make_callbacks(
-    cfg: Mapping[str, Any],
-    run: RunDir,
-    run_state: _RunState,
-    stop: StopRequest,
-    eval_env: Any,
-    start_timesteps: int,
-) -> list[Any]:
-    cb = _callbacks_module()
-    n_envs = cfg["n_envs"]
-    callbacks: list[Any] = []
-
-    class RunCheckpointCallback(cb.CheckpointCallback):
-        """SB3's checkpoint callback that also records the checkpoint in ``state.json``.
-
-        Off-policy runs also save the replay buffer, so that a run killed without a chance to
-        save (SIGKILL, power loss) resumes with its experience; only the newest buffer is kept
-        (one is as large as ``buffer_size`` transitions), the model checkpoints all stay.
-        """
-
-        def _on_step(self) -> bool:
-            result = super()._on_step()
-            if self.n_calls % self.save_freq == 0:
-                ckpt = run.checkpoint_paths(self.num_timesteps)
-                run_state.update(
-                    num_timesteps=self.num_timesteps,
-                    latest_checkpoint=str(ckpt.model.relative_to(run.root)),
-                )
-                if self.save_replay_buffer:
-                    for old in run.checkpoints.glob(f"{CHECKPOINT_PREFIX}_replay_buffer_*.pkl"):
-                        if old != ckpt.replay_buffer:
-                            old.unlink()
-            return result
-
-    class HistoryEvalCallback(cb.EvalCallback):
-        """SB3's EvalCallback that keeps the history across resumes and mirrors it to CSV."""
-
-        def _init_callback(self) -> None:
-            with warnings.catch_warnings():
-                # SubprocVecEnv for training vs DummyVecEnv for evaluation is intended.
-                warnings.filterwarnings("ignore", message="Training and eval env are not of")
-                super()._init_callback()
-            prior = load_eval_history(run.evaluations_npz, max_timesteps=start_timesteps)
-            self.evaluations_timesteps = prior["timesteps"]
-            self.evaluations_results = prior["results"]
-            self.evaluations_length = prior["ep_lengths"]
-            self.evaluations_successes = prior["successes"]
-            if prior["timesteps"]:
-                self.best_mean_reward = max(float(np.mean(r)) for r in prior["results"])
-            write_eval_history(run, self)
-
-        def _on_step(self) -> bool:
-            before = len(self.evaluations_timesteps)
-            result = super()._on_step()
-            if len(self.evaluations_timesteps) > before:
-                write_eval_history(run, self)
-            return result
-
-    class StopOnSignalCallback(cb.BaseCallback):
-        """Saves a checkpoint and ends training when a stop signal has arrived."""
-
-        def _on_step(self) -> bool:
-            if not stop.requested:
-                return True
-            ckpt = run.checkpoint_paths(self.num_timesteps)
-            ckpt.model.parent.mkdir(parents=True, exist_ok=True)
-            replay = ckpt.replay_buffer if cfg["algo"] in _OFF_POLICY else None
-            save_model(self.model, ckpt.model, ckpt.vecnormalize, replay)
-            run_state.update(
-                status="interrupted",
-                num_timesteps=self.num_timesteps,
-                latest_checkpoint=str(ckpt.model.relative_to(run.root)),
-            )
-            return False
-
-    if cfg["checkpoint_freq"] > 0:
-        callbacks.append(
-            RunCheckpointCallback(
-                save_freq=max(1, cfg["checkpoint_freq"] // n_envs),
-                save_path=str(run.checkpoints),
-                name_prefix=CHECKPOINT_PREFIX,
-                save_vecnormalize=True,
-                save_replay_buffer=cfg["algo"] in _OFF_POLICY,
-            )
-        )
-    if eval_env is not None:
-        callbacks.append(
-            HistoryEvalCallback(
-                eval_env,
-                n_eval_episodes=cfg["eval_episodes"],
-                eval_freq=max(1, cfg["eval_freq"] // n_envs),
-                log_path=str(run.root),
-                deterministic=True,
-                verbose=0,
-            )
-        )
-    callbacks.append(StopOnSignalCallback())
-    return callbacks
-
-
-def load_eval_history(path: Path, max_timesteps: int | None = None) -> dict[str, list[Any]]:
-    """Read an ``evaluations.npz``; keep entries up to ``max_timesteps`` if given.
-
-    Args:
-        path: The ``evaluations.npz`` written by ``EvalCallback``.
-        max_timesteps: Drop evaluations made after this timestep (they belong to a part of the
-            run that a resume from an older checkpoint discards).
-
-    Returns:
-        Lists ``timesteps``, ``results``, ``ep_lengths`` and ``successes`` (may be empty).
-    """
-    empty: dict[str, list[Any]] = {
-        "timesteps": [],
-        "results": [],
-        "ep_lengths": [],
-        "successes": [],
-    }
-    if not path.is_file():
-        return empty
-    with np.load(path) as data:
-        timesteps = [int(t) for t in data["timesteps"]]
-        keep = [i for i, t in enumerate(timesteps) if max_timesteps is None or t <= max_timesteps]
-        out = {
-            "timesteps": [timesteps[i] for i in keep],
-            "results": [[float(x) for x in data["results"][i]] for i in keep],
-            "ep_lengths": [[int(x) for x in data["ep_lengths"][i]] for i in keep],
-            "successes": [],
-        }
-        if "successes" in data and len(data["successes"]) == len(timesteps):
-            out["successes"] = [[bool(x) for x in data["successes"][i]] for i in keep]
-    return out
-
-
-def write_eval_history(run: RunDir, callback: Any) -> None:
-    """Write the callback's evaluation history to ``evaluations.npz`` and ``evaluations.csv``."""
-    timesteps = callback.evaluations_timesteps
-    results = callback.evaluations_results
-    lengths = callback.evaluations_length
-    successes = callback.evaluations_successes
-    has_success = len(successes) == len(timesteps) and len(timesteps) > 0
-    extra = {"successes": successes} if has_success else {}
-    np.savez(run.evaluations_npz, timesteps=timesteps, results=results, ep_lengths=lengths, **extra)
-    header = [
-        "timesteps",
-        "mean_return",
-        "std_return",
-        "min_return",
-        "max_return",
-        "mean_ep_length",
-    ]
-    if has_success:
-        header.append("success_rate")
-    with run.evaluations_csv.open("w", newline="", encoding="utf-8") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(header)
-        for i, step in enumerate(timesteps):
-            returns = np.asarray(results[i], dtype=float)
-            row: list[Any] = [
-                step,
-                f"{returns.mean():.6g}",
-                f"{returns.std():.6g}",
-                f"{returns.min():.6g}",
-                f"{returns.max():.6g}",
-                f"{np.mean(lengths[i]):.6g}",
-            ]
-            if has_success:
-                row.append(f"{np.mean(successes[i]):.6g}")
-            writer.writerow(row)
-
-
 def _make_eval_env(cfg: Mapping[str, Any], seed: int | None) -> Any:
     if cfg["eval_freq"] <= 0:
         return None
@@ -326,17 +80,18 @@ def _learn(
     model: Any,
     cfg: Mapping[str, Any],
     run: RunDir,
-    run_state: _RunState,
+    run_state: RunState,
     stop: StopRequest,
     target: int,
     resumed: bool,
     progress: bool,
+    on_eval: EvalHook | None = None,
 ) -> int:
     """Run ``model.learn`` up to ``target`` timesteps; save; return the exit code."""
     eval_env = _make_eval_env(cfg, cfg["seed"])
     start = int(model.num_timesteps)
-    callbacks = _make_callbacks(cfg, run, run_state, stop, eval_env, start)
-    cb = _callbacks_module()
+    callbacks = make_callbacks(cfg, run, run_state, stop, eval_env, start, on_eval)
+    cb = sb3_callbacks()
     tb_log_name = run_state.state["tb_log_name"]
     run_state.update(status="running", total_timesteps=target)
     t0 = time.monotonic()
@@ -354,15 +109,13 @@ def _learn(
             eval_env.close()
     elapsed = time.monotonic() - t0
     steps = int(model.num_timesteps)
-    replay = run.replay_buffer if cfg["algo"] in _OFF_POLICY else None
+    replay = run.replay_buffer if cfg["algo"] in OFF_POLICY else None
     save_model(model, run.model, run.vecnormalize, replay)
     if stop.requested:
         run_state.update(status="interrupted", num_timesteps=steps, model_num_timesteps=steps)
     else:
         run_state.update(status="completed", num_timesteps=steps, model_num_timesteps=steps)
     model.get_env().close()
-
-    from agents.report import plot_learning_curve
 
     plot_learning_curve(run)
     rate = (steps - start) / elapsed if elapsed > 0 else float("nan")
@@ -407,6 +160,7 @@ def train(
     overwrite: bool = False,
     progress: bool = True,
     verbose: int = 0,
+    on_eval: EvalHook | None = None,
 ) -> int:
     """Start a new training run.
 
@@ -417,6 +171,8 @@ def train(
         overwrite: Delete a previous run's artifacts in ``run_dir`` first.
         progress: Show the progress bar.
         verbose: stable-baselines3 verbosity (0 quiet, 1 logs).
+        on_eval: Called after every periodic evaluation; ``False`` ends training there
+            (see :data:`agents.callbacks.EvalHook`).
 
     Returns:
         0 when training finished, 130 when it was stopped by a signal after saving.
@@ -462,16 +218,18 @@ def train(
             "tb_log_name": cfg["algo"],
             "num_timesteps": 0,
             "model_num_timesteps": None,
-            "created": _now(),
+            "created": utc_now(),
             "versions": _versions(),
         }
-        run_state = _RunState(run, state)
+        run_state = RunState(run, state)
         print(
             f"snake train: {cfg['algo']} on {cfg['env_id']} {cfg['env_kwargs']}, "
             f"{cfg['total_timesteps']} timesteps, {cfg['n_envs']} env(s), seed {cfg['seed']}; "
             f"run dir {run.root}"
         )
-        return _learn(model, cfg, run, run_state, stop, cfg["total_timesteps"], False, progress)
+        return _learn(
+            model, cfg, run, run_state, stop, cfg["total_timesteps"], False, progress, on_eval
+        )
 
 
 def resume(
@@ -481,6 +239,7 @@ def resume(
     timesteps: int | None = None,
     progress: bool = True,
     verbose: int = 0,
+    on_eval: EvalHook | None = None,
 ) -> int:
     """Continue a run from its newest saved model (final model or latest checkpoint).
 
@@ -490,6 +249,7 @@ def resume(
         timesteps: New total timestep target (default: the config's ``total_timesteps``).
         progress: Show the progress bar.
         verbose: stable-baselines3 verbosity.
+        on_eval: As for :func:`train`.
 
     Returns:
         0 when training finished, 130 when it was stopped by a signal after saving.
@@ -527,7 +287,7 @@ def resume(
         model = _load_for_resume(cls, latest, venv, cfg, run)
         if cfg["seed"] is not None:
             model.set_random_seed(cfg["seed"] + latest.num_timesteps)
-        run_state = _RunState(run, state)
+        run_state = RunState(run, state)
         run_state.update(
             resumed_from=str(latest.model.relative_to(run.root)),
             num_timesteps=latest.num_timesteps,
@@ -536,7 +296,7 @@ def resume(
             f"snake train: resuming {run.root} from {latest.model.name} at "
             f"{latest.num_timesteps} timesteps, target {target}"
         )
-        return _learn(model, cfg, run, run_state, stop, target, True, progress)
+        return _learn(model, cfg, run, run_state, stop, target, True, progress, on_eval)
 
 
 def _load_for_resume(

@@ -24,7 +24,8 @@ import yaml
 from agents import cli
 from agents.baseline import run_baseline
 from agents.config import validate_config
-from agents.evaluate import eval_env_kwargs, run_episodes, summarize
+from agents.episodes import run_episodes, summarize
+from agents.evaluate import eval_env_kwargs
 from agents.run import RunDir
 
 ROOT = Path(__file__).resolve().parents[1]
