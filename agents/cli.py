@@ -1,4 +1,4 @@
-"""The ``snake`` command: ``train``, ``evaluate``, ``baseline``, ``compare`` and ``report``.
+"""The ``snake`` command: train, evaluate, baseline, compare, report, sweep and tune.
 
 Errors the user can fix (bad config, missing run folder, unsupported option combination) are
 printed as one line on stderr with exit code 2, never as a traceback.
@@ -243,6 +243,78 @@ def _build_parser() -> argparse.ArgumentParser:
         ),
     )
     report.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="run folder")
+
+    sweep = sub.add_parser(
+        "sweep",
+        help="run a grid of training runs (a sweep file) as Ray Tune trials",
+        description=(
+            "Run every grid point of SWEEP.yaml as one Ray Tune trial (1 CPU each): the same "
+            "training as 'snake train' into STORAGE/NAME/trials/TRIAL/, then a final "
+            "evaluation. Results: STORAGE/NAME/results.csv and results.json. Running the sweep "
+            "again skips finished trials and resumes interrupted ones. Needs the 'sweep' extra "
+            "(ray[tune])."
+        ),
+    )
+    sweep.add_argument("sweep_file", type=Path, metavar="SWEEP.yaml", help="the sweep file")
+    sweep.add_argument(
+        "--address",
+        metavar="ADDR",
+        help="Ray cluster to run on ('auto', 'ray://host:10001'); default: Ray inside this "
+        "process on this machine",
+    )
+    sweep.add_argument(
+        "--storage",
+        type=Path,
+        default=Path("runs/sweeps"),
+        metavar="DIR",
+        help="folder of the sweep's folder (default: runs/sweeps; on a cluster, one every node "
+        "sees)",
+    )
+    sweep.add_argument(
+        "--max-concurrent",
+        type=_positive_int,
+        metavar="K",
+        help="at most K trials at once (default: one per CPU)",
+    )
+    sweep.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue a sweep started before in STORAGE (an error if there is none)",
+    )
+    sweep.add_argument(
+        "--check", action="store_true", help="validate the sweep file and list its trials; run none"
+    )
+
+    tune = sub.add_parser(
+        "tune",
+        help="search PPO hyperparameters of a config with Optuna (TPE, median pruning)",
+        description=(
+            "Run N Optuna trials: each samples learning rate, n_steps, batch size, gamma, GAE "
+            "lambda, entropy coefficient, network width and log_std_init into CONFIG, trains "
+            "it into RUN_DIR/trials/NUMBER/ (pruned when its evaluation curve falls below the "
+            "median), and scores it by its final evaluation. Writes RUN_DIR/best.yaml (a "
+            "config for 'snake train') and RUN_DIR/study.json. Processes given the same "
+            "--storage and --study-name share one study. Needs the 'sweep' extra (optuna)."
+        ),
+    )
+    tune.add_argument(
+        "config", nargs="?", type=Path, help="YAML config (default: the embedded forward_ppo)"
+    )
+    tune.add_argument(
+        "--trials", type=_positive_int, required=True, metavar="N", help="trials this process runs"
+    )
+    tune.add_argument(
+        "--storage",
+        metavar="URL",
+        help="Optuna storage: sqlite:///FILE, postgresql://..., mysql://... "
+        "(default: sqlite:///RUN_DIR/study.db)",
+    )
+    tune.add_argument("--study-name", metavar="S", help="study name (default: RUN_DIR's name)")
+    tune.add_argument("--timesteps", type=_positive_int, metavar="T", help="timesteps per trial")
+    tune.add_argument("--run-dir", type=Path, help="default: runs/tune/<config file stem>")
+    tune.add_argument(
+        "--seed", type=_nonnegative_int, help="sampler seed (default: config seed + process id)"
+    )
     return parser
 
 
@@ -402,6 +474,53 @@ def _cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from agents.sweep import load_sweep
+
+    sweep = load_sweep(args.sweep_file)
+    folder = sweep.folder(args.storage)
+    print(f"snake sweep: {sweep.name}: {len(sweep.trials)} trial(s) in {folder}")
+    if args.check:
+        for t in sweep.trials:
+            print(f"  {t.name}")
+        return 0
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        raise SnakeCLIError(
+            "Ray Tune is not installed; install the 'sweep' extra: pip install 'snake_env[sweep]'"
+        ) from None
+    from agents.sweep import run_sweep
+
+    rows = run_sweep(
+        sweep, args.storage, address=args.address, max_concurrent=args.max_concurrent,
+        resume=args.resume,
+    )  # fmt: skip
+    for r in rows:
+        ret = r.get("mean_return")
+        shown = "n/a" if ret is None else f"{ret:.4g}"
+        print(f"  {r['trial']}: {r['status']}, mean return {shown}")
+    print(f"snake sweep: results in {folder / 'results.csv'}")
+    failed = [r for r in rows if r["status"] not in ("completed",)]
+    return 1 if failed else 0
+
+
+def _cmd_tune(args: argparse.Namespace) -> int:
+    from agents.tune import format_summary, tune
+
+    cfg, name = _load_cfg(args.config)
+    cfg = _apply_overrides(cfg, total_timesteps=args.timesteps)
+    run_dir = args.run_dir if args.run_dir is not None else Path("runs") / "tune" / name
+    summary = tune(
+        cfg, run_dir, trials=args.trials, storage=args.storage, study_name=args.study_name,
+        seed=args.seed,
+    )  # fmt: skip
+    print(format_summary(summary))
+    if summary["best"] is not None:
+        print(f"snake tune: best config in {run_dir / 'best.yaml'}")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``snake`` command.
 
@@ -426,6 +545,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_baseline(args)
         if args.command == "compare":
             return _cmd_compare(args)
+        if args.command == "sweep":
+            return _cmd_sweep(args)
+        if args.command == "tune":
+            return _cmd_tune(args)
         return _cmd_report(args)
     except SnakeCLIError as exc:
         print(f"snake {args.command}: error: {exc}", file=sys.stderr)

@@ -8,7 +8,8 @@ Keys: ``env_id``, ``env_kwargs`` (passed to ``gym.make``, so ``max_episode_steps
 too), ``algo`` (one of :data:`ALGO_NAMES`), ``policy``, ``algo_kwargs`` (constructor arguments
 of the algorithm, checked against its signature; ``policy_kwargs`` as plain YAML with
 ``activation_fn`` by name; ``"lin_<x>"`` for linear schedules; ``action_noise`` as
-``{type, sigma}``), ``n_envs``, ``total_timesteps``, ``seed``, ``eval_freq``,
+``{type, sigma}``), ``n_envs``, ``vec_env`` (``auto``, ``dummy`` or ``subproc``),
+``total_timesteps``, ``seed``, ``eval_freq``,
 ``eval_episodes``, ``checkpoint_freq`` (both in total env steps; 0 disables), ``normalize``
 (bool or VecNormalize options), ``device``, ``torch_threads`` and ``baseline`` (the CMA-ES
 search of ``snake baseline``).
@@ -154,6 +155,9 @@ _FIELDS: dict[str, _Field] = {
     "policy": _Field("a string", lambda v: isinstance(v, str), "MlpPolicy"),
     "algo_kwargs": _Field("a mapping", lambda v: isinstance(v, Mapping), {}),
     "n_envs": _Field("an integer >= 1", lambda v: _is_int(v) and v >= 1, 1),
+    "vec_env": _Field(
+        "one of 'auto', 'dummy', 'subproc'", lambda v: v in ("auto", "dummy", "subproc"), "auto"
+    ),
     "total_timesteps": _Field("an integer >= 1", lambda v: _is_int(v) and v >= 1),
     "seed": _Field("an integer >= 0 or null", lambda v: v is None or (_is_int(v) and v >= 0), 0),
     "eval_freq": _Field("an integer >= 0 (0 disables)", lambda v: _is_int(v) and v >= 0, 10000),

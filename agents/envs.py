@@ -112,8 +112,9 @@ def make_vec_env(
     n_envs: int,
     monitor_dir: Path | None = None,
     monitor_append: bool = False,
+    vec_env: str = "auto",
 ) -> Any:
-    """Build ``n_envs`` monitored environments: ``SubprocVecEnv`` if more than one, else Dummy.
+    """Build ``n_envs`` monitored environments.
 
     Args:
         env_id: Gymnasium id.
@@ -121,6 +122,9 @@ def make_vec_env(
         n_envs: Number of parallel environments.
         monitor_dir: Folder for ``<rank>.monitor.csv`` episode logs, or ``None``.
         monitor_append: Append to existing monitor files (when resuming a run).
+        vec_env: ``"subproc"`` (one process per env), ``"dummy"`` (all in this process: one
+            CPU, as a sweep trial gets) or ``"auto"`` (subproc when ``n_envs > 1``). The
+            rollouts are the same either way.
 
     Returns:
         A stable-baselines3 ``VecEnv``.
@@ -134,6 +138,6 @@ def make_vec_env(
             monitor_dir.mkdir(parents=True, exist_ok=True)
             monitor_file = str(monitor_dir / str(rank))
         factories.append(EnvFactory(env_id, dict(env_kwargs), monitor_file, monitor_append))
-    if n_envs == 1:
+    if vec_env == "dummy" or (vec_env == "auto" and n_envs == 1):
         return DummyVecEnv(factories)
     return SubprocVecEnv(factories)

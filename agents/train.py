@@ -195,7 +195,9 @@ def train(
         if overwrite and run.has_run():
             run.clear()
         _set_threads(cfg)
-        venv = make_vec_env(cfg["env_id"], cfg["env_kwargs"], cfg["n_envs"], run.monitor)
+        venv = make_vec_env(
+            cfg["env_id"], cfg["env_kwargs"], cfg["n_envs"], run.monitor, vec_env=cfg["vec_env"]
+        )
         try:
             venv = _wrap_normalize(venv, cfg, None)
             model = cls(
@@ -281,7 +283,12 @@ def resume(
             handle.write(shlex.join(command) + "\n")
         _set_threads(cfg)
         venv = make_vec_env(
-            cfg["env_id"], cfg["env_kwargs"], cfg["n_envs"], run.monitor, monitor_append=True
+            cfg["env_id"],
+            cfg["env_kwargs"],
+            cfg["n_envs"],
+            run.monitor,
+            monitor_append=True,
+            vec_env=cfg["vec_env"],
         )
         venv = _wrap_normalize(venv, cfg, latest.vecnormalize)
         model = _load_for_resume(cls, latest, venv, cfg, run)

@@ -1,0 +1,416 @@
+"""``snake sweep``: a grid of training runs, each one a Ray Tune trial.
+
+A sweep file names a base config, a grid and fixed overrides (keys are config keys, dotted
+into mappings: ``env_kwargs.shape``, ``algo_kwargs.learning_rate``)::
+
+    name: families
+    base: configs/forward_ppo.yaml      # relative to the current folder; default: embedded
+    grid:
+      seed: [0, 1, 2]
+      env_kwargs.shape: [serpenoid, bezier, joint]
+    overrides:
+      total_timesteps: 100000
+    episodes: 10                        # final evaluation episodes (default: 10)
+
+Every grid point is one trial: the same training code as ``snake train`` (:func:`agents.train.
+train`) into its own run folder ``<storage>/<name>/trials/<trial>/`` (so ``snake evaluate``,
+``snake report`` and ``snake train --resume`` work on it), reporting each periodic evaluation
+to Tune (``timesteps``, ``mean_return``), then a final evaluation (``eval.json`` in the run
+folder). A trial is one process on one CPU (its envs step in that process, torch uses one
+thread), so ``--max-concurrent`` trials run side by side.
+
+Ray runs the trials: without ``--address`` it starts inside this process on this machine
+(nothing to install or start by hand); ``--address auto`` joins the cluster this machine is
+part of, ``--address ray://HOST:10001`` a remote one (every node then needs snake_env
+installed, and ``--storage`` must be a folder every node sees). The search itself is a plain
+grid (Ray's ``grid_search``); Ray keeps its own records under ``<storage>/<name>/ray/``.
+
+Results: ``<storage>/<name>/results.csv`` and ``results.json``, one row per trial (the grid
+values, status, final metrics, run folder), written from the run folders, so they are complete
+however many times the sweep was started. Running a sweep again (or with ``--resume``) skips
+finished trials and continues interrupted ones from their newest checkpoint. Every trial's
+config is validated and every distinct environment built once before anything starts: a bad
+sweep file is a one-line error.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import itertools
+import json
+import math
+import os
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from agents.config import DEFAULT_CONFIG, dump_config, load_config, validate_config
+from agents.envs import check_env
+from agents.errors import ConfigError, SnakeCLIError
+from agents.formatting import json_ready
+from agents.run import RunDir
+
+#: Top-level keys of a sweep file.
+SWEEP_KEYS = ("name", "base", "grid", "overrides", "episodes")
+#: Final metrics each trial reports and ``results.csv`` has (from the trial's ``eval.json``).
+RESULT_METRICS = (
+    "mean_return",
+    "forward_velocity",
+    "body_lengths_per_s",
+    "power",
+    "cost_of_transport",
+    "success_rate",
+)
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One grid point: its name, its values (dotted keys) and its resolved config."""
+
+    name: str
+    values: dict[str, Any]
+    config: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A parsed, validated sweep file."""
+
+    name: str
+    source: Path
+    base: str
+    grid: dict[str, list[Any]]
+    overrides: dict[str, Any]
+    episodes: int
+    trials: list[Trial]
+
+    def folder(self, storage: Path) -> Path:
+        """The sweep's folder under ``storage``."""
+        return Path(storage) / self.name
+
+    def run_dir(self, storage: Path, trial: Trial) -> Path:
+        """The run folder of ``trial`` under ``storage``."""
+        return self.folder(storage) / "trials" / trial.name
+
+
+def set_dotted(cfg: dict[str, Any], key: str, value: Any, source: str) -> None:
+    """Set ``cfg[a][b]... = value`` for ``key = "a.b..."``, creating missing mappings.
+
+    Raises:
+        ConfigError: When a part of the path holds something other than a mapping.
+    """
+    parts = key.split(".")
+    if not all(parts):
+        raise ConfigError(f"{source}: {key!r} is not a config key (empty part)")
+    node = cfg
+    for i, part in enumerate(parts[:-1]):
+        child = node.setdefault(part, {})
+        if not isinstance(child, dict):
+            where = ".".join(parts[: i + 1])
+            raise ConfigError(f"{source}: {key!r}: {where!r} is not a mapping")
+        node = child
+    node[parts[-1]] = copy.deepcopy(value)
+
+
+def _slug(value: Any) -> str:
+    text = value if isinstance(value, str) else json.dumps(value, separators=(",", ":"))
+    return re.sub(r"[^A-Za-z0-9_.+-]+", "-", text)[:40] or "x"
+
+
+def trial_name(index: int, values: Mapping[str, Any]) -> str:
+    """``003_seed=1_shape=bezier``: index, then each value under its key's last part."""
+    parts = [f"{index:03d}"] + [f"{k.rsplit('.', 1)[-1]}={_slug(v)}" for k, v in values.items()]
+    return "_".join(parts)
+
+
+def _read_yaml(path: Path) -> Any:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise SnakeCLIError(f"cannot read sweep file {path}: {exc.strerror or exc}") from None
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" (line {mark.line + 1})" if mark is not None else ""
+        raise ConfigError(f"sweep file {path}: invalid YAML{where}") from None
+
+
+def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
+    """Read and validate a sweep file: every trial's config, and every environment once.
+
+    Args:
+        path: The YAML sweep file.
+        check_envs: Build and reset each distinct environment of the trials once.
+
+    Raises:
+        ConfigError: A one-line message naming the key or the trial at fault.
+    """
+    path = Path(path)
+    raw = _read_yaml(path)
+    src = f"sweep file {path}"
+    if not isinstance(raw, Mapping):
+        raise ConfigError(f"{src}: expected a mapping with keys {', '.join(SWEEP_KEYS)}")
+    unknown = sorted(set(raw) - set(SWEEP_KEYS))
+    if unknown:
+        raise ConfigError(f"{src}: unknown key {unknown[0]!r}; allowed: {', '.join(SWEEP_KEYS)}")
+    name = raw.get("name")
+    if not isinstance(name, str) or not _NAME.match(name):
+        raise ConfigError(f"{src}: 'name' must be a folder name (letters, digits, _ . -)")
+    base = raw.get("base")
+    if base is not None and not isinstance(base, str):
+        raise ConfigError(f"{src}: 'base' must be the path of a config file")
+    grid = raw.get("grid") or {}
+    if not isinstance(grid, Mapping):
+        raise ConfigError(f"{src}: 'grid' must map config keys to lists of values")
+    for key, values in grid.items():
+        if not isinstance(key, str) or not isinstance(values, list) or not values:
+            raise ConfigError(f"{src}: grid key {key!r} must have a non-empty list of values")
+    overrides = raw.get("overrides") or {}
+    if not isinstance(overrides, Mapping) or not all(isinstance(k, str) for k in overrides):
+        raise ConfigError(f"{src}: 'overrides' must map config keys to values")
+    both = sorted(set(grid) & set(overrides))
+    if both:
+        raise ConfigError(f"{src}: {both[0]!r} is both in 'grid' and in 'overrides'")
+    episodes = raw.get("episodes", 10)
+    if not isinstance(episodes, int) or isinstance(episodes, bool) or episodes < 1:
+        raise ConfigError(f"{src}: 'episodes' must be an integer >= 1")
+
+    base_cfg = load_config(base) if base is not None else copy.deepcopy(DEFAULT_CONFIG)
+    trials = []
+    keys = list(grid)
+    for index, combo in enumerate(itertools.product(*(grid[k] for k in keys))):
+        values = dict(zip(keys, combo, strict=True))
+        tname = trial_name(index, values)
+        cfg = copy.deepcopy(base_cfg)
+        for key, value in {**overrides, **values}.items():
+            set_dotted(cfg, key, value, f"{src}, trial {tname}")
+        cfg = validate_config(cfg, source=f"{src}, trial {tname}")
+        # one process and one CPU per trial: envs step in the trial, torch on one thread
+        cfg["vec_env"], cfg["torch_threads"] = "dummy", 1
+        trials.append(Trial(tname, values, cfg))
+    if check_envs:
+        seen = set()
+        for t in trials:
+            env = json.dumps([t.config["env_id"], t.config["env_kwargs"]], sort_keys=True)
+            if env not in seen:
+                seen.add(env)
+                try:
+                    check_env(t.config["env_id"], t.config["env_kwargs"])
+                except ConfigError as exc:
+                    raise ConfigError(f"{src}, trial {t.name}: {exc}") from None
+    return Sweep(name, path, base or "(embedded default)", dict(grid), dict(overrides),
+                 episodes, trials)  # fmt: skip
+
+
+def _trial_metrics(run: RunDir) -> dict[str, Any] | None:
+    if not run.eval_json.is_file():
+        return None
+    data = json.loads(run.eval_json.read_text(encoding="utf-8"))
+    return {k: data.get(k) for k in RESULT_METRICS}
+
+
+def run_trial(cfg: dict[str, Any], run_dir: str, episodes: int, report: Any = None) -> dict:
+    """Train (or finish training) one trial into ``run_dir``, evaluate it, return its metrics.
+
+    A completed run with an ``eval.json`` is not trained again; an interrupted one resumes
+    from its newest checkpoint; anything else starts over. ``report(metrics)`` (Ray Tune's
+    ``tune.report`` in a sweep) gets every periodic evaluation and the final metrics.
+    """
+    from agents.evaluate import evaluate_run
+    from agents.formatting import write_json
+    from agents.train import resume, train
+
+    run = RunDir(Path(run_dir))
+    state = run.read_state() if run.has_run() else {}
+
+    def on_eval(timesteps: int, returns: list[float]) -> None:
+        if report is not None:
+            report({"timesteps": timesteps, "mean_return": sum(returns) / len(returns)})
+
+    command = ["snake", "sweep", "(trial)", str(run.root)]
+    if state.get("status") == "completed" and run.model.is_file():
+        pass
+    elif state and run.latest() is not None and run.latest().num_timesteps > 0:
+        target = cfg["total_timesteps"]
+        if run.latest().num_timesteps < target:
+            code = resume(run.root, command, timesteps=target, progress=False, on_eval=on_eval)
+            if code != 0:
+                raise SnakeCLIError(f"trial {run.root.name} stopped (exit code {code})")
+    else:
+        code = train(cfg, run.root, command, overwrite=True, progress=False, on_eval=on_eval)
+        if code != 0:
+            raise SnakeCLIError(f"trial {run.root.name} stopped (exit code {code})")
+    metrics = _trial_metrics(run)
+    if metrics is None:
+        result = evaluate_run(run.root, episodes=episodes)
+        write_json(result, run.eval_json)
+        metrics = _trial_metrics(run)
+    final = {**metrics, "timesteps": int(run.read_state().get("num_timesteps") or 0)}
+    final = {k: v for k, v in json_ready(final).items() if v is not None}
+    if report is not None:
+        report({**final, "done": True})
+    return final
+
+
+def _tune_trial(config: dict[str, Any], specs: dict[str, dict[str, Any]]) -> None:
+    """Ray Tune's function trainable: the grid value ``config["trial"]`` names the trial."""
+    from ray import tune
+
+    spec = specs[config["trial"]]
+    run_trial(spec["config"], spec["run_dir"], spec["episodes"], report=tune.report)
+
+
+def _manifest(sweep: Sweep) -> dict[str, Any]:
+    return {
+        "name": sweep.name,
+        "base": sweep.base,
+        "grid": sweep.grid,
+        "overrides": sweep.overrides,
+        "episodes": sweep.episodes,
+        "trials": [t.name for t in sweep.trials],
+    }
+
+
+def _check_storage(sweep: Sweep, storage: Path, resume: bool) -> None:
+    folder = sweep.folder(storage)
+    manifest = folder / "sweep.json"
+    if resume and not manifest.is_file():
+        raise SnakeCLIError(f"--resume: {folder} holds no sweep to resume")
+    if manifest.is_file():
+        old = json.loads(manifest.read_text(encoding="utf-8"))
+        if old.get("trials") != [t.name for t in sweep.trials] or json_ready(
+            old.get("overrides")
+        ) != json_ready(sweep.overrides):
+            raise SnakeCLIError(
+                f"{folder} holds a different sweep named {sweep.name!r}; rename the sweep "
+                "or delete that folder"
+            )
+
+
+def trial_rows(sweep: Sweep, storage: Path, errors: Mapping[str, str] | None = None) -> list:
+    """One row per trial from its run folder: values, status, metrics, run folder."""
+    rows = []
+    for t in sweep.trials:
+        run = RunDir(sweep.run_dir(storage, t))
+        state = run.read_state() if run.has_run() else {}
+        metrics = _trial_metrics(run) or {}
+        status = state.get("status", "pending")
+        if status == "completed" and not metrics:
+            status = "trained"  # evaluation still to do
+        if errors and t.name in errors:
+            status = "error"
+        row = {"trial": t.name, **t.values, "status": status}
+        row.update({k: metrics.get(k) for k in RESULT_METRICS})
+        row["timesteps"] = state.get("num_timesteps")
+        row["wall_time_s"] = state.get("wall_time_s")
+        row["run_dir"] = str(run.root)
+        if errors and t.name in errors:
+            row["error"] = errors[t.name]
+        rows.append(row)
+    return rows
+
+
+def write_results(sweep: Sweep, storage: Path, rows: Sequence[Mapping[str, Any]]) -> Path:
+    """Write ``results.csv`` and ``results.json`` of the sweep; return the CSV path."""
+    folder = sweep.folder(storage)
+    folder.mkdir(parents=True, exist_ok=True)
+    from agents.episodes import provenance
+
+    data = {"sweep": _manifest(sweep), "provenance": provenance(), "trials": list(rows)}
+    (folder / "results.json").write_text(
+        json.dumps(json_ready(data), indent=1, allow_nan=False) + "\n", encoding="utf-8"
+    )
+    columns = list(dict.fromkeys(k for r in rows for k in r))
+    with (folder / "results.csv").open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.DictWriter(handle, fieldnames=columns)
+        writer.writeheader()
+        for r in rows:
+            writer.writerow({k: _csv_value(r.get(k)) for k in columns})
+    return folder / "results.csv"
+
+
+def _csv_value(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return ""
+    if isinstance(value, list | dict):
+        return json.dumps(value)
+    return "" if value is None else value
+
+
+def run_sweep(
+    sweep: Sweep,
+    storage: Path,
+    *,
+    address: str | None = None,
+    max_concurrent: int | None = None,
+    resume: bool = False,
+) -> list[dict[str, Any]]:
+    """Run every unfinished trial of ``sweep`` on Ray Tune; write and return the result rows.
+
+    Args:
+        sweep: The parsed sweep.
+        storage: Folder of the sweep's folder (a path every Ray node sees on a cluster).
+        address: Ray cluster address (``auto``, ``ray://host:port``); ``None`` starts Ray
+            inside this process with this machine's CPUs.
+        max_concurrent: At most this many trials at once (default: as many as there are CPUs).
+        resume: Require an earlier start of this sweep in ``storage``.
+    """
+    storage = Path(storage).resolve()
+    _check_storage(sweep, storage, resume)
+    folder = sweep.folder(storage)
+    (folder / "trials").mkdir(parents=True, exist_ok=True)
+    (folder / "sweep.json").write_text(
+        json.dumps(json_ready(_manifest(sweep)), indent=1) + "\n", encoding="utf-8"
+    )
+    (folder / "sweep.yaml").write_text(sweep.source.read_text(encoding="utf-8"), encoding="utf-8")
+    for t in sweep.trials:  # the resolved config of every trial, before it runs
+        tdir = sweep.run_dir(storage, t)
+        tdir.mkdir(parents=True, exist_ok=True)
+        (tdir / "sweep_trial.yaml").write_text(dump_config(t.config), encoding="utf-8")
+
+    import ray
+    from ray import tune
+
+    os.environ.setdefault("RAY_AIR_NEW_OUTPUT", "0")
+    if not ray.is_initialized():
+        if address is None:
+            ray.init(num_cpus=os.cpu_count() or 1, include_dashboard=False, log_to_driver=False)
+        else:
+            ray.init(address=address, log_to_driver=False)
+    specs = {
+        t.name: {
+            "config": t.config,
+            "run_dir": str(sweep.run_dir(storage, t)),
+            "episodes": sweep.episodes,
+        }
+        for t in sweep.trials
+    }
+    trainable = tune.with_resources(tune.with_parameters(_tune_trial, specs=specs), {"cpu": 1})
+    tuner = tune.Tuner(
+        trainable,
+        param_space={"trial": tune.grid_search([t.name for t in sweep.trials])},
+        tune_config=tune.TuneConfig(
+            max_concurrent_trials=max_concurrent,
+            trial_name_creator=lambda trial: trial.config["trial"],
+            trial_dirname_creator=lambda trial: trial.config["trial"],
+        ),
+        run_config=tune.RunConfig(
+            name="ray", storage_path=str(folder), verbose=0, log_to_file=True
+        ),
+    )
+    grid = tuner.fit()
+    errors = {}
+    for result in grid:
+        if result.error is not None:
+            name = result.config.get("trial", "?")
+            errors[name] = str(result.error).strip().splitlines()[-1][:300]
+    rows = trial_rows(sweep, storage, errors)
+    write_results(sweep, storage, rows)
+    return rows

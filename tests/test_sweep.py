@@ -1,0 +1,184 @@
+"""``snake sweep``: sweep files are checked before anything runs; trials run on local Ray."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from agents.cli import main
+from agents.errors import ConfigError
+from agents.sweep import load_sweep, set_dotted, trial_name
+
+ENV_ID = "snake_env:SnakeForward-v3"
+
+TINY = {
+    "env_id": ENV_ID,
+    "env_kwargs": {"shape": "serpenoid", "n_segments": 4, "max_episode_steps": 32},
+    "algo": "PPO",
+    "algo_kwargs": {
+        "n_steps": 64,
+        "batch_size": 32,
+        "n_epochs": 1,
+        "policy_kwargs": {"net_arch": [16, 16]},
+    },
+    "n_envs": 1,
+    "total_timesteps": 256,
+    "seed": 3,
+    "eval_freq": 128,
+    "eval_episodes": 1,
+    "checkpoint_freq": 128,
+    "normalize": True,
+}
+
+
+def write_sweep(tmp_path: Path, **fields) -> Path:
+    base = tmp_path / "tiny.yaml"
+    base.write_text(yaml.safe_dump(TINY), encoding="utf-8")
+    sweep = {"name": "tiny", "base": str(base), "grid": {"seed": [0, 1]}, "episodes": 2}
+    sweep.update(fields)
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump(sweep, sort_keys=False), encoding="utf-8")
+    return path
+
+
+def test_a_grid_becomes_one_validated_config_per_point(tmp_path):
+    path = write_sweep(
+        tmp_path,
+        grid={"seed": [0, 1], "env_kwargs.shape": ["serpenoid", "rolling"]},
+        overrides={"total_timesteps": 512, "algo_kwargs.learning_rate": 0.002},
+    )
+    sweep = load_sweep(path)
+    assert [t.name for t in sweep.trials] == [
+        "000_seed=0_shape=serpenoid",
+        "001_seed=0_shape=rolling",
+        "002_seed=1_shape=serpenoid",
+        "003_seed=1_shape=rolling",
+    ]
+    cfg = sweep.trials[3].config
+    assert cfg["seed"] == 1 and cfg["env_kwargs"]["shape"] == "rolling"
+    assert cfg["env_kwargs"]["n_segments"] == 4  # from the base
+    assert cfg["total_timesteps"] == 512 and cfg["algo_kwargs"]["learning_rate"] == 0.002
+    # a trial is one process on one CPU
+    assert cfg["vec_env"] == "dummy" and cfg["torch_threads"] == 1
+    assert sweep.trials[0].config["env_kwargs"]["shape"] == "serpenoid"  # no shared state
+
+
+@pytest.mark.parametrize(
+    ("fields", "message"),
+    [
+        ({"colour": "red"}, "unknown key 'colour'"),
+        ({"name": "a/b"}, "'name' must be a folder name"),
+        ({"grid": {"seed": []}}, "grid key 'seed' must have a non-empty list"),
+        ({"grid": {"seed": [0]}, "overrides": {"seed": 1}}, "both in 'grid' and in 'overrides'"),
+        ({"grid": {"seed": [0, -1]}}, "trial 001_seed=-1: key 'seed' must be"),
+        ({"grid": {"total_timesteps.x": [1]}}, "'total_timesteps' is not a mapping"),
+        ({"grid": {"env_kwargs.shape": ["nope"]}}, "trial 000_shape=nope"),
+        ({"grid": {"algo_kwargs.n_stepz": [8]}}, "n_stepz"),
+        ({"episodes": 0}, "'episodes' must be an integer >= 1"),
+    ],
+)
+def test_a_bad_sweep_file_is_one_line_error_before_anything_runs(tmp_path, fields, message):
+    path = write_sweep(tmp_path, **fields)
+    with pytest.raises(ConfigError) as err:
+        load_sweep(path)
+    assert message in str(err.value)
+    assert "\n" not in str(err.value)
+    assert not (tmp_path / "runs").exists()
+
+
+def test_sweep_cli_reports_a_bad_file_in_one_line_and_check_lists_trials(tmp_path, capsys):
+    bad = write_sweep(tmp_path, grid={"seed": "zero"})
+    assert main(["sweep", str(bad), "--storage", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("snake sweep: error:") and len(err.splitlines()) == 1
+    good = write_sweep(tmp_path)
+    assert main(["sweep", str(good), "--check", "--storage", str(tmp_path / "out")]) == 0
+    out = capsys.readouterr().out
+    assert "2 trial(s)" in out and "000_seed=0" in out and "001_seed=1" in out
+    assert not (tmp_path / "out").exists()
+
+
+def test_dotted_keys_and_trial_names():
+    cfg = {"a": {"b": 1}, "c": 2}
+    set_dotted(cfg, "a.d.e", [1], "here")
+    assert cfg == {"a": {"b": 1, "d": {"e": [1]}}, "c": 2}
+    with pytest.raises(ConfigError, match="'c' is not a mapping"):
+        set_dotted(cfg, "c.x", 1, "here")
+    assert trial_name(7, {"algo_kwargs.learning_rate": 0.001, "env_kwargs.shape": "a b"}) == (
+        "007_learning_rate=0.001_shape=a-b"
+    )
+
+
+def _sweep_cmd(path: Path, storage: Path, *extra: str) -> list[str]:
+    return [sys.executable, "-m", "agents", "sweep", str(path), "--storage", str(storage), *extra]
+
+
+@pytest.mark.slow
+def test_a_two_trial_sweep_runs_on_local_ray(tmp_path):
+    path = write_sweep(tmp_path)
+    storage = tmp_path / "out"
+    done = subprocess.run(
+        _sweep_cmd(path, storage, "--max-concurrent", "2"), capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    rows = json.loads((storage / "tiny" / "results.json").read_text())["trials"]
+    assert [r["trial"] for r in rows] == ["000_seed=0", "001_seed=1"]
+    for r in rows:
+        assert r["status"] == "completed" and r["timesteps"] == 256
+        run = Path(r["run_dir"])
+        ev = json.loads((run / "eval.json").read_text())
+        assert ev["episodes"] == 2 and r["mean_return"] == pytest.approx(ev["mean_return"])
+        assert (run / "evaluations.csv").is_file()  # the evaluation curve Tune was sent
+    csv_lines = (storage / "tiny" / "results.csv").read_text().splitlines()
+    assert csv_lines[0].startswith("trial,seed,status,mean_return") and len(csv_lines) == 3
+
+
+@pytest.mark.slow
+def test_a_killed_sweep_resumes_without_redoing_finished_trials(tmp_path):
+    path = write_sweep(tmp_path, overrides={"total_timesteps": 1024})
+    storage = tmp_path / "out"
+    trials = storage / "tiny" / "trials"
+    proc = subprocess.Popen(
+        _sweep_cmd(path, storage, "--max-concurrent", "1"),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    first, second = trials / "000_seed=0", trials / "001_seed=1"
+
+    def ready() -> bool:  # the first trial done, the second one part-way with a checkpoint
+        return (first / "eval.json").is_file() and any((second / "checkpoints").glob("*.zip"))
+
+    deadline = time.monotonic() + 300
+    while not ready() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert ready(), "the sweep did not get to its second trial"
+    os.killpg(proc.pid, signal.SIGKILL)  # the whole sweep, Ray's workers included
+    proc.wait()
+    stamp = (first / "model.zip").stat().st_mtime_ns
+    assert json.loads((second / "state.json").read_text())["status"] != "completed"
+    done = subprocess.run(_sweep_cmd(path, storage, "--resume"), capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert (first / "model.zip").stat().st_mtime_ns == stamp  # not trained again
+    state = json.loads((second / "state.json").read_text())
+    assert state["resumed_from"].startswith("checkpoints/")  # from its newest checkpoint
+    rows = json.loads((storage / "tiny" / "results.json").read_text())["trials"]
+    assert [r["status"] for r in rows] == ["completed", "completed"]
+    assert rows[1]["timesteps"] == 1024
+
+
+@pytest.mark.parametrize(
+    "path",
+    sorted((Path(__file__).resolve().parents[1] / "configs" / "sweeps").glob("*.yaml")),
+    ids=lambda p: p.name,
+)
+def test_shipped_sweep_files_are_valid(path, monkeypatch):
+    monkeypatch.chdir(Path(__file__).resolve().parents[1])  # bases are relative to the repo
+    sweep = load_sweep(path)  # every config validated, every env built once
+    assert sweep.trials and sweep.name == path.stem
