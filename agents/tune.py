@@ -1,0 +1,232 @@
+"""``snake tune``: search PPO's hyperparameters with Optuna (TPE, median pruning).
+
+Each Optuna trial samples the search space below into the base config, trains it like
+``snake train`` into ``<run-dir>/trials/<number>/``, reports every periodic evaluation's mean
+return to Optuna (a trial whose curve falls below the median of earlier trials at the same
+step is pruned: its training stops there), and scores a finished run by the mean return of
+its final evaluation (``eval_episodes`` deterministic episodes, seeds as in training).
+
+The study lives in ``--storage``: by default a SQLite file in the run folder
+(``sqlite:///<run-dir>/study.db``); with a database URL (``postgresql://user@host/db``,
+``mysql://...``) several processes, on one machine or many, work on one study -- start
+``snake tune`` with the same ``--storage`` and ``--study-name`` wherever there are CPUs
+(SQLite is for processes on one machine). The best trial so far is written as a normal config
+(``<run-dir>/best.yaml``) that ``snake train`` accepts, beside ``study.json`` (every trial's
+parameters, value and state).
+
+Search space (:data:`SEARCH_SPACE`; PPO only):
+
+| key | values |
+|---|---|
+| ``learning_rate`` | log-uniform 1e-4 .. 3e-3 |
+| ``n_steps`` (per env) | 256, 512, 1024, 2048 |
+| ``batch_size`` | 64, 128, 256 |
+| ``gamma`` | 0.95, 0.98, 0.99, 0.995 |
+| ``gae_lambda`` | uniform 0.8 .. 0.99 |
+| ``ent_coef`` | log-uniform 1e-6 .. 1e-2 |
+| network width (``net_arch`` pi and vf, 2 layers) | 32, 64, 128 |
+| ``log_std_init`` | uniform -2 .. 0 |
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+import socket
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from agents.config import dump_config, validate_config
+from agents.errors import ConfigError, SnakeCLIError
+from agents.formatting import json_ready
+
+#: name -> (kind, arguments): "log" (low, high), "float" (low, high), "cat" (choices).
+SEARCH_SPACE: dict[str, tuple[str, tuple[Any, ...]]] = {
+    "learning_rate": ("log", (1e-4, 3e-3)),
+    "n_steps": ("cat", (256, 512, 1024, 2048)),
+    "batch_size": ("cat", (64, 128, 256)),
+    "gamma": ("cat", (0.95, 0.98, 0.99, 0.995)),
+    "gae_lambda": ("float", (0.8, 0.99)),
+    "ent_coef": ("log", (1e-6, 1e-2)),
+    "net_width": ("cat", (32, 64, 128)),
+    "log_std_init": ("float", (-2.0, 0.0)),
+}
+#: Median pruning starts once this many trials have finished.
+PRUNER_STARTUP_TRIALS = 4
+
+
+def sample(trial: Any) -> dict[str, Any]:
+    """Draw one point of :data:`SEARCH_SPACE` from an Optuna trial."""
+    out = {}
+    for name, (kind, args) in SEARCH_SPACE.items():
+        if kind == "log":
+            out[name] = trial.suggest_float(name, *args, log=True)
+        elif kind == "float":
+            out[name] = trial.suggest_float(name, *args)
+        else:
+            out[name] = trial.suggest_categorical(name, list(args))
+    return out
+
+
+def apply(cfg: Mapping[str, Any], params: Mapping[str, Any]) -> dict[str, Any]:
+    """The config ``cfg`` with the sampled ``params`` in its ``algo_kwargs``, validated."""
+    out = copy.deepcopy(dict(cfg))
+    kwargs = out.setdefault("algo_kwargs", {})
+    policy = kwargs.setdefault("policy_kwargs", {})
+    for name, value in params.items():
+        if name == "net_width":
+            policy["net_arch"] = {"pi": [value, value], "vf": [value, value]}
+        elif name == "log_std_init":
+            policy["log_std_init"] = value
+        else:
+            kwargs[name] = value
+    return validate_config(out, source="snake tune")
+
+
+def default_storage(run_dir: Path) -> str:
+    """The SQLite URL of the study file in ``run_dir``."""
+    return f"sqlite:///{(Path(run_dir) / 'study.db').resolve()}"
+
+
+def _objective(trial: Any, cfg: Mapping[str, Any], run_dir: Path) -> float:
+    import optuna
+
+    from agents.evaluate import evaluate_run
+    from agents.formatting import write_json
+    from agents.train import train
+
+    params = sample(trial)
+    trial_cfg = apply(cfg, params)
+    trial.set_user_attr("host", f"{socket.gethostname()}:{os.getpid()}")
+    folder = Path(run_dir) / "trials" / f"{trial.number:04d}"
+    trial.set_user_attr("run_dir", str(folder))
+    evals = 0
+
+    def on_eval(timesteps: int, returns: list[float]) -> bool:
+        nonlocal evals
+        evals += 1
+        trial.report(sum(returns) / len(returns), step=timesteps)
+        return not trial.should_prune()
+
+    command = ["snake", "tune", f"(trial {trial.number})", str(folder)]
+    code = train(trial_cfg, folder, command, overwrite=True, progress=False, on_eval=on_eval)
+    if code != 0:
+        raise SnakeCLIError(f"trial {trial.number} stopped (exit code {code})")
+    if trial.should_prune():
+        raise optuna.TrialPruned(f"pruned after {evals} evaluation(s)")
+    result = evaluate_run(folder, episodes=trial_cfg["eval_episodes"])
+    write_json(result, folder / "eval.json")
+    return float(result["mean_return"])
+
+
+def study_summary(study: Any) -> dict[str, Any]:
+    """Every trial's number, state, value, parameters and host; the best trial."""
+    trials = [
+        {
+            "number": t.number,
+            "state": t.state.name,
+            "value": t.value,
+            "params": t.params,
+            "host": t.user_attrs.get("host"),
+            "run_dir": t.user_attrs.get("run_dir"),
+        }
+        for t in study.trials
+    ]
+    done = [t for t in study.trials if t.state.name == "COMPLETE"]
+    best = max(done, key=lambda t: t.value) if done else None
+    return {
+        "study_name": study.study_name,
+        "direction": "maximize",
+        "search_space": {k: [kind, list(a)] for k, (kind, a) in SEARCH_SPACE.items()},
+        "best": None
+        if best is None
+        else {"number": best.number, "value": best.value, "params": best.params},
+        "trials": trials,
+    }
+
+
+def tune(
+    cfg: dict[str, Any],
+    run_dir: Path,
+    *,
+    trials: int,
+    storage: str | None = None,
+    study_name: str | None = None,
+    seed: int | None = None,
+) -> dict[str, Any]:
+    """Run ``trials`` Optuna trials of ``cfg``'s hyperparameters (more if others join).
+
+    Args:
+        cfg: A resolved PPO config (the base of every trial).
+        run_dir: Folder of the trials' run folders, ``best.yaml`` and ``study.json``.
+        trials: Trials this process runs.
+        storage: Optuna storage URL (default: :func:`default_storage`).
+        study_name: The study (default: the run folder's name); created if new, joined if not.
+        seed: TPE sampler seed (default: the config's seed plus the process id, so processes
+            sharing a study draw different points).
+
+    Returns:
+        :func:`study_summary` of the whole study after this process's trials.
+    """
+    if cfg["algo"] != "PPO":
+        raise ConfigError(
+            f"snake tune searches PPO's hyperparameters; the config has {cfg['algo']}"
+        )
+    try:
+        import optuna
+    except ImportError:
+        raise SnakeCLIError(
+            "Optuna is not installed; install the 'sweep' extra: pip install 'snake_env[sweep]'"
+        ) from None
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    storage = storage or default_storage(run_dir)
+    study_name = study_name or run_dir.name
+    if seed is None:
+        seed = (cfg["seed"] or 0) + os.getpid()
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    try:
+        study = optuna.create_study(
+            study_name=study_name,
+            storage=storage,
+            direction="maximize",
+            sampler=optuna.samplers.TPESampler(seed=seed),
+            pruner=optuna.pruners.MedianPruner(n_startup_trials=PRUNER_STARTUP_TRIALS),
+            load_if_exists=True,
+        )
+    except Exception as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise SnakeCLIError(f"--storage {storage}: {first}") from None
+    study.optimize(
+        lambda t: _objective(t, cfg, run_dir),
+        n_trials=trials,
+        catch=(),
+    )
+    summary = study_summary(study)
+    (run_dir / "study.json").write_text(
+        json.dumps(json_ready(summary), indent=1) + "\n", encoding="utf-8"
+    )
+    if summary["best"] is not None:
+        best = apply(cfg, summary["best"]["params"])
+        header = (
+            f"# Best of Optuna study {study_name!r} (trial {summary['best']['number']}, "
+            f"mean return {summary['best']['value']:.4g}); written by snake tune\n"
+        )
+        (run_dir / "best.yaml").write_text(header + dump_config(best), encoding="utf-8")
+    return summary
+
+
+def format_summary(summary: Mapping[str, Any]) -> str:
+    """Lines of the study: one per trial, then the best."""
+    lines = []
+    for t in summary["trials"]:
+        value = t["value"]
+        shown = "-" if value is None or not math.isfinite(value) else f"{value:.4g}"
+        lines.append(f"  trial {t['number']:>3}  {t['state']:<8}  {shown:>9}  {t['host']}")
+    best = summary["best"]
+    if best is not None:
+        lines.append(f"best: trial {best['number']}, mean return {best['value']:.4g}")
+    return "\n".join(lines)

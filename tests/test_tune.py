@@ -1,0 +1,97 @@
+"""``snake tune``: the search space lands in the config; processes share one Optuna study."""
+
+import subprocess
+import sys
+
+import optuna
+import pytest
+import yaml
+from test_sweep import TINY
+
+from agents.cli import main
+from agents.config import validate_config
+from agents.errors import ConfigError
+from agents.run import RunDir
+from agents.train import train
+from agents.tune import SEARCH_SPACE, apply, sample, tune
+
+
+def test_a_sampled_point_lands_in_the_algo_kwargs_and_validates():
+    point = {
+        "learning_rate": 5e-4,
+        "n_steps": 1024,
+        "batch_size": 64,
+        "gamma": 0.98,
+        "gae_lambda": 0.9,
+        "ent_coef": 1e-4,
+        "net_width": 32,
+        "log_std_init": -0.5,
+    }
+    assert set(point) == set(SEARCH_SPACE)
+    assert sample(optuna.trial.FixedTrial(point)) == point
+    cfg = apply(validate_config(TINY), point)
+    kw = cfg["algo_kwargs"]
+    assert kw["learning_rate"] == 5e-4 and kw["n_steps"] == 1024 and kw["gamma"] == 0.98
+    assert kw["policy_kwargs"]["net_arch"] == {"pi": [32, 32], "vf": [32, 32]}
+    assert kw["policy_kwargs"]["log_std_init"] == -0.5
+    assert cfg["env_kwargs"] == TINY["env_kwargs"]  # the rest is the base's
+
+
+def test_random_points_stay_inside_the_documented_space():
+    study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=0))
+    for _ in range(20):
+        point = sample(study.ask())
+        for name, (kind, args) in SEARCH_SPACE.items():
+            if kind == "cat":
+                assert point[name] in args
+            else:
+                assert args[0] <= point[name] <= args[1]
+
+
+def test_tune_refuses_what_it_cannot_search(tmp_path, capsys):
+    sac = validate_config({**TINY, "algo": "SAC", "algo_kwargs": {}})
+    with pytest.raises(ConfigError, match="searches PPO's hyperparameters"):
+        tune(sac, tmp_path / "t", trials=1)
+    base = tmp_path / "tiny.yaml"
+    base.write_text(yaml.safe_dump(TINY), encoding="utf-8")
+    code = main(["tune", str(base), "--trials", "1", "--storage", "nosuch://x"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and err.startswith("snake tune: error: --storage nosuch://x")
+    assert len(err.splitlines()) == 1
+
+
+def test_an_eval_hook_returning_false_stops_training_there(tmp_path):
+    # the pruner's way to stop a trial: the hook sees every evaluation
+    seen = []
+
+    def hook(timesteps, returns):
+        seen.append((timesteps, len(returns)))
+        return False
+
+    cfg = validate_config({**TINY, "total_timesteps": 1024})
+    assert train(cfg, tmp_path / "run", ["test"], progress=False, on_eval=hook) == 0
+    state = RunDir(tmp_path / "run").read_state()
+    assert seen == [(128, 1)]
+    assert state["num_timesteps"] < 1024 and state["stopped_by"] == "on_eval"
+
+
+def test_two_processes_share_one_sqlite_study(tmp_path):
+    base = tmp_path / "tiny.yaml"
+    base.write_text(yaml.safe_dump({**TINY, "eval_freq": 0}), encoding="utf-8")
+    url = f"sqlite:///{tmp_path / 'shared.db'}"
+    cmd = [sys.executable, "-m", "agents", "tune", str(base), "--trials", "1"]
+    cmd += ["--timesteps", "64", "--storage", url, "--study-name", "shared"]
+    procs = [
+        subprocess.Popen([*cmd, "--run-dir", str(tmp_path / f"p{i}")], stderr=subprocess.PIPE)
+        for i in range(2)
+    ]
+    for p in procs:
+        assert p.wait(timeout=600) == 0, p.stderr.read().decode()[-2000:]
+    study = optuna.load_study(study_name="shared", storage=url)
+    trials = study.trials
+    assert len(trials) == 2 and all(t.state.name == "COMPLETE" for t in trials)
+    assert len({t.user_attrs["host"] for t in trials}) == 2  # one trial from each process
+    assert sorted(t.number for t in trials) == [0, 1]
+    for i in range(2):  # each process wrote the best of the study so far as a config
+        best = yaml.safe_load((tmp_path / f"p{i}" / "best.yaml").read_text())
+        assert validate_config(best)["algo"] == "PPO"
