@@ -98,3 +98,54 @@ def test_every_camera_sees_the_snake(camera):
     frame = env.render()
     body = _close(frame, [round(255 * x) for x in look.BODY_RGBA[:3]], tol=60).mean()
     assert frame.shape == (120, 160, 3) and body > 0.002, body
+
+
+HUMAN_SCRIPT = """
+import sys
+import gymnasium as gym
+import numpy as np
+import snake_env  # noqa: F401
+
+env = gym.make("snake_env:SnakeGoal-v3", render_mode="human")
+obs, _ = env.reset(seed=0)
+for _ in range(5):
+    obs, reward, term, trunc, info = env.step(env.action_space.sample())
+    env.render()
+assert np.all(np.isfinite(obs))
+env.close()
+print("human ok")
+"""
+
+
+@pytest.mark.slow
+def test_human_render_opens_steps_and_closes_under_xvfb(tmp_path):
+    # needs Xvfb (Debian: apt-get install xvfb; scripts/check_human_render.sh does both)
+    import os
+    import shutil
+    import subprocess
+    import sys
+    import time
+
+    if shutil.which("Xvfb") is None:
+        pytest.skip("Xvfb is not installed (apt-get install xvfb)")
+    display = ":97"
+    xvfb = subprocess.Popen(
+        ["Xvfb", display, "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        time.sleep(1.0)
+        assert xvfb.poll() is None, "Xvfb did not start"
+        done = subprocess.run(
+            [sys.executable, "-c", HUMAN_SCRIPT],
+            env={**os.environ, "DISPLAY": display},
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
+        assert done.returncode == 0, done.stderr[-2000:]
+        assert "human ok" in done.stdout
+    finally:
+        xvfb.terminate()
+        xvfb.wait(timeout=10)
