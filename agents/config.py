@@ -58,6 +58,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
         },
     },
     "n_envs": 2,
+    "vec_env": "auto",
     "total_timesteps": 49152,
     "seed": 0,
     "eval_freq": 8192,

@@ -22,6 +22,7 @@ algo_kwargs:
     activation_fn: tanh
     log_std_init: -1.0    # exploration std 0.37: a steadier gait than std 1 on [-1, 1]
 n_envs: 2
+vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
 total_timesteps: 49152
 seed: 0
 eval_freq: 8192           # in total env steps (divided by n_envs for the callback)

@@ -20,6 +20,7 @@ algo_kwargs:
     net_arch: [128, 128]
     activation_fn: relu
 n_envs: 1
+vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
 total_timesteps: 50000
 seed: 0
 eval_freq: 5000

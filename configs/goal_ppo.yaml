@@ -20,6 +20,7 @@ algo_kwargs:
     activation_fn: tanh
     log_std_init: -1.0
 n_envs: 2
+vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
 total_timesteps: 200000
 seed: 0
 eval_freq: 20000
