@@ -235,18 +235,18 @@ def run_trial(cfg: dict[str, Any], run_dir: str, episodes: int, report: Any = No
             report({"timesteps": timesteps, "mean_return": sum(returns) / len(returns)})
 
     command = ["snake", "sweep", "(trial)", str(run.root)]
+    latest = run.latest() if state else None
+    code = 0
     if state.get("status") == "completed" and run.model.is_file():
-        pass
-    elif state and run.latest() is not None and run.latest().num_timesteps > 0:
+        pass  # trained before: only the evaluation may be missing
+    elif latest is not None and latest.num_timesteps > 0:
         target = cfg["total_timesteps"]
-        if run.latest().num_timesteps < target:
+        if latest.num_timesteps < target:
             code = resume(run.root, command, timesteps=target, progress=False, on_eval=on_eval)
-            if code != 0:
-                raise SnakeCLIError(f"trial {run.root.name} stopped (exit code {code})")
     else:
         code = train(cfg, run.root, command, overwrite=True, progress=False, on_eval=on_eval)
-        if code != 0:
-            raise SnakeCLIError(f"trial {run.root.name} stopped (exit code {code})")
+    if code != 0:
+        raise SnakeCLIError(f"trial {run.root.name} stopped (exit code {code})")
     metrics = _trial_metrics(run)
     if metrics is None:
         result = evaluate_run(run.root, episodes=episodes)
