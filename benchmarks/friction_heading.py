@@ -18,13 +18,11 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import platform
-from datetime import UTC, datetime
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-from physics_convergence import ENV_ID, GAITS, ROOT, commit, gait_action  # a sibling script
+from physics_convergence import ENV_ID, GAITS, ROOT, gait_action, run_meta  # a sibling script
 
 from snake_env.robot import FRICTION_MODELS
 
@@ -84,17 +82,7 @@ def main() -> None:
                 f"| {shape} | {friction} | {cells} | {100 * spread:.1f} % | {100 * worst:.1f} % |",
                 flush=True,
             )
-    meta = {
-        "env_id": ENV_ID,
-        "commit": commit(),
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "python": platform.python_version(),
-        "machine": platform.machine(),
-        "seeds": seeds,
-        "steps": STEPS,
-        "averaged_from_step": SKIP,
-        "gaits": GAITS,
-    }
+    meta = run_meta(env_id=ENV_ID, seeds=seeds, steps=STEPS, averaged_from_step=SKIP, gaits=GAITS)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps({"meta": meta, "rows": rows}, indent=1) + "\n")
     print(f"wrote {args.out}")

@@ -178,6 +178,17 @@ def commit() -> str:
         return "unknown"
 
 
+def run_meta(**fields: object) -> dict[str, object]:
+    """What made a benchmark result: commit, UTC date, Python, machine, then ``fields``."""
+    return {
+        "commit": commit(),
+        "date": datetime.now(UTC).isoformat(timespec="seconds"),
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        **fields,
+    }
+
+
 def main() -> None:
     """Run the tables and write the JSON."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -192,17 +203,7 @@ def main() -> None:
     seeds = list(range(args.seeds))
     defaults = env_defaults()
     result: dict[str, object] = {
-        "meta": {
-            "env_id": ENV_ID,
-            "commit": commit(),
-            "date": datetime.now(UTC).isoformat(timespec="seconds"),
-            "python": platform.python_version(),
-            "machine": platform.machine(),
-            "seeds": seeds,
-            "steps": 200,
-            "defaults": defaults,
-            "gaits": GAITS,
-        }
+        "meta": run_meta(env_id=ENV_ID, seeds=seeds, steps=200, defaults=defaults, gaits=GAITS)
     }
     print(f"defaults: {defaults}")
     rows = convergence(defaults["physics_hz"], defaults["solver_iterations"], seeds)

@@ -20,17 +20,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import shutil
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
-from physics_convergence import commit  # a sibling script (benchmarks/)
+from physics_convergence import run_meta  # a sibling script (benchmarks/)
 
 from agents.sweep import load_sweep, run_trial
 
@@ -78,15 +76,7 @@ def main() -> None:
     med = {k: statistics.median(v) for k, v in times.items()}
     n = len(load_sweep(SWEEP, check_envs=False).trials)
     result = {
-        "meta": {
-            "sweep": str(SWEEP.relative_to(REPO)),
-            "trials": n,
-            "commit": commit(),
-            "date": datetime.now(UTC).isoformat(timespec="seconds"),
-            "python": platform.python_version(),
-            "machine": platform.machine(),
-            "rounds": args.rounds,
-        },
+        "meta": run_meta(sweep=str(SWEEP.relative_to(REPO)), trials=n, rounds=args.rounds),
         "wall_s": times,
         "median_s": med,
         "speedup_x1_over_x2": med["sweep_x1"] / med["sweep_x2"],
