@@ -30,18 +30,25 @@ Search space (:data:`SEARCH_SPACE`; PPO only):
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import math
 import os
 import socket
-from collections.abc import Mapping
+import time
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
 from agents.config import dump_config, validate_config
 from agents.errors import ConfigError, SnakeCLIError
 from agents.formatting import json_ready
+
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - not on Windows: SQLite creation is only retried
+    fcntl = None  # type: ignore[assignment]
 
 #: name -> (kind, arguments): "log" (low, high), "float" (low, high), "cat" (choices).
 SEARCH_SPACE: dict[str, tuple[str, tuple[Any, ...]]] = {
@@ -56,6 +63,8 @@ SEARCH_SPACE: dict[str, tuple[str, tuple[Any, ...]]] = {
 }
 #: Median pruning starts once this many trials have finished.
 PRUNER_STARTUP_TRIALS = 4
+#: Tries to create or join a study on a database other processes may be creating.
+STORAGE_ATTEMPTS = 5
 
 
 def sample(trial: Any) -> dict[str, Any]:
@@ -89,6 +98,75 @@ def apply(cfg: Mapping[str, Any], params: Mapping[str, Any]) -> dict[str, Any]:
 def default_storage(run_dir: Path) -> str:
     """The SQLite URL of the study file in ``run_dir``."""
     return f"sqlite:///{(Path(run_dir) / 'study.db').resolve()}"
+
+
+def _sqlite_lock(storage: str) -> contextlib.AbstractContextManager[Any]:
+    """An exclusive lock beside a SQLite study file (no lock for other storages)."""
+    prefix = "sqlite:///"
+    if not storage.startswith(prefix) or fcntl is None or ":memory:" in storage:
+        return contextlib.nullcontext()
+    path = Path(storage[len(prefix) :])
+
+    @contextlib.contextmanager
+    def held() -> Iterator[None]:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with open(path.with_name(path.name + ".lock"), "a") as fh:
+            fcntl.flock(fh, fcntl.LOCK_EX)
+            try:
+                yield
+            finally:
+                fcntl.flock(fh, fcntl.LOCK_UN)
+
+    return held()
+
+
+def open_study(storage: str, study_name: str, *, seed: int) -> Any:
+    """Create the study in ``storage`` or join it if it exists.
+
+    Processes that start together on a fresh database race to create its tables (SQLAlchemy
+    raises ``IntegrityError`` / ``OperationalError`` in the loser): on SQLite the creation is
+    serialised by a file lock beside the database, on other databases it is retried
+    :data:`STORAGE_ATTEMPTS` times.
+
+    Args:
+        storage: Optuna storage URL.
+        study_name: The study's name.
+        seed: TPE sampler seed.
+
+    Returns:
+        The ``optuna.Study``.
+
+    Raises:
+        SnakeCLIError: The storage cannot be opened (one line, naming the URL).
+    """
+    import optuna
+
+    for attempt in range(STORAGE_ATTEMPTS):
+        try:
+            with _sqlite_lock(storage):
+                return optuna.create_study(
+                    study_name=study_name,
+                    storage=storage,
+                    direction="maximize",
+                    sampler=optuna.samplers.TPESampler(seed=seed),
+                    pruner=optuna.pruners.MedianPruner(n_startup_trials=PRUNER_STARTUP_TRIALS),
+                    load_if_exists=True,
+                )
+        except Exception as exc:
+            if attempt + 1 < STORAGE_ATTEMPTS and _is_creation_race(exc):
+                time.sleep(0.2 * (attempt + 1))
+                continue
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+            raise SnakeCLIError(f"--storage {storage}: {first}") from None
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _is_creation_race(exc: BaseException) -> bool:
+    try:
+        from sqlalchemy.exc import IntegrityError, OperationalError
+    except ImportError:  # pragma: no cover - optuna's RDB storage needs SQLAlchemy
+        return False
+    return isinstance(exc, IntegrityError | OperationalError)
 
 
 def _objective(trial: Any, cfg: Mapping[str, Any], run_dir: Path) -> float:
@@ -188,18 +266,7 @@ def tune(
     if seed is None:
         seed = (cfg["seed"] or 0) + os.getpid()
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    try:
-        study = optuna.create_study(
-            study_name=study_name,
-            storage=storage,
-            direction="maximize",
-            sampler=optuna.samplers.TPESampler(seed=seed),
-            pruner=optuna.pruners.MedianPruner(n_startup_trials=PRUNER_STARTUP_TRIALS),
-            load_if_exists=True,
-        )
-    except Exception as exc:
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise SnakeCLIError(f"--storage {storage}: {first}") from None
+    study = open_study(storage, study_name, seed=seed)
     study.optimize(
         lambda t: _objective(t, cfg, run_dir),
         n_trials=trials,

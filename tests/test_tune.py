@@ -95,3 +95,19 @@ def test_two_processes_share_one_sqlite_study(tmp_path):
     for i in range(2):  # each process wrote the best of the study so far as a config
         best = yaml.safe_load((tmp_path / f"p{i}" / "best.yaml").read_text())
         assert validate_config(best)["algo"] == "PPO"
+
+
+def test_processes_starting_together_on_a_fresh_database_all_join_one_study(tmp_path):
+    # the race CI hit: the loser of the table creation got IntegrityError on alembic_version
+    url = f"sqlite:///{tmp_path / 'fresh.db'}"
+    code = (
+        "import sys; from agents.tune import open_study; "
+        "s = open_study(sys.argv[1], 'race', seed=0); print(s.study_name)"
+    )
+    procs = [
+        subprocess.Popen([sys.executable, "-c", code, url], stdout=subprocess.PIPE)
+        for _ in range(4)
+    ]
+    outs = [p.communicate(timeout=120)[0].decode().strip() for p in procs]
+    assert [p.returncode for p in procs] == [0] * 4 and outs == ["race"] * 4
+    assert [s.study_name for s in optuna.get_all_study_summaries(url)] == ["race"]
