@@ -25,9 +25,6 @@ from agents.run import RunDir
 from agents.seeds import EVAL_SEED_OFFSET
 from agents.video import check_video_path, write_video
 
-#: Shape families whose action dimension depends on ``n_segments``.
-LENGTH_DEPENDENT_SHAPES = ("joint",)
-
 
 def video_fps(env: gym.Env, env_kwargs: Mapping[str, Any]) -> float:
     """Playback rate: the env's ``render_fps`` metadata, else its ``control_hz``, else 30."""
@@ -55,12 +52,6 @@ def eval_env_kwargs(
     if shape is not None:
         kwargs["shape"] = shape
     if n_segments is not None:
-        family = kwargs.get("shape") or _env_attr(cfg["env_id"], kwargs, "shape")
-        if family in LENGTH_DEPENDENT_SHAPES:
-            raise SnakeCLIError(
-                f"--n-segments cannot be used with shape {family!r}: its action has "
-                "2*(n_segments-1) joint targets, so the policy cannot drive another length"
-            )
         trained = cfg["env_kwargs"].get("n_segments")
         if trained is None:
             trained = _env_attr(cfg["env_id"], cfg["env_kwargs"], "n_segments")
@@ -70,6 +61,16 @@ def eval_env_kwargs(
             )
         trained = int(trained)
         if n_segments != trained:
+            # whether the action depends on the length is the family's business: compare
+            action = _env_attr(cfg["env_id"], kwargs, "action_space")
+            other = _env_attr(cfg["env_id"], {**kwargs, "n_segments": n_segments}, "action_space")
+            if action.shape != other.shape:
+                family = kwargs.get("shape") or _env_attr(cfg["env_id"], kwargs, "shape")
+                raise SnakeCLIError(
+                    f"--n-segments cannot be used with shape {family!r}: its action has "
+                    f"{action.shape[0]} entries at {trained} segments and {other.shape[0]} at "
+                    f"{n_segments}, so the policy cannot drive another length"
+                )
             kwargs["n_segments"] = n_segments
             kwargs["fixed_obs_segments"] = trained
     return kwargs

@@ -4,28 +4,37 @@
 ``gym.make("snake_env:SnakeForward-v3", shape="sidewinding")`` (the ``module:`` prefix imports
 the package first, which also works inside ``SubprocVecEnv`` workers).
 
-Where things go: a new shape family -> :mod:`snake_env.shapes`; a new task ->
-:mod:`snake_env.tasks`; the geometry core (curves, discretizer) is numpy with no PyBullet in
-:mod:`snake_env.curves` and :mod:`snake_env.discretization` (its inner loops compiled with
-numba in :mod:`snake_env._kernels`).
+Plugins, from your own package: a shape family is a :class:`~snake_env.shapes.ShapeFamily`
+subclass registered with :func:`register_shape` (or passed as ``shape="pkg.mod:Class"``); a
+task is a :class:`~snake_env.tasks.Task` subclass registered with :func:`register_task`,
+which can also register a Gymnasium id. The geometry core (curves, discretizer) is numpy with
+no PyBullet in :mod:`snake_env.curves` and :mod:`snake_env.discretization` (its inner loops
+compiled with numba in :mod:`snake_env._kernels`).
 """
 
-from gymnasium.envs.registration import register, registry
+from collections.abc import Sequence
 
 from snake_env.control import SHAPES
+from snake_env.plugins import LiveNames
+from snake_env.shapes import ShapeFamily, register_shape
+from snake_env.tasks import REGISTERED_IDS, ForwardTask, GoalTask, PathTask, Task, register_task
 
 __version__ = "0.1.0"
 
-#: Registered environment ids (without the ``snake_env:`` prefix).
-ENV_IDS = ("SnakeForward-v3", "SnakeGoal-v3")
+register_task(ForwardTask, id="SnakeForward-v3", max_episode_steps=200)
+register_task(GoalTask, id="SnakeGoal-v3", max_episode_steps=400)
+register_task(PathTask, id="SnakePath-v3", max_episode_steps=400)
 
-_SPECS = {
-    "SnakeForward-v3": {"kwargs": {"task": "forward"}, "max_episode_steps": 200},
-    "SnakeGoal-v3": {"kwargs": {"task": "goal"}, "max_episode_steps": 400},
-}
 
-for _id, _spec in _SPECS.items():
-    if _id not in registry:
-        register(id=_id, entry_point="snake_env.env:SnakeEnv", **_spec)
+#: Environment ids registered by ``register_task`` (the two built-in ones first).
+ENV_IDS: Sequence[str] = LiveNames(lambda: tuple(REGISTERED_IDS))
 
-__all__ = ["ENV_IDS", "SHAPES", "__version__"]
+__all__ = [
+    "ENV_IDS",
+    "SHAPES",
+    "ShapeFamily",
+    "Task",
+    "__version__",
+    "register_shape",
+    "register_task",
+]

@@ -11,19 +11,24 @@ beyond the limits are clipped to them and counted in ``info["limit_clipped"]``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from snake_env._kernels import speed_limited_blend, speed_limited_hermite
 from snake_env.discretization import CurveTooShortError, Fit, discretize
-from snake_env.shapes import ShapeFamily, make_family
+from snake_env.plugins import LiveNames
+from snake_env.shapes import FAMILIES, ShapeFamily, make_family
 
 ArrayF = np.ndarray
 
 #: Phase step (rad) of the finite difference that gives the joints' velocity along a gait.
 PHASE_STEP = 1e-4
 
-#: Shape families accepted by the env (``"joint"`` is the joint-space baseline).
-SHAPES = ("serpenoid", "sidewinding", "rolling", "bezier", "modes", "joint")
+#: Shape names accepted by the env: every registered family (``register_shape``) and
+#: ``"joint"``, the joint-space baseline. A live view: it follows the registry. ``shape=``
+#: also accepts an import path ``"package.module:ClassName"`` of an unregistered family.
+SHAPES: Sequence[str] = LiveNames(lambda: (*FAMILIES, "joint"))
 
 
 class Controller:
@@ -213,13 +218,11 @@ def make_controller(
     shape_kwargs: dict | None = None,
     gait_rate: bool = True,
 ) -> Controller:
-    """Build the controller for ``shape`` (one of :data:`SHAPES`).
+    """Build the controller for ``shape`` (one of :data:`SHAPES` or ``"module:ClassName"``).
 
     ``gait_rate``: shape controllers report the joints' velocity along the gait
     (:attr:`Controller.target_rate`), which only ``"continuous"`` set points use.
     """
-    if shape not in SHAPES:
-        raise ValueError(f"unknown shape {shape!r}; choose from {SHAPES}")
     if shape == "joint":
         if shape_kwargs:
             raise ValueError(f"shape 'joint' takes no shape_kwargs, got {sorted(shape_kwargs)}")

@@ -3,7 +3,9 @@
 ``SnakeEnv`` composes a :class:`~snake_env.robot.SnakeRobot` (physics), a
 :class:`~snake_env.control.Controller` (action -> joint targets) and a
 :class:`~snake_env.tasks.Task` (reward). Registered ids (``snake_env.ENV_IDS``):
-``SnakeForward-v3`` (task ``"forward"``) and ``SnakeGoal-v3`` (task ``"goal"``).
+``SnakeForward-v3`` (task ``"forward"``) and ``SnakeGoal-v3`` (task ``"goal"``), and any id a
+plugin registers with :func:`snake_env.register_task`. The env names no task: the task object
+gives the observation part, the reward terms, its ``info`` entries and the termination.
 """
 
 from __future__ import annotations
@@ -19,10 +21,11 @@ from gymnasium.utils import EzPickle
 
 from snake_env import render as look
 from snake_env.bullet import connect, pybullet, quiet_stdout
-from snake_env.control import SETPOINTS, SHAPES, TargetInterpolator, make_controller
+from snake_env.control import SETPOINTS, TargetInterpolator, make_controller
 from snake_env.metrics import GRAVITY, cost_of_transport, slip_ratio
 from snake_env.robot import FRICTION_MODELS, SEA_SNAKE, SnakeRobot
-from snake_env.tasks import TASKS, SnakeState
+from snake_env.shapes import resolve_family
+from snake_env.tasks import SnakeState, resolve_task
 
 ArrayF = np.ndarray
 
@@ -107,8 +110,10 @@ class SnakeEnv(gym.Env, EzPickle):
     ## Arguments
     | argument             | default       | meaning                                           |
     |----------------------|---------------|---------------------------------------------------|
-    | `task`               | set by the id | `"forward"` or `"goal"`                            |
-    | `shape`              | `"serpenoid"` | one of `snake_env.SHAPES`                          |
+    | `task`               | set by the id | a registered task (`"forward"`, `"goal"`, ...) or  |
+    |                      |               | `"package.module:TaskClass"`                       |
+    | `shape`              | `"serpenoid"` | one of `snake_env.SHAPES` or                       |
+    |                      |               | `"package.module:FamilyClass"`                     |
     | `n_segments`         | 8             | rigid segments (8 = the 16-module SEA Snake)       |
     | `friction_ratio`     | 10.0          | lateral / longitudinal friction                    |
     | `friction`           | `"coulomb"`   | ground friction model: `"coulomb"` (the env's own  |
@@ -250,10 +255,9 @@ class SnakeEnv(gym.Env, EzPickle):
             fixed_obs_segments=fixed_obs_segments,
             **task_kwargs,
         )
-        if task not in TASKS:
-            raise ValueError(f"unknown task {task!r}; choose from {sorted(TASKS)}")
-        if shape not in SHAPES:
-            raise ValueError(f"unknown shape {shape!r}; choose from {SHAPES}")
+        task_cls = resolve_task(task)
+        if shape != "joint":
+            resolve_family(shape)
         if render_mode not in (None, "human", "rgb_array"):
             raise ValueError(
                 f"render_mode must be None, 'human' or 'rgb_array', not {render_mode!r}"
@@ -298,7 +302,7 @@ class SnakeEnv(gym.Env, EzPickle):
         self.camera = camera
         self._trail: deque = deque(maxlen=max(2, round(look.TRAIL_SECONDS * control_hz) + 1))
         self.metadata = {**self.metadata, "render_fps": self.control_hz}
-        self.task = TASKS[task](energy_weight=energy_weight, **task_kwargs)
+        self.task = task_cls(energy_weight=energy_weight, **task_kwargs)
         self._obs_segments = int(fixed_obs_segments or n_segments)
 
         mode = pybullet.GUI if render_mode == "human" else pybullet.DIRECT
@@ -378,7 +382,7 @@ class SnakeEnv(gym.Env, EzPickle):
         base = self.robot.base_pose()
         com, vel = self.robot.com_state(base, joints)
         head, rot = self.robot.head_pose(base)
-        return SnakeState(com, vel, head, rot, power, self.dt)
+        return SnakeState(com, vel, head, rot, power, self.dt, self.robot.body_length)
 
     def _resample(self, values: ArrayF) -> ArrayF:
         """Resample a per-joint profile (pitch, yaw interleaved) to the observation's length."""
@@ -445,8 +449,7 @@ class SnakeEnv(gym.Env, EzPickle):
                 look.add_marker(self.client, marker)
             self._trail.clear()
             self._trail.append(state.com.copy())
-        info = {"is_success": False} if self.task_name == "goal" else {}
-        return self._observation(state, q, dq), info
+        return self._observation(state, q, dq), self.task.reset_info(state)
 
     def _validate(self, action: Any) -> ArrayF:
         try:
@@ -502,11 +505,8 @@ class SnakeEnv(gym.Env, EzPickle):
         if np.isfinite(wave):
             info["wave_speed"] = abs(wave)
             info["slip_ratio"] = slip_ratio(speed, wave)
-        terminated = False
-        if self.task_name == "goal":
-            info["distance_to_goal"] = self.task.distance(state)
-            info["is_success"] = bool(self.task.is_success(state))
-            terminated = info["is_success"]
+        info.update(self.task.info(state))
+        terminated = bool(self.task.terminated(state))
         if blown:
             reward = 0.0
             obs = np.zeros(self.observation_space.shape, np.float32)

@@ -12,10 +12,12 @@ periodic gait. Every family returns a curve longer than the snake it is built fo
 (``EXTENSION`` times its length, or a straight tail for Bezier curves) so that the chain always
 fits; :func:`tests.test_shapes` checks it over random parameters.
 
-Adding a family: subclass :class:`ShapeFamily`, declare ``params``, implement ``curve``, then
-add it to :data:`FAMILIES`. A family with ``has_phase`` names its temporal frequency
-``"frequency"`` (Hz), and a travelling wave its waves per body ``"waves"``: the base class
-derives ``phase_rate`` and ``wave_speed`` from them.
+Adding a family (from any package): subclass :class:`ShapeFamily`, implement its two hooks
+:meth:`~ShapeFamily.make_params` and :meth:`~ShapeFamily.build_curve`, then call
+:func:`register_shape` (or pass ``shape="package.module:ClassName"``: no registration needed).
+A family with ``has_phase`` names its temporal frequency ``"frequency"`` (Hz), and a
+travelling wave its waves per body ``"waves"``: the base class derives ``phase_rate`` and
+``wave_speed`` from them.
 
 ==============  ==========================================================================
 family          parameters (physical units, bounds)
@@ -45,12 +47,14 @@ first.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from snake_env._kernels import parallel_transport
 from snake_env.curves import BezierCurve, Curve, IntegratedCurve
+from snake_env.plugins import check_plugin, lookup
 
 ArrayF = np.ndarray
 
@@ -91,12 +95,18 @@ class ShapeFamily:
             raise ValueError("length must be positive")
         self.n_segments = int(n_segments)
         self.length = float(length)
-        self.params: tuple[Param, ...] = self._make_params()
+        self.params: tuple[Param, ...] = self.make_params()
         self._low = np.array([p.low for p in self.params])
         self._high = np.array([p.high for p in self.params])
         self._index = {p.name: i for i, p in enumerate(self.params)}
 
-    def _make_params(self) -> tuple[Param, ...]:  # pragma: no cover - abstract
+    def make_params(self) -> tuple[Param, ...]:  # pragma: no cover - abstract
+        """Hook: the family's parameters, in action order, with bounds and units.
+
+        Called once by ``__init__`` (after ``n_segments`` and ``length`` are set), so bounds
+        may depend on the snake. A family with ``has_phase`` names its temporal frequency
+        ``"frequency"`` (Hz); a travelling wave names its waves per body length ``"waves"``.
+        """
         raise NotImplementedError
 
     @property
@@ -125,9 +135,21 @@ class ShapeFamily:
         ph = np.full(p.shape[0], float(ph)) if ph.ndim == 0 else np.broadcast_to(ph, p.shape[:1])
         if p.shape[1] != self.dim:
             raise ValueError(f"{self.name} takes {self.dim} parameters, got {p.shape[1]}")
-        return self._curve(p, ph)
+        return self.build_curve(p, ph)
 
-    def _curve(self, p: ArrayF, phase: ArrayF) -> Curve:  # pragma: no cover - abstract
+    def build_curve(self, p: ArrayF, phase: ArrayF) -> Curve:  # pragma: no cover - abstract
+        """Hook: the batched curve for physical parameters and phases.
+
+        Args:
+            p: physical parameters ``(B, k)``, inside the bounds of :meth:`make_params`.
+            phase: gait phase per batch entry ``(B,)`` in rad (zeros without ``has_phase``).
+
+        Returns:
+            A :class:`~snake_env.curves.Curve` of batch ``B`` in the shape frame (head at the
+            origin, body along +x, z up), at least as long as the snake; curvature-defined
+            families build it with ``self.integrated_curve(omega, B)``, ``omega(s)`` returning the
+            bending rates ``(B, len(s), 3)`` (about y: pitch, about z: yaw).
+        """
         raise NotImplementedError
 
     def _column(self, params: ArrayF, name: str) -> ArrayF:
@@ -152,7 +174,8 @@ class ShapeFamily:
             return np.full(np.atleast_2d(params).shape[0], np.nan)
         return self._column(params, "frequency") * self.length / self._column(params, "waves")
 
-    def _integrated(self, omega, batch: int) -> IntegratedCurve:
+    def integrated_curve(self, omega: Callable[[ArrayF], ArrayF], batch: int) -> IntegratedCurve:
+        """A curve ``EXTENSION`` body lengths long from rates ``omega(s) -> (batch, len(s), 3)``."""
         return IntegratedCurve(omega, EXTENSION * self.length, batch_size=batch)
 
 
@@ -201,7 +224,8 @@ class Serpenoid(ShapeFamily):
     name = "serpenoid"
     has_phase = True
 
-    def _make_params(self) -> tuple[Param, ...]:
+    def make_params(self) -> tuple[Param, ...]:
+        """Parameters of the family, with bounds (see the module table)."""
         return (
             Param("amplitude", 0.1, 1.0, "rad", "heading-angle amplitude (winding angle)"),
             Param("waves", 0.5, 2.0, "1", "waves per body length"),
@@ -209,7 +233,8 @@ class Serpenoid(ShapeFamily):
             Param("frequency", -1.5, 1.5, "Hz", "temporal frequency; > 0 travels head to tail"),
         )
 
-    def _curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+    def build_curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+        """The batched curve for parameters ``p`` ``(B, k)`` at ``phase`` ``(B,)``."""
         amp, waves, turn = p[:, 0:1], p[:, 1:2], p[:, 2:3]
         b = 2.0 * np.pi * waves / self.length
         ph = phase[:, None]
@@ -221,7 +246,7 @@ class Serpenoid(ShapeFamily):
             out[..., 2] = kz
             return out
 
-        return self._integrated(omega, p.shape[0])
+        return self.integrated_curve(omega, p.shape[0])
 
 
 class Sidewinding(ShapeFamily):
@@ -230,7 +255,8 @@ class Sidewinding(ShapeFamily):
     name = "sidewinding"
     has_phase = True
 
-    def _make_params(self) -> tuple[Param, ...]:
+    def make_params(self) -> tuple[Param, ...]:
+        """Parameters of the family, with bounds (see the module table)."""
         return (
             Param("amplitude_h", 0.1, 1.0, "rad", "horizontal (yaw) heading amplitude"),
             Param("amplitude_v", 0.0, 0.6, "rad", "vertical (pitch) amplitude"),
@@ -239,7 +265,8 @@ class Sidewinding(ShapeFamily):
             Param("frequency", -1.5, 1.5, "Hz", "temporal frequency; > 0 travels head to tail"),
         )
 
-    def _curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+    def build_curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+        """The batched curve for parameters ``p`` ``(B, k)`` at ``phase`` ``(B,)``."""
         ah, av, waves, off = p[:, 0:1], p[:, 1:2], p[:, 2:3], p[:, 3:4]
         b = 2.0 * np.pi * waves / self.length
         ph = phase[:, None]
@@ -250,7 +277,7 @@ class Sidewinding(ShapeFamily):
             out[..., 1] = -av * b * np.sin(b * s - ph + off)
             return out
 
-        return self._integrated(omega, p.shape[0])
+        return self.integrated_curve(omega, p.shape[0])
 
 
 class Rolling(ShapeFamily):
@@ -260,13 +287,15 @@ class Rolling(ShapeFamily):
     has_phase = True
     phase_drives_roll = True
 
-    def _make_params(self) -> tuple[Param, ...]:
+    def make_params(self) -> tuple[Param, ...]:
+        """Parameters of the family, with bounds (see the module table)."""
         return (
             Param("bend", 0.5, 3.0, "rad", "total turning angle of the arc over the body"),
             Param("frequency", -1.0, 1.0, "Hz", "roll frequency (theta_x0 rate / 2 pi)"),
         )
 
-    def _curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+    def build_curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+        """The batched curve for parameters ``p`` ``(B, k)`` at ``phase`` ``(B,)``."""
         kappa = p[:, 0:1] / self.length
 
         def omega(s: ArrayF) -> ArrayF:
@@ -274,7 +303,7 @@ class Rolling(ShapeFamily):
             out[..., 2] = kappa
             return out
 
-        return self._integrated(omega, p.shape[0])
+        return self.integrated_curve(omega, p.shape[0])
 
 
 class Bezier(ShapeFamily):
@@ -312,7 +341,8 @@ class Bezier(ShapeFamily):
         self._cache: tuple[bytes, tuple[ArrayF, ArrayF]] | None = None
         super().__init__(n_segments, length)
 
-    def _make_params(self) -> tuple[Param, ...]:
+    def make_params(self) -> tuple[Param, ...]:
+        """Parameters of the family, with bounds (see the module table)."""
         out = []
         half = np.array([0.25, 0.4, 0.15]) * self.length
         for i in range(1, self.degree + 1):
@@ -362,7 +392,8 @@ class Bezier(ShapeFamily):
             return super().wave_speed(params)
         return self._column(params, "frequency") * self.period(params)
 
-    def _curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+    def build_curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+        """The batched curve for parameters ``p`` ``(B, k)`` at ``phase`` ``(B,)``."""
         bez = self._bezier(p)
         if not self.travelling:
             return bez
@@ -379,7 +410,7 @@ class Bezier(ShapeFamily):
                 out[b, :, 2] = np.interp(local[b], arc[b], rates[b, :, 2])
             return out
 
-        return self._integrated(omega, B)
+        return self.integrated_curve(omega, B)
 
 
 class Modes(ShapeFamily):
@@ -421,7 +452,8 @@ class Modes(ShapeFamily):
         self.has_phase = self.travelling
         super().__init__(n_segments, length)
 
-    def _make_params(self) -> tuple[Param, ...]:
+    def make_params(self) -> tuple[Param, ...]:
+        """Parameters of the family, with bounds (see the module table)."""
         kmax = 1.2 * self.n_segments / self.length
         out = [
             Param(f"yaw{i}", -kmax / self.n_yaw, kmax / self.n_yaw, "rad/m", f"cos({i} pi s/L)")
@@ -448,7 +480,8 @@ class Modes(ShapeFamily):
             return super().wave_speed(params)
         return self._column(params, "frequency") * 2.0 * self.length
 
-    def _curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+    def build_curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+        """The batched curve for parameters ``p`` ``(B, k)`` at ``phase`` ``(B,)``."""
         ny, npitch = self.n_yaw, self.n_pitch
         a, c = p[:, :ny], p[:, ny : ny + npitch]
         length = self.length
@@ -467,19 +500,56 @@ class Modes(ShapeFamily):
                 out[..., 1] = modal(c, arg)
             return out
 
-        return self._integrated(omega, p.shape[0])
+        return self.integrated_curve(omega, p.shape[0])
 
 
 #: Curve families by name (``joint``, the direct joint-space baseline, is handled by the env).
-FAMILIES: dict[str, type[ShapeFamily]] = {
-    cls.name: cls for cls in (Serpenoid, Sidewinding, Rolling, Bezier, Modes)
-}
+#: Add one with :func:`register_shape`.
+FAMILIES: dict[str, type[ShapeFamily]] = {}
+
+#: Names the curve families cannot take (``joint`` is the env's joint-space baseline).
+RESERVED_NAMES = frozenset({"joint"})
+
+
+def register_shape(cls: type[ShapeFamily], *, overwrite: bool = False) -> type[ShapeFamily]:
+    """Make a shape family available as ``shape=cls.name`` everywhere (env, CLI, configs).
+
+    Usable as a class decorator. For a family that must also work in processes that never
+    import the module registering it (``SubprocVecEnv`` workers started by spawn), pass
+    ``shape="package.module:ClassName"`` instead: the env imports it by itself.
+
+    Args:
+        cls: a subclass of :class:`ShapeFamily` with a ``name`` and the two hooks
+            :meth:`~ShapeFamily.make_params` and :meth:`~ShapeFamily.build_curve`.
+        overwrite: replace a family already registered under that name.
+
+    Returns:
+        ``cls``.
+
+    Raises:
+        TypeError: ``cls`` is not a ``ShapeFamily`` subclass.
+        ValueError: the name is empty, reserved, or taken (without ``overwrite``).
+    """
+    name = check_plugin(cls, ShapeFamily, FAMILIES, overwrite)
+    if name in RESERVED_NAMES:
+        raise ValueError(f"shape name {name!r} is reserved (the joint-space baseline)")
+    FAMILIES[name] = cls
+    return cls
+
+
+for _cls in (Serpenoid, Sidewinding, Rolling, Bezier, Modes):
+    register_shape(_cls)
+
+
+def resolve_family(shape: str) -> type[ShapeFamily]:
+    """The family class for a registered name or an import path ``"module:ClassName"``.
+
+    Raises:
+        ValueError: one line naming what was not found and what is available.
+    """
+    return lookup(shape, FAMILIES, ShapeFamily, "shape")
 
 
 def make_family(name: str, n_segments: int, length: float, **kwargs) -> ShapeFamily:
-    """Instantiate the family ``name`` for a snake of ``n_segments`` and ``length`` metres."""
-    try:
-        cls = FAMILIES[name]
-    except KeyError:
-        raise ValueError(f"unknown shape family {name!r}; choose from {sorted(FAMILIES)}") from None
-    return cls(n_segments, length, **kwargs)
+    """Instantiate the family ``name`` (registered or ``"module:Class"``) for a snake."""
+    return resolve_family(name)(n_segments, length, **kwargs)

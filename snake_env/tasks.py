@@ -1,7 +1,10 @@
 """Tasks: what the snake is asked to do (reset, observation part, reward, success).
 
-A task sees the snake only through a :class:`SnakeState` snapshot, so adding a task means one
-new class here and one entry in :data:`TASKS`.
+A task sees the snake only through a :class:`SnakeState` snapshot and owns its observation
+part, reward terms, extra ``info`` entries, success and termination, so the env names no task.
+Adding one, from any package: subclass :class:`Task` and call :func:`register_task` (with
+``id=`` it also registers a Gymnasium id); ``task="package.module:ClassName"`` works without
+registering.
 """
 
 from __future__ import annotations
@@ -10,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from snake_env.paths import PlanarPath, random_path
+from snake_env.plugins import check_plugin, lookup
 from snake_env.render import Marker
 
 ArrayF = np.ndarray
@@ -25,6 +30,7 @@ class SnakeState:
     head_rotation: ArrayF
     power: float  # mechanical power sum |tau * omega|, W (mean over the substeps)
     dt: float  # control period, s
+    body_length: float = float("nan")  # m (constant; tasks scale their geometry by it)
 
 
 def body_axis(state: SnakeState) -> ArrayF:
@@ -78,8 +84,20 @@ class Task:
         raise NotImplementedError
 
     def is_success(self, state: SnakeState) -> bool:
-        """Whether the task is achieved (ends the episode when True)."""
+        """Whether the task is achieved."""
         return False
+
+    def terminated(self, state: SnakeState) -> bool:
+        """Whether the episode ends after this step (default: never)."""
+        return False
+
+    def reset_info(self, state: SnakeState) -> dict:
+        """Task entries of the ``info`` that ``reset`` returns (default: none)."""
+        return {}
+
+    def info(self, state: SnakeState) -> dict:
+        """Task entries of every step's ``info``, beside the reward terms (default: none)."""
+        return {}
 
     def markers(self) -> list[Marker]:
         """Visual-only bodies to draw for this episode (called after :meth:`reset`)."""
@@ -186,6 +204,18 @@ class GoalTask(Task):
         """The head is within ``success_radius`` of the goal."""
         return self.distance(state) < self.success_radius
 
+    def terminated(self, state: SnakeState) -> bool:
+        """The episode ends on success."""
+        return self.is_success(state)
+
+    def reset_info(self, state: SnakeState) -> dict:
+        """``is_success`` is False at the start."""
+        return {"is_success": False}
+
+    def info(self, state: SnakeState) -> dict:
+        """``distance_to_goal`` (m) and ``is_success``."""
+        return {"distance_to_goal": self.distance(state), "is_success": self.is_success(state)}
+
     def markers(self) -> list[Marker]:
         """The goal: a red disc of ``success_radius`` and a pole above it."""
         xy = (float(self.goal[0]), float(self.goal[1]))
@@ -195,4 +225,207 @@ class GoalTask(Task):
         ]
 
 
-TASKS: dict[str, type[Task]] = {"forward": ForwardTask, "goal": GoalTask}
+class PathTask(Task):
+    """Follow a seeded planar path (lines, arcs, S-bends) from the centre of mass at reset.
+
+    The path (:func:`snake_env.paths.random_path`) starts at the COM and leaves along the body
+    axis; its length is drawn from ``path_length`` body lengths. Progress ``p`` is the arc
+    length of the COM's closest point on the path (searched within 1 body length of the last
+    one), the lateral error ``e`` the horizontal distance to it.
+
+    ``reward = progress_weight * (p - p_prev) / dt - lateral_weight * e
+    + success_bonus * [success] - energy_weight * power``; success (which ends the episode)
+    when ``p`` is within ``success_tolerance`` body lengths of the path's end.
+
+    Observation: the next ``lookahead`` points of the path, ``spacing`` body lengths apart
+    from the COM's projection on, as vectors from the head in the head frame (m; points past
+    the end repeat the end).
+
+    Args:
+        energy_weight: weight of the mechanical power (per W).
+        path_length: ``(low, high)`` range of the path length, body lengths.
+        lookahead: path points in the observation.
+        spacing: their spacing along the path, body lengths.
+        progress_weight: weight of the progress rate (per m/s).
+        lateral_weight: weight of the lateral error (per m).
+        success_bonus: reward given once on success.
+        success_tolerance: distance short of the end that counts as arrived, body lengths.
+    """
+
+    name = "path"
+    obs_bound = 20.0  # m
+
+    def __init__(
+        self,
+        energy_weight: float = 0.01,
+        path_length: tuple[float, float] = (2.0, 5.0),
+        lookahead: int = 8,
+        spacing: float = 0.25,
+        progress_weight: float = 1.0,
+        lateral_weight: float = 1.0,
+        success_bonus: float = 10.0,
+        success_tolerance: float = 0.1,
+    ) -> None:
+        super().__init__(energy_weight)
+        lo, hi = (float(x) for x in path_length)
+        if not 0 < lo <= hi:
+            raise ValueError(f"path_length must be 0 < low <= high, got {path_length!r}")
+        if int(lookahead) != lookahead or lookahead < 1:
+            raise ValueError(f"lookahead must be an integer >= 1, got {lookahead!r}")
+        for name, value in (("spacing", spacing), ("success_tolerance", success_tolerance)):
+            if not (np.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a positive number, got {value!r}")
+        self.path_length = (lo, hi)
+        self.lookahead = int(lookahead)
+        self.obs_dim = 3 * self.lookahead
+        self.spacing = float(spacing)
+        self.progress_weight = float(progress_weight)
+        self.lateral_weight = float(lateral_weight)
+        self.success_bonus = float(success_bonus)
+        self.success_tolerance = float(success_tolerance)
+        self.path: PlanarPath | None = None
+        self._unit = 1.0
+        self._progress = 0.0
+        self._prev = 0.0
+        self._error = 0.0
+
+    def reset(self, np_random: np.random.Generator, state: SnakeState) -> None:
+        """Draw the path from the COM along the body axis."""
+        super().reset(np_random, state)
+        unit = float(state.body_length) if np.isfinite(state.body_length) else 1.0
+        self._unit = unit
+        length = np_random.uniform(*self.path_length) * unit
+        heading = float(np.arctan2(self.heading[1], self.heading[0]))
+        self.path = random_path(np_random, state.com[:2], heading, length, unit)
+        self._progress, self._error = self.path.project(state.com[:2], 0.0, unit)
+        self._prev = self._progress
+
+    def _update(self, state: SnakeState) -> None:
+        self._prev = self._progress
+        self._progress, self._error = self.path.project(state.com[:2], self._progress, self._unit)
+
+    def observation(self, state: SnakeState) -> ArrayF:
+        """The next path points from the head, in the head frame (m)."""
+        ahead = self._progress + self.spacing * self._unit * np.arange(1, self.lookahead + 1)
+        xy = self.path.point_at(ahead)
+        rel = np.column_stack([xy - state.head[:2], -np.full(len(xy), state.head[2])])
+        return (rel @ state.head_rotation).ravel()  # rows: R^T (p - head)
+
+    def reward(self, state: SnakeState) -> tuple[float, dict]:
+        """Progress, lateral-error, success and energy terms (updates the projection)."""
+        self._update(state)
+        terms = {
+            "reward_progress": self.progress_weight * (self._progress - self._prev) / state.dt,
+            "reward_lateral": -self.lateral_weight * self._error,
+            "reward_success": self.success_bonus if self.is_success(state) else 0.0,
+            "reward_energy": -self.energy_weight * state.power,
+        }
+        return float(sum(terms.values())), terms
+
+    def is_success(self, state: SnakeState) -> bool:
+        """The COM's projection is within ``success_tolerance`` body lengths of the end."""
+        return self._progress >= self.path.length - self.success_tolerance * self._unit
+
+    def terminated(self, state: SnakeState) -> bool:
+        """The episode ends on success."""
+        return self.is_success(state)
+
+    def reset_info(self, state: SnakeState) -> dict:
+        """``is_success`` is False at the start."""
+        return {"is_success": False}
+
+    def info(self, state: SnakeState) -> dict:
+        """``lateral_error`` (m), ``path_progress`` (0..1) and ``is_success``."""
+        return {
+            "lateral_error": self._error,
+            "path_progress": self._progress / self.path.length,
+            "is_success": self.is_success(state),
+        }
+
+    def markers(self) -> list[Marker]:
+        """The path as a dotted line of small blue discs every 5 cm, a pole at its end."""
+        n = max(2, int(self.path.length / 0.05) + 1)
+        dots = self.path.point_at(np.linspace(0.0, self.path.length, n))
+        blue = (0.1, 0.35, 0.85, 0.8)
+        out = [Marker("disc", (float(x), float(y)), 0.012, 0.002, blue) for x, y in dots]
+        end = self.path.point_at(self.path.length)
+        out.append(Marker("pole", (float(end[0]), float(end[1])), 0.008, 0.25, blue))
+        return out
+
+
+#: Tasks by name; add one with :func:`register_task`.
+TASKS: dict[str, type[Task]] = {}
+
+#: Gymnasium ids registered through :func:`register_task`, in order (``snake_env.ENV_IDS``).
+REGISTERED_IDS: list[str] = []
+
+
+def register_task(
+    cls: type[Task],
+    *,
+    id: str | None = None,
+    max_episode_steps: int | None = None,
+    kwargs: dict | None = None,
+    overwrite: bool = False,
+) -> type[Task]:
+    """Make a task available as ``task=cls.name`` and, with ``id``, as a Gymnasium id.
+
+    The id's entry point is the one ``SnakeEnv`` with ``task=cls.name`` (plus ``kwargs``), so
+    every env kwarg (shape, terrain, physics) works with every task. Register at import of
+    your package and use ``gym.make("yourpackage:YourId-v0")``: the ``module:`` prefix imports
+    the package (and so registers the task) in ``SubprocVecEnv`` workers too.
+
+    Args:
+        cls: a :class:`Task` subclass with a ``name``.
+        id: Gymnasium id to register (e.g. ``"SnakeClimb-v0"``); None registers no id.
+        max_episode_steps: the id's time limit (control steps).
+        kwargs: default env kwargs of the id (besides ``task``).
+        overwrite: replace a task already registered under that name.
+
+    Returns:
+        ``cls``.
+
+    Raises:
+        TypeError: ``cls`` is not a ``Task`` subclass.
+        ValueError: the name is empty or taken, or the id is registered for something else.
+    """
+    from gymnasium.envs.registration import register, registry
+
+    name = check_plugin(cls, Task, TASKS, overwrite)
+    TASKS[name] = cls
+    if id is not None:
+        spec_kwargs = {**(kwargs or {}), "task": name}
+        old = registry.get(id)
+        if old is not None and not overwrite:
+            if old.kwargs.get("task") != name or old.entry_point != ENTRY_POINT:
+                raise ValueError(f"env id {id!r} is already registered for something else")
+        if old is None or overwrite:
+            if old is not None:
+                del registry[id]
+            register(
+                id=id,
+                entry_point=ENTRY_POINT,
+                kwargs=spec_kwargs,
+                max_episode_steps=max_episode_steps,
+            )
+        if id not in REGISTERED_IDS:
+            REGISTERED_IDS.append(id)
+    return cls
+
+
+#: Entry point of every registered id.
+ENTRY_POINT = "snake_env.env:SnakeEnv"
+
+
+def resolve_task(task: str) -> type[Task]:
+    """The task class for a registered name or an import path ``"module:ClassName"``.
+
+    Raises:
+        ValueError: one line naming what was not found and what is available.
+    """
+    return lookup(task, TASKS, Task, "task")
+
+
+register_task(ForwardTask)
+register_task(GoalTask)
+register_task(PathTask)

@@ -42,7 +42,7 @@ def test_registry():
     assert set(FAMILIES) == {"serpenoid", "sidewinding", "rolling", "bezier", "modes"}
     for name, cls in FAMILIES.items():
         assert issubclass(cls, ShapeFamily) and cls.name == name
-    with pytest.raises(ValueError, match="unknown shape family"):
+    with pytest.raises(ValueError, match=r"unknown shape .spiral."):
         make_family("spiral", 8, 1.0)
     with pytest.raises(ValueError, match="2 segments"):
         make_family("serpenoid", 1, 1.0)
@@ -341,11 +341,11 @@ def test_modes_curvature_is_the_modal_sum():
 def bending_rates(fam, params, phase, s):
     """The family's bending-rate function ``omega(s)`` for ``params`` at ``phase``."""
     captured = {}
-    fam._integrated = lambda omega, batch: captured.setdefault("omega", omega)
+    fam.integrated_curve = lambda omega, batch: captured.setdefault("omega", omega)
     try:
         fam.curve(params, phase)
     finally:
-        del fam._integrated
+        del fam.integrated_curve
     return captured["omega"](np.asarray(s, dtype=float))
 
 
