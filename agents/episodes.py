@@ -30,6 +30,16 @@ HEADLINE_METRICS: tuple[str, ...] = (
 )
 
 
+#: Task metrics shown after the headline ones when the episodes have them (per-episode values
+#: averaged over episodes: ``lateral_error_max`` is the mean of the episodes' maxima).
+TASK_METRICS: tuple[str, ...] = (
+    "distance_to_goal",
+    "path_progress",
+    "lateral_error",
+    "lateral_error_max",
+    "completion_time",
+)
+
 Policy = Callable[[np.ndarray], np.ndarray]
 
 

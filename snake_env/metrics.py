@@ -16,6 +16,10 @@ The env reports per-step values in ``info``; tools (``snake evaluate``, ``snake 
 - **Slip ratio** (:func:`slip_ratio`): horizontal COM speed / body-wave speed; per episode
   ``mean(horizontal_speed) / mean(wave_speed)`` for the same reason. Only for actions with a
   travelling wave (the env omits the keys otherwise).
+- **Episode maxima**: for the keys in :data:`MAX_KEYS` (``lateral_error`` of the path task)
+  the episode also reports ``<key>_max``, the largest step value.
+- **Completion time** (``completion_time``, s): for a task that reports ``is_success``, the
+  time of the step that succeeded (``length * dt``), NaN when the episode did not succeed.
 
 No PyBullet and no SB3 here: the runner takes any Gymnasium env and any ``obs -> action``.
 """
@@ -31,6 +35,9 @@ import numpy as np
 GRAVITY = 9.81  # m/s^2
 #: Below this (m/s) a speed counts as standing still.
 STILL = 1e-9
+
+#: Keys whose episode maximum is reported too (as ``<key>_max``).
+MAX_KEYS: tuple[str, ...] = ("lateral_error",)
 
 Policy = Callable[[np.ndarray], np.ndarray]
 #: ``on_step(env, step_index, info)`` after every env step (extra measurements, frames).
@@ -76,6 +83,12 @@ def episode_metrics(steps: Mapping[str, list[float]], mass: float | None) -> dic
         mass: the robot's mass (kg); without it the cost of transport stays the step mean.
     """
     metrics = step_means(steps)
+    for key in MAX_KEYS:
+        if key in steps:
+            values = np.asarray(steps[key], dtype=float)
+            metrics[f"{key}_max"] = (
+                float(np.nanmax(values)) if np.isfinite(values).any() else math.nan
+            )
     if "wave_speed" in metrics and "horizontal_speed" in metrics:
         metrics["slip_ratio"] = slip_ratio(metrics["horizontal_speed"], metrics["wave_speed"])
     if mass is not None and "power" in metrics and "forward_velocity" in metrics:
@@ -125,13 +138,17 @@ def rollout(
         length += 1
         if terminated or truncated:
             break
-    robot = getattr(getattr(env, "unwrapped", env), "robot", None)
-    mass = getattr(robot, "mass", None)
+    base = getattr(env, "unwrapped", env)
+    mass = getattr(getattr(base, "robot", None), "mass", None)
+    metrics = episode_metrics(steps, mass)
+    if success is not None:
+        dt = float(getattr(base, "dt", math.nan))
+        metrics["completion_time"] = length * dt if success else math.nan
     return {
         "seed": int(seed),
         "return": total,
         "length": length,
         "is_success": success,
-        "metrics": episode_metrics(steps, mass),
+        "metrics": metrics,
         "final_info": {k: v for k, v in info.items() if _is_number(v) or isinstance(v, bool)},
     }

@@ -21,7 +21,7 @@ def make(env_id="snake_env:SnakeForward-v3", **kw):
 
 
 def test_ids_and_shapes_are_exported():
-    assert snake_env.ENV_IDS == ("SnakeForward-v3", "SnakeGoal-v3")
+    assert snake_env.ENV_IDS == ("SnakeForward-v3", "SnakeGoal-v3", "SnakePath-v3")
     assert snake_env.SHAPES == ("serpenoid", "sidewinding", "rolling", "bezier", "modes", "joint")
     for env_id in snake_env.ENV_IDS:
         assert gym.spec(env_id).max_episode_steps > 0

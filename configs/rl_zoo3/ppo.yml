@@ -1,7 +1,7 @@
 # Hyperparameters for RL Baselines3 Zoo, keyed by env id:
 #   python -m rl_zoo3.train --algo ppo --env SnakeForward-v3 --gym-packages snake_env \
 #       --conf-file configs/rl_zoo3/ppo.yml
-# Same settings as configs/forward_ppo.yaml and configs/goal_ppo.yaml, in the zoo's format
+# Same settings as configs/forward_ppo.yaml, goal_ppo.yaml and path_ppo.yaml, in the zoo's format
 # (read with yaml.safe_load; policy_kwargs is a plain mapping; the zoo cannot name an
 # activation function in YAML, and PPO's default, tanh, is the one the snake configs use).
 SnakeForward-v3:
@@ -25,6 +25,26 @@ SnakeForward-v3:
     log_std_init: -1.0
 
 SnakeGoal-v3:
+  env_kwargs:
+    shape: serpenoid
+    n_segments: 8
+  normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
+  n_envs: 2
+  n_timesteps: !!float 2e5
+  policy: MlpPolicy
+  n_steps: 1024
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: !!float 3e-4
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs:
+    net_arch: {pi: [64, 64], vf: [64, 64]}
+    log_std_init: -1.0
+
+SnakePath-v3:
   env_kwargs:
     shape: serpenoid
     n_segments: 8

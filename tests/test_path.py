@@ -1,0 +1,111 @@
+"""SnakePath: seeded planar paths, their projection, and the path-following task in the env."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from snake_env.metrics import rollout
+from snake_env.paths import PlanarPath, random_path
+
+ID = "snake_env:SnakePath-v3"
+#: The make-train scripted serpenoid (amplitude 0.37 rad, 1.09 waves, 1.27 Hz), turn 0.
+GAIT = np.array([-0.407, -0.213, 0.0, 0.847])
+
+
+def test_random_paths_are_seeded_smooth_and_as_long_as_asked():
+    a = random_path(np.random.default_rng(3), np.array([1.0, 2.0]), 0.5, 3.0, 1.0)
+    b = random_path(np.random.default_rng(3), np.array([1.0, 2.0]), 0.5, 3.0, 1.0)
+    c = random_path(np.random.default_rng(4), np.array([1.0, 2.0]), 0.5, 3.0, 1.0)
+    np.testing.assert_array_equal(a.points, b.points)
+    assert not np.array_equal(a.points, c.points)
+    assert a.length == pytest.approx(3.0)
+    np.testing.assert_allclose(a.points[0], [1.0, 2.0])
+    seg = np.diff(a.points, axis=0)
+    np.testing.assert_allclose(np.linalg.norm(seg, axis=1), np.diff(a.s), rtol=1e-6)
+    first = seg[0] / np.linalg.norm(seg[0])
+    assert np.arctan2(first[1], first[0]) == pytest.approx(0.5, abs=0.05)
+    # no turn tighter than the documented radius of one body length (unit 1 m)
+    heading = np.unwrap(np.arctan2(seg[:, 1], seg[:, 0]))
+    assert np.max(np.abs(np.diff(heading) / np.diff(a.s)[1:])) <= 1.0 + 1e-6
+
+
+def test_projection_finds_arc_length_and_distance_within_its_window():
+    # an L sampled every 0.1 m: 1 m along x, then 1 m along y
+    t = np.linspace(0.0, 1.0, 11)
+    pts = np.vstack([np.column_stack([t, 0 * t]), np.column_stack([1 + 0 * t[1:], t[1:]])])
+    path = PlanarPath(pts, np.linspace(0.0, 2.0, 21))
+    s, d = path.project(np.array([0.4, 0.1]), near=0.0, window=0.5)
+    assert (s, d) == pytest.approx((0.4, 0.1))
+    s, d = path.project(np.array([1.2, 0.7]), near=1.5, window=0.5)
+    assert (s, d) == pytest.approx((1.7, 0.2))
+    # the window keeps the projection from jumping to a far stretch of the path
+    s, _ = path.project(np.array([1.0, 0.9]), near=0.0, window=0.5)
+    assert s <= 1.0 + 1e-9
+    np.testing.assert_allclose(path.point_at([-1.0, 1.5, 9.0]), [[0, 0], [1, 0.5], [1, 1]])
+
+
+def test_reset_starts_the_path_at_the_com_along_the_body_axis():
+    env = gym.make(ID)
+    try:
+        obs, info = env.reset(seed=5)
+        task, base = env.unwrapped.task, env.unwrapped
+        state = base._state
+        assert info == {"is_success": False}
+        np.testing.assert_allclose(task.path.points[0], state.com[:2])
+        lo, hi = task.path_length
+        assert lo * base.body_length <= task.path.length <= hi * base.body_length
+        d = task.path.points[1] - task.path.points[0]
+        np.testing.assert_allclose(d / np.linalg.norm(d), task.heading[:2], atol=1e-6)
+        assert obs.shape == (base.observation_space.shape[0],)
+        # the observation's path points are the path's, seen from the head
+        pts = obs[-3 * task.lookahead :].reshape(-1, 3)
+        world = (state.head_rotation @ pts.T).T + state.head
+        ahead = task.path.point_at(task.spacing * base.body_length * np.arange(1, 9))
+        np.testing.assert_allclose(world[:, :2], ahead, atol=1e-4)  # float32 observation
+    finally:
+        env.close()
+
+
+def test_the_scripted_gait_follows_a_path_that_starts_straight_and_reports_its_metrics():
+    env = gym.make(ID, max_episode_steps=60)
+    try:
+        rec = rollout(env, lambda obs: GAIT, seed=0)
+        m = rec["metrics"]
+        assert {"lateral_error", "lateral_error_max", "path_progress", "completion_time"} <= set(m)
+        assert m["lateral_error_max"] >= m["lateral_error"] >= 0.0
+        assert rec["final_info"]["path_progress"] > 0.3  # it goes along the path
+        if rec["is_success"]:
+            assert m["completion_time"] == pytest.approx(rec["length"] * env.unwrapped.dt)
+        else:
+            assert np.isnan(m["completion_time"])
+    finally:
+        env.close()
+
+
+def test_reaching_the_end_pays_the_bonus_and_ends_the_episode():
+    env = gym.make(ID, path_length=(0.3, 0.3), success_tolerance=0.05)
+    try:
+        env.reset(seed=1)
+        for _ in range(100):
+            _, reward, terminated, truncated, info = env.step(GAIT)
+            if terminated or truncated:
+                break
+        assert terminated and info["is_success"]
+        assert info["reward_success"] == 10.0 and reward > 9.0
+        assert info["path_progress"] >= 1.0 - 0.05 / 0.3
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "fragment"),
+    [
+        ({"path_length": (3.0, 2.0)}, "path_length"),
+        ({"lookahead": 0}, "lookahead"),
+        ({"spacing": -1.0}, "spacing"),
+        ({"success_tolerance": float("nan")}, "success_tolerance"),
+    ],
+)
+def test_bad_path_arguments_are_clear_errors(kwargs, fragment):
+    with pytest.raises(ValueError, match=fragment):
+        gym.make(ID, **kwargs)
