@@ -26,6 +26,7 @@ from snake_env.metrics import GRAVITY, cost_of_transport, slip_ratio
 from snake_env.robot import FRICTION_MODELS, SEA_SNAKE, SnakeRobot
 from snake_env.shapes import resolve_family
 from snake_env.tasks import SnakeState, resolve_task
+from snake_env.terrain import GROUND_FRICTION, make_terrain
 
 ArrayF = np.ndarray
 
@@ -138,6 +139,10 @@ class SnakeEnv(gym.Env, EzPickle):
     | `shape_kwargs`       | None          | family options (Bezier `degree`, modes `n_yaw`,    |
     |                      |               | `travelling` for both, ...)                        |
     | `fixed_obs_segments` | None          | resample the joint observation to this many segs  |
+    | `terrain`            | `"flat"`      | `"flat"`, `"rough"`, `"slope"`, `"stairs"` or      |
+    |                      |               | `"pegs"` (`snake_env.terrain`); seeded per reset   |
+    | `terrain_kwargs`     | None          | e.g. rough `amplitude` (m), slope `angle` (deg),   |
+    |                      |               | stairs `rise`/`run` (m), pegs `radius`/`spacing`   |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
 
@@ -232,6 +237,8 @@ class SnakeEnv(gym.Env, EzPickle):
         camera: str = "follow",
         shape_kwargs: dict | None = None,
         fixed_obs_segments: int | None = None,
+        terrain: str = "flat",
+        terrain_kwargs: dict | None = None,
         **task_kwargs: Any,
     ) -> None:
         EzPickle.__init__(
@@ -253,6 +260,8 @@ class SnakeEnv(gym.Env, EzPickle):
             camera=camera,
             shape_kwargs=shape_kwargs,
             fixed_obs_segments=fixed_obs_segments,
+            terrain=terrain,
+            terrain_kwargs=terrain_kwargs,
             **task_kwargs,
         )
         task_cls = resolve_task(task)
@@ -290,6 +299,8 @@ class SnakeEnv(gym.Env, EzPickle):
             raise ValueError("fixed_obs_segments must be an integer >= 2")
         if fixed_obs_segments is not None and shape == "joint" and fixed_obs_segments != n_segments:
             raise ValueError("shape 'joint' cannot resample: its action is one target per joint")
+        self.terrain = make_terrain(terrain, **(terrain_kwargs or {}))
+        self.terrain_bodies: list[int] = []
         self.task_name, self.shape = task, shape
         self.frame_skip = round(frame_skip)
         self.control_hz, self.physics_hz = float(control_hz), float(physics_hz)
@@ -347,7 +358,7 @@ class SnakeEnv(gym.Env, EzPickle):
     def _build_world(self) -> None:
         c = self.client
         c.resetSimulation()
-        c.setGravity(0, 0, -GRAVITY)
+        c.setGravity(*self.terrain.gravity(GRAVITY))
         c.setTimeStep(1.0 / self.physics_hz)
         c.setPhysicsEngineParameter(
             deterministicOverlappingPairs=1, numSolverIterations=self.solver_iterations
@@ -357,10 +368,13 @@ class SnakeEnv(gym.Env, EzPickle):
                 c.setPhysicsEngineParameter(
                     constraintSolverType=SOLVERS[self.solver], globalCFM=GLOBAL_CFM
                 )
-        plane = c.createCollisionShape(pybullet.GEOM_PLANE)
-        vis = look.ground_visual(c)  # visual only: rendering does not change the physics
-        self.ground = c.createMultiBody(0, plane, vis, basePosition=[0, 0, 0])
-        c.changeDynamics(self.ground, -1, lateralFriction=1.0)
+        self.ground = None
+        if self.terrain.needs_plane():
+            plane = c.createCollisionShape(pybullet.GEOM_PLANE)
+            vis = look.ground_visual(c)  # visual only: rendering does not change the physics
+            self.ground = c.createMultiBody(0, plane, vis, basePosition=[0, 0, 0])
+            c.changeDynamics(self.ground, -1, lateralFriction=GROUND_FRICTION)
+        self.terrain_bodies = []
         self.robot = SnakeRobot(
             c,
             self._n_segments,
@@ -368,8 +382,9 @@ class SnakeEnv(gym.Env, EzPickle):
             friction_ratio=self._friction_ratio,
             friction=self.friction,
         )
-        if self.render_mode is not None:  # visual-only additions (snake_env.render)
+        if self.render_mode is not None and self.ground is not None:  # visual only
             look.texture(c, self.ground)
+        if self.render_mode is not None:
             c.changeVisualShape(self.robot.body_id, -1, rgbaColor=list(look.HEAD_RGBA))
 
     @property
@@ -435,7 +450,18 @@ class SnakeEnv(gym.Env, EzPickle):
         q0 = np.clip(q0, *self.robot.joint_limits)
         pitch, roll = self.controller.base_tilt()
         self.robot.reset(q0, [0.0, 0.0, 0.0], 0.0, pitch, roll)
-        self.robot.rest_on_ground(RESET_CLEARANCE)
+        if self.terrain.name == "flat":
+            self.robot.rest_on_ground(RESET_CLEARANCE)
+        else:  # seeded features keep clear of the posed body; then rest on their surface
+            body_xy = self.robot.body_points()[:, :2]
+            self.terrain_bodies = self.terrain.build(
+                self.client, self.np_random, body_xy, visual=self.render_mode is not None
+            )
+            if self.ground is None and self.terrain_bodies:  # the terrain is the ground
+                self.ground = self.terrain_bodies[0]
+                if self.render_mode is not None:
+                    look.texture(self.client, self.ground)
+            self.robot.rest_on_ground(RESET_CLEARANCE, self.terrain.height)
         self.robot.command(q0)
         self.interp.reset(q0)  # the joints start at rest
         self._prev_action = np.zeros(self.action_space.shape[0])

@@ -56,6 +56,7 @@ from __future__ import annotations
 import math
 import os
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -325,11 +326,31 @@ class SnakeRobot:
         ends = np.concatenate([pts[:-1] + r * u, pts[1:] - r * u])
         return float(ends[:, 2].min() - r)
 
-    def rest_on_ground(self, clearance: float = 0.002) -> None:
-        """Shift the body vertically so its lowest surface point is ``clearance`` above z = 0."""
+    def rest_on_ground(
+        self, clearance: float = 0.002, height: Callable[[ArrayF], ArrayF] | None = None
+    ) -> None:
+        """Shift the body vertically so its lowest surface point is ``clearance`` above ground.
+
+        Args:
+            clearance: the gap (m).
+            height: surface height under horizontal points ``(n, 2)`` (m); None: the plane
+                z = 0. With a surface, every capsule's axis is sampled at 8 points and the
+                body is lifted until each is ``radius + clearance`` above the surface under it
+                (exact for a surface that is flat under each capsule, close for gentle ones).
+        """
         c = self.client
         pos, quat = c.getBasePositionAndOrientation(self.body_id)
-        lift = clearance - self.lowest_point()
+        if height is None:
+            lift = clearance - self.lowest_point()
+        else:
+            pts = self.body_points()
+            seg = pts[1:] - pts[:-1]
+            u = seg / np.linalg.norm(seg, axis=1, keepdims=True)
+            r = self.spec.radius
+            a, b = pts[:-1] + r * u, pts[1:] - r * u
+            t = np.linspace(0.0, 1.0, 8)[None, :, None]
+            axis = (a[:, None] + t * (b - a)[:, None]).reshape(-1, 3)
+            lift = float(np.max(height(axis[:, :2]) + r + clearance - axis[:, 2]))
         c.resetBasePositionAndOrientation(self.body_id, [pos[0], pos[1], pos[2] + lift], quat)
 
     def command(self, targets: ArrayF, velocities: ArrayF | None = None) -> None:

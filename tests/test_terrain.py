@@ -1,0 +1,139 @@
+"""Terrain: every kind builds, is seeded, rests the body on its surface and passes the checkers."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+from snake_env.terrain import TERRAINS, make_terrain
+
+ID = "snake_env:SnakeForward-v3"
+GAIT = np.array([-0.407, -0.213, 0.0, 0.847])  # the tuned scripted serpenoid, turn 0
+
+
+def _rollout(env, seed, n):
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    for _ in range(n):
+        out.append(env.step(GAIT)[0])
+    return np.array(out)
+
+
+@pytest.mark.parametrize("terrain", TERRAINS)
+def test_every_terrain_passes_both_checkers(terrain):
+    env = gym.make(ID, terrain=terrain, n_segments=4)
+    try:
+        gym_check_env(env.unwrapped, skip_render_check=True)
+        sb3_check_env(env.unwrapped, warn=True)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("terrain", TERRAINS)
+def test_the_same_seed_gives_the_same_ground_and_rollout(terrain):
+    a, b = gym.make(ID, terrain=terrain), gym.make(ID, terrain=terrain)
+    try:
+        np.testing.assert_array_equal(_rollout(a, 4, 5), _rollout(b, 4, 5))
+    finally:
+        a.close()
+        b.close()
+
+
+def test_flat_terrain_is_the_default_and_draws_nothing():
+    a, b = gym.make(ID), gym.make(ID, terrain="flat")
+    try:
+        np.testing.assert_array_equal(_rollout(a, 2, 5), _rollout(b, 2, 5))
+    finally:
+        a.close()
+        b.close()
+
+
+@pytest.mark.parametrize("terrain", ["rough", "stairs", "pegs"])
+def test_the_reset_rests_the_body_on_the_surface(terrain):
+    kwargs = {"rough": {"amplitude": 0.05}, "stairs": {}, "pegs": {}}[terrain]
+    env = gym.make(ID, terrain=terrain, terrain_kwargs=kwargs)
+    try:
+        env.reset(seed=0)
+        base = env.unwrapped
+        robot, ground = base.robot, base.terrain
+        pts = robot.body_points()
+        gap = pts[:, 2] - robot.spec.radius - ground.height(pts[:, :2])
+        assert gap.min() > -0.005 and gap.min() < 0.03  # resting, not hovering or buried
+        # no penetration after settling for a second of the gait
+        for _ in range(10):
+            env.step(GAIT)
+        depth = [c[8] for c in base.client.getContactPoints(bodyA=robot.body_id)]
+        assert min(depth, default=0.0) > -0.01
+    finally:
+        env.close()
+
+
+def test_rough_heightfield_matches_its_analytic_surface():
+    env = gym.make(ID, terrain="rough", terrain_kwargs={"amplitude": 0.04})
+    try:
+        env.reset(seed=1)
+        base = env.unwrapped
+        ground, c = base.terrain, base.client
+        xy = np.random.default_rng(0).uniform([-7.5, -2.5], [1.5, 2.5], (20, 2))
+        starts = [[x, y, 1.0] for x, y in xy]
+        ends = [[x, y, -1.0] for x, y in xy]
+        hits = c.rayTestBatch(starts, ends)
+        z = np.array([h[3][2] for h in hits])
+        assert all(h[0] == base.terrain_bodies[0] for h in hits)
+        np.testing.assert_allclose(z, ground.height(xy), atol=0.004)  # 5 cm grid, smooth waves
+        assert np.abs(ground.height(xy)).max() <= 0.04 + 1e-9
+    finally:
+        env.close()
+
+
+def test_slope_tilts_gravity_so_a_resting_snake_slides_downhill():
+    env = gym.make(ID, terrain="slope", terrain_kwargs={"angle": 20.0})
+    try:
+        env.reset(seed=0)
+        g = np.array(env.unwrapped.client.getPhysicsEngineParameters()["gravityAccelerationX"])
+        assert g == pytest.approx(9.81 * np.sin(np.radians(20.0)))
+        # the gravity observation (head frame) has a component along the body
+        x0 = env.unwrapped.robot.body_points()[:, 0].mean()
+        straight = np.array([-1.0, 0.0, 0.0, 0.0])  # smallest amplitude, no frequency
+        for _ in range(20):
+            env.step(straight)
+        # 20 deg with friction 0.03 along the body: the snake slides towards +x (downhill)
+        assert env.unwrapped.robot.body_points()[:, 0].mean() > x0 + 0.05
+    finally:
+        env.close()
+
+
+def test_pegs_keep_clear_of_the_body_and_stairs_rise_ahead():
+    env = gym.make(ID, terrain="pegs")
+    try:
+        env.reset(seed=3)
+        base = env.unwrapped
+        pegs = base.terrain.centres
+        assert len(pegs) > 400 and len(base.terrain_bodies) == len(pegs)
+        pts = base.robot.body_points()[:, :2]
+        d = np.min(np.linalg.norm(pegs[:, None] - pts[None], axis=-1))
+        assert d > base.terrain.params["radius"] + 0.04
+    finally:
+        env.close()
+    stairs = make_terrain("stairs", rise=0.03, run=0.25, steps=4)
+    h = stairs.height(np.array([[0.0, 0.0], [-0.21, 0.0], [-0.46, 0.0], [-5.0, 0.0]]))
+    np.testing.assert_allclose(h, [0.0, 0.03, 0.06, 0.12])
+
+
+@pytest.mark.parametrize(
+    ("terrain", "kwargs", "fragment"),
+    [
+        ("lava", {}, "unknown terrain 'lava'"),
+        ("rough", {"amplitude": -1.0}, "amplitude"),
+        ("rough", {"height": 1.0}, "takes"),
+        ("slope", {"angle": 60.0}, "angle"),
+        ("stairs", {"steps": 2.5}, "steps"),
+        ("pegs", {"spacing": 0.05}, "spacing"),
+        ("flat", {"amplitude": 0.1}, "no"),
+    ],
+)
+def test_bad_terrain_arguments_are_one_line_errors(terrain, kwargs, fragment):
+    with pytest.raises(ValueError, match=fragment) as err:
+        gym.make(ID, terrain=terrain, terrain_kwargs=kwargs)
+    assert "\n" not in str(err.value)
