@@ -20,6 +20,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import yaml
+from tiny import tiny_config as shared_tiny_config
 
 from agents import cli
 from agents.baseline import run_baseline
@@ -51,38 +52,9 @@ EVAL_KEYS = {
 
 
 def tiny_config(**overrides) -> dict:
-    cfg = {
-        "env_id": ENV_ID,
-        "env_kwargs": {
-            "shape": "serpenoid",
-            "n_segments": N_SEGMENTS,
-            "max_episode_steps": EPISODE_STEPS,
-        },
-        "algo": "PPO",
-        "algo_kwargs": {
-            "n_steps": 64,
-            "batch_size": 32,
-            "n_epochs": 1,
-            "policy_kwargs": {"net_arch": [16, 16]},
-        },
-        "n_envs": 1,
-        "total_timesteps": 256,
-        "seed": 3,
-        "eval_freq": 128,
-        "eval_episodes": 1,
-        "checkpoint_freq": 128,
-        "normalize": True,
-        "torch_threads": 1,
-        "baseline": {
-            "budget": 8,
-            "popsize": 4,
-            "episode_steps": 20,
-            "eval_episodes": 2,
-            "n_workers": 1,
-        },
-    }
-    cfg.update(overrides)
-    return cfg
+    baseline = {"budget": 8, "popsize": 4, "episode_steps": 20, "eval_episodes": 2, "n_workers": 1}
+    base = {"torch_threads": 1, "baseline": baseline, **overrides}
+    return shared_tiny_config(n_segments=N_SEGMENTS, episode_steps=EPISODE_STEPS, **base)
 
 
 def write_config(path: Path, cfg: dict) -> Path:

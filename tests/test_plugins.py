@@ -17,7 +17,7 @@ import pytest
 import yaml
 from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
-from test_sweep import TINY
+from tiny import TINY
 
 import snake_env
 from snake_env import shapes, tasks

@@ -10,31 +10,11 @@ from pathlib import Path
 
 import pytest
 import yaml
+from tiny import TINY
 
 from agents.cli import main
 from agents.errors import ConfigError
 from agents.sweep import load_sweep, set_dotted, trial_name
-
-ENV_ID = "snake_env:SnakeForward-v3"
-
-TINY = {
-    "env_id": ENV_ID,
-    "env_kwargs": {"shape": "serpenoid", "n_segments": 4, "max_episode_steps": 32},
-    "algo": "PPO",
-    "algo_kwargs": {
-        "n_steps": 64,
-        "batch_size": 32,
-        "n_epochs": 1,
-        "policy_kwargs": {"net_arch": [16, 16]},
-    },
-    "n_envs": 1,
-    "total_timesteps": 256,
-    "seed": 3,
-    "eval_freq": 128,
-    "eval_episodes": 1,
-    "checkpoint_freq": 128,
-    "normalize": True,
-}
 
 
 def write_sweep(tmp_path: Path, **fields) -> Path:

@@ -6,7 +6,7 @@ import sys
 import optuna
 import pytest
 import yaml
-from test_sweep import TINY
+from tiny import TINY
 
 from agents.cli import main
 from agents.config import validate_config
