@@ -1,0 +1,101 @@
+"""A scripted reference for SnakePath: the tuned serpenoid steered by a proportional law.
+
+The gait is the committed ``make train`` serpenoid (``results/scripted/forward_serpenoid.json``);
+only its ``turn`` parameter is set each step, ``turn_u = -gain * bearing`` (clipped to
+[-1, 1]), where ``bearing`` (rad, counter-clockwise positive) is the angle from the body axis
+(COM -> head tip) to the path point ``LOOKAHEAD`` body lengths ahead of the COM's projection
+(a positive ``turn`` turns the serpenoid clockwise: measured, +0.3 turned it 54 deg to the
+right in 5 s). The controller reads the env's state directly, which a policy cannot; it is a
+yardstick for learned path followers, not one of them. Every gain runs the same reset seeds;
+metrics come from ``snake_env.metrics.rollout`` (one definition).
+
+    .venv/bin/python benchmarks/path_steering.py   # -> results/path_steering.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from physics_convergence import ROOT, run_meta  # a sibling script
+
+import snake_env  # noqa: F401
+from snake_env.metrics import rollout
+
+ENV_ID = "snake_env:SnakePath-v3"
+SCRIPTED = ROOT / "results" / "scripted" / "forward_serpenoid.json"
+LOOKAHEAD = 0.75  # body lengths
+GAINS = (0.5, 1.0, 2.0)
+
+
+def steering_policy(env: gym.Env, gait: np.ndarray, gain: float):
+    """``obs -> action``: the gait with its turn set from the bearing to the path ahead."""
+    base = env.unwrapped
+
+    def policy(obs: np.ndarray) -> np.ndarray:
+        state, task = base._state, base.task
+        axis = state.head[:2] - state.com[:2]
+        ahead = task.path.point_at(task._progress + LOOKAHEAD * base.body_length)
+        to = ahead - state.com[:2]
+        bearing = np.arctan2(axis[0] * to[1] - axis[1] * to[0], axis @ to)
+        action = gait.copy()
+        action[2] = np.clip(-gain * bearing, -1.0, 1.0)
+        return action
+
+    return policy
+
+
+def main() -> None:
+    """Run every gain on the same seeds; write the JSON and print a table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--episodes", type=int, default=10)
+    ap.add_argument("--out", type=Path, default=ROOT / "results" / "path_steering.json")
+    args = ap.parse_args()
+    tuned = json.loads(SCRIPTED.read_text(encoding="utf-8"))
+    gait = np.asarray(tuned["tuned_action"], dtype=np.float32)
+    env = gym.make(ENV_ID)
+    results = {}
+    try:
+        for gain in GAINS:
+            policy = steering_policy(env, gait, gain)
+            records = [rollout(env, policy, seed) for seed in range(args.episodes)]
+            m = [r["metrics"] for r in records]
+            row = {
+                "success_rate": float(np.mean([bool(r["is_success"]) for r in records])),
+                "lateral_error": float(np.mean([x["lateral_error"] for x in m])),
+                "lateral_error_max": float(np.mean([x["lateral_error_max"] for x in m])),
+                "completion_time": float(np.nanmean([x["completion_time"] for x in m]))
+                if any(r["is_success"] for r in records)
+                else None,
+                "path_progress_final": float(
+                    np.mean([r["final_info"]["path_progress"] for r in records])
+                ),
+                "per_episode": [
+                    {"seed": r["seed"], "is_success": r["is_success"], "length": r["length"]}
+                    for r in records
+                ],
+            }
+            results[str(gain)] = row
+            ct = row["completion_time"]
+            print(
+                f"gain {gain}: success {row['success_rate']:.0%}, lateral error "
+                f"{row['lateral_error']:.3f} m (max {row['lateral_error_max']:.3f}), "
+                f"completion {ct if ct is None else round(ct, 1)} s, "
+                f"progress {row['path_progress_final']:.2f}",
+                flush=True,
+            )
+    finally:
+        env.close()
+    meta = run_meta(env_id=ENV_ID, episodes=args.episodes, lookahead=LOOKAHEAD, gait=SCRIPTED.name)
+    args.out.write_text(json.dumps({"meta": meta, "gains": results}, indent=1) + "\n")
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
