@@ -459,8 +459,8 @@ class SnakeEnv(gym.Env, EzPickle):
             )
             if self.ground is None and self.terrain_bodies:  # the terrain is the ground
                 self.ground = self.terrain_bodies[0]
-                if self.render_mode is not None:
-                    look.texture(self.client, self.ground)
+                if self.render_mode is not None:  # a checker stretched over 10 m hides bumps
+                    self.client.changeVisualShape(self.ground, -1, rgbaColor=[0.78, 0.74, 0.66, 1])
             self.robot.rest_on_ground(RESET_CLEARANCE, self.terrain.height)
         self.robot.command(q0)
         self.interp.reset(q0)  # the joints start at rest
