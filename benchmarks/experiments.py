@@ -285,7 +285,8 @@ def run_eval_episodes(
     - ``joint_jerk``: mean over joints and steps of |d^3 q / dt^3| by third differences of
       the joint angles at the control rate (rad/s^3).
     - ``max_joint_speed`` (rad/s) and ``max_torque`` (N m): maxima over joints and samples.
-    - ``time_to_goal_s``: episode time if the episode ended with ``is_success``.
+    - ``time_to_goal_s``: the episode's ``completion_time`` (:mod:`snake_env.metrics`) if it
+      ended with ``is_success``, else None.
     """
     u = env.unwrapped
     dt = float(u.dt)
@@ -316,7 +317,8 @@ def run_eval_episodes(
         metrics = rec["metrics"]
         rec.update(
             {
-                "time_to_goal_s": rec["length"] * dt if rec["is_success"] else None,
+                # snake_env.metrics' completion_time, None (JSON null) instead of NaN
+                "time_to_goal_s": metrics["completion_time"] if rec["is_success"] else None,
                 "final_distance": final.get("distance_to_goal"),
                 "cot_episode": metrics.get("cost_of_transport"),
                 "slip_ratio_episode": metrics.get("slip_ratio"),
