@@ -51,7 +51,7 @@ import numpy as np
 import yaml
 
 from agents.config import DEFAULT_CONFIG
-from agents.evaluate import json_ready
+from agents.formatting import json_ready
 from snake_env.metrics import cost_of_transport, rollout
 from snake_env.robot import SEA_SNAKE
 
