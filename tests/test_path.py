@@ -109,3 +109,22 @@ def test_reaching_the_end_pays_the_bonus_and_ends_the_episode():
 def test_bad_path_arguments_are_clear_errors(kwargs, fragment):
     with pytest.raises(ValueError, match=fragment):
         gym.make(ID, **kwargs)
+
+
+def test_snake_evaluate_tables_show_the_path_metrics():
+    from agents.episodes import summarize
+    from agents.formatting import format_table
+
+    env = gym.make(ID, path_length=(0.3, 0.3), success_tolerance=0.05)
+    try:
+        records = [rollout(env, lambda obs: GAIT, seed) for seed in (0, 1)]
+    finally:
+        env.close()
+    for r in records:
+        r.pop("final_info")
+    result = summarize(records, ID, {})
+    table = format_table(result, "path")
+    rows = {line.split()[0] for line in table.splitlines() if line.strip()}
+    assert {"lateral_error", "lateral_error_max", "completion_time", "success_rate"} <= rows
+    assert result["success_rate"] == 1.0
+    assert result["metrics"]["completion_time"] > 0
