@@ -53,6 +53,14 @@ def heading_of(rotation: ArrayF) -> ArrayF:
     return h / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])
 
 
+def positive_range(name: str, value: tuple[float, float]) -> tuple[float, float]:
+    """``(low, high)`` as floats with ``0 < low <= high``, else a one-line ValueError."""
+    lo, hi = (float(x) for x in value)
+    if not 0 < lo <= hi:
+        raise ValueError(f"{name} must be 0 < low <= high, got {value!r}")
+    return lo, hi
+
+
 class Task:
     """Base task: forward velocity along the initial body axis minus an energy cost."""
 
@@ -60,6 +68,9 @@ class Task:
     obs_dim = 0
     #: Bound of every entry of the task's observation part (``|x| <= obs_bound``).
     obs_bound = 1.0
+    #: A task with a goal: reset's ``info`` has ``is_success`` (False) and success ends the
+    #: episode (:meth:`terminated`); its :meth:`info` then reports ``is_success`` every step.
+    ends_on_success = False
 
     def __init__(self, energy_weight: float = 0.01) -> None:
         if not np.isfinite(energy_weight) or energy_weight < 0:
@@ -88,12 +99,12 @@ class Task:
         return False
 
     def terminated(self, state: SnakeState) -> bool:
-        """Whether the episode ends after this step (default: never)."""
-        return False
+        """Whether the episode ends after this step: on success if :attr:`ends_on_success`."""
+        return self.ends_on_success and self.is_success(state)
 
     def reset_info(self, state: SnakeState) -> dict:
-        """Task entries of the ``info`` that ``reset`` returns (default: none)."""
-        return {}
+        """Task entries of the ``info`` that ``reset`` returns (``is_success`` for a goal)."""
+        return {"is_success": False} if self.ends_on_success else {}
 
     def info(self, state: SnakeState) -> dict:
         """Task entries of every step's ``info``, beside the reward terms (default: none)."""
@@ -148,6 +159,7 @@ class GoalTask(Task):
 
     name = "goal"
     obs_dim = 3
+    ends_on_success = True
     obs_bound = 50.0  # m
 
     def __init__(
@@ -159,9 +171,7 @@ class GoalTask(Task):
         success_bonus: float = 10.0,
     ) -> None:
         super().__init__(energy_weight)
-        lo, hi = (float(x) for x in goal_distance)
-        if not 0 < lo <= hi:
-            raise ValueError(f"goal_distance must be 0 < low <= high, got {goal_distance!r}")
+        lo, hi = positive_range("goal_distance", goal_distance)
         if not success_radius > 0:
             raise ValueError("success_radius must be positive")
         self.goal_distance = (lo, hi)
@@ -203,14 +213,6 @@ class GoalTask(Task):
     def is_success(self, state: SnakeState) -> bool:
         """The head is within ``success_radius`` of the goal."""
         return self.distance(state) < self.success_radius
-
-    def terminated(self, state: SnakeState) -> bool:
-        """The episode ends on success."""
-        return self.is_success(state)
-
-    def reset_info(self, state: SnakeState) -> dict:
-        """``is_success`` is False at the start."""
-        return {"is_success": False}
 
     def info(self, state: SnakeState) -> dict:
         """``distance_to_goal`` (m) and ``is_success``."""
@@ -254,6 +256,7 @@ class PathTask(Task):
 
     name = "path"
     obs_bound = 20.0  # m
+    ends_on_success = True
 
     def __init__(
         self,
@@ -267,9 +270,7 @@ class PathTask(Task):
         success_tolerance: float = 0.1,
     ) -> None:
         super().__init__(energy_weight)
-        lo, hi = (float(x) for x in path_length)
-        if not 0 < lo <= hi:
-            raise ValueError(f"path_length must be 0 < low <= high, got {path_length!r}")
+        lo, hi = positive_range("path_length", path_length)
         if int(lookahead) != lookahead or lookahead < 1:
             raise ValueError(f"lookahead must be an integer >= 1, got {lookahead!r}")
         for name, value in (("spacing", spacing), ("success_tolerance", success_tolerance)):
@@ -325,14 +326,6 @@ class PathTask(Task):
     def is_success(self, state: SnakeState) -> bool:
         """The COM's projection is within ``success_tolerance`` body lengths of the end."""
         return self._progress >= self.path.length - self.success_tolerance * self._unit
-
-    def terminated(self, state: SnakeState) -> bool:
-        """The episode ends on success."""
-        return self.is_success(state)
-
-    def reset_info(self, state: SnakeState) -> dict:
-        """``is_success`` is False at the start."""
-        return {"is_success": False}
 
     def info(self, state: SnakeState) -> dict:
         """``lateral_error`` (m), ``path_progress`` (0..1) and ``is_success``."""
