@@ -108,15 +108,18 @@ class Rough(Terrain):
     defaults: ClassVar[dict[str, float]] = {"amplitude": 0.02, "resolution": 0.05}
     WAVES = 24
 
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        self._k = np.zeros((0, 2))  # wave vectors, phases and scale: drawn by build()
+        self._phase = np.zeros(0)
+        self._scale = 0.0
+
     def check(self) -> None:
         """``amplitude`` >= 0 m; ``resolution`` in (0, 0.2] m."""
         if self.params["amplitude"] < 0:
             raise ValueError("terrain 'rough': amplitude must be >= 0 (m)")
         if not 0 < self.params["resolution"] <= 0.2:
             raise ValueError("terrain 'rough': resolution must be in (0, 0.2] m")
-        self._k = np.zeros((0, 2))
-        self._phase = np.zeros(0)
-        self._scale = 0.0
 
     def needs_plane(self) -> bool:
         """The heightfield (with a plane at its lowest height beyond it) is the ground."""
@@ -236,6 +239,10 @@ class Pegs(Terrain):
     HEIGHT = 0.2  # m
     MARGIN = 0.05  # m between a peg's surface and the body's axis at reset
 
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        self.centres = np.zeros((0, 2))  # drawn by build()
+
     def check(self) -> None:
         """``radius`` in (0, 0.2] m; ``spacing`` >= 4 radius + 0.1 m."""
         p = self.params
@@ -243,7 +250,6 @@ class Pegs(Terrain):
             raise ValueError("terrain 'pegs': radius must be in (0, 0.2] m")
         if not p["spacing"] >= 4 * p["radius"] + 0.1:
             raise ValueError("terrain 'pegs': spacing must be >= 4 radius + 0.1 m")
-        self.centres = np.zeros((0, 2))
 
     def build(
         self, client: Any, rng: np.random.Generator, body_xy: ArrayF, visual: bool = True
