@@ -15,8 +15,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import yaml
-from gymnasium.utils.env_checker import check_env as gym_check_env
-from stable_baselines3.common.env_checker import check_env as sb3_check_env
+from checkers import assert_both_checkers_pass
 from tiny import TINY
 
 import snake_env
@@ -161,12 +160,7 @@ def test_a_family_by_import_path_and_by_registered_name(plugin):
 
 @pytest.mark.parametrize("shape", ["snakeplug.shapes:Wave", "serpenoid"])
 def test_both_checkers_pass_on_the_plugin_task_and_family(plugin, shape):
-    env = gym.make(PLUGIN_ID, shape=shape, n_segments=4)
-    try:
-        gym_check_env(env.unwrapped, skip_render_check=True)
-        sb3_check_env(env.unwrapped, warn=True)
-    finally:
-        env.close()
+    assert_both_checkers_pass(PLUGIN_ID, shape=shape, n_segments=4)
 
 
 def test_snake_train_and_evaluate_run_a_plugin_in_subprocess_workers(tmp_path):

@@ -3,8 +3,7 @@
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env as gym_check_env
-from stable_baselines3.common.env_checker import check_env as sb3_check_env
+from checkers import assert_both_checkers_pass
 
 from snake_env.terrain import TERRAINS, make_terrain
 
@@ -22,12 +21,7 @@ def _rollout(env, seed, n):
 
 @pytest.mark.parametrize("terrain", TERRAINS)
 def test_every_terrain_passes_both_checkers(terrain):
-    env = gym.make(ID, terrain=terrain, n_segments=4)
-    try:
-        gym_check_env(env.unwrapped, skip_render_check=True)
-        sb3_check_env(env.unwrapped, warn=True)
-    finally:
-        env.close()
+    assert_both_checkers_pass(ID, terrain=terrain, n_segments=4)
 
 
 @pytest.mark.parametrize("terrain", TERRAINS)
@@ -93,7 +87,6 @@ def test_slope_tilts_gravity_so_a_resting_snake_slides_downhill():
         env.reset(seed=0)
         g = np.array(env.unwrapped.client.getPhysicsEngineParameters()["gravityAccelerationX"])
         assert g == pytest.approx(9.81 * np.sin(np.radians(20.0)))
-        # the gravity observation (head frame) has a component along the body
         x0 = env.unwrapped.robot.body_points()[:, 0].mean()
         straight = np.array([-1.0, 0.0, 0.0, 0.0])  # smallest amplitude, no frequency
         for _ in range(20):
