@@ -32,10 +32,11 @@ def video_fps(env: gym.Env, env_kwargs: Mapping[str, Any]) -> float:
     return float(fps)
 
 
-def _env_attr(env_id: str, env_kwargs: Mapping[str, Any], name: str) -> Any:
+def _env_attrs(env_id: str, env_kwargs: Mapping[str, Any], *names: str) -> tuple[Any, ...]:
+    """Attributes of one env built with ``env_kwargs`` (None where it has none)."""
     env = make_env(env_id, env_kwargs)
     try:
-        return getattr(env.unwrapped, name, None)
+        return tuple(getattr(env.unwrapped, name, None) for name in names)
     finally:
         env.close()
 
@@ -54,7 +55,7 @@ def eval_env_kwargs(
     if n_segments is not None:
         trained = cfg["env_kwargs"].get("n_segments")
         if trained is None:
-            trained = _env_attr(cfg["env_id"], cfg["env_kwargs"], "n_segments")
+            (trained,) = _env_attrs(cfg["env_id"], cfg["env_kwargs"], "n_segments")
         if trained is None:
             raise SnakeCLIError(
                 f"--n-segments: {cfg['env_id']} does not tell its number of segments"
@@ -62,10 +63,11 @@ def eval_env_kwargs(
         trained = int(trained)
         if n_segments != trained:
             # whether the action depends on the length is the family's business: compare
-            action = _env_attr(cfg["env_id"], kwargs, "action_space")
-            other = _env_attr(cfg["env_id"], {**kwargs, "n_segments": n_segments}, "action_space")
+            action, family = _env_attrs(cfg["env_id"], kwargs, "action_space", "shape")
+            (other,) = _env_attrs(
+                cfg["env_id"], {**kwargs, "n_segments": n_segments}, "action_space"
+            )
             if action.shape != other.shape:
-                family = kwargs.get("shape") or _env_attr(cfg["env_id"], kwargs, "shape")
                 raise SnakeCLIError(
                     f"--n-segments cannot be used with shape {family!r}: its action has "
                     f"{action.shape[0]} entries at {trained} segments and {other.shape[0]} at "
