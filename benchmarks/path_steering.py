@@ -26,6 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from physics_convergence import ROOT, run_meta  # a sibling script
 
 import snake_env  # noqa: F401
+from agents.episodes import summarize
 from snake_env.metrics import rollout
 
 ENV_ID = "snake_env:SnakePath-v3"
@@ -65,17 +66,15 @@ def main() -> None:
         for gain in GAINS:
             policy = steering_policy(env, gait, gain)
             records = [rollout(env, policy, seed) for seed in range(args.episodes)]
-            m = [r["metrics"] for r in records]
+            final = [r.pop("final_info")["path_progress"] for r in records]
+            summary = summarize(records, ENV_ID, {})  # the episode means snake evaluate reports
+            m = summary["metrics"]
             row = {
-                "success_rate": float(np.mean([bool(r["is_success"]) for r in records])),
-                "lateral_error": float(np.mean([x["lateral_error"] for x in m])),
-                "lateral_error_max": float(np.mean([x["lateral_error_max"] for x in m])),
-                "completion_time": float(np.nanmean([x["completion_time"] for x in m]))
-                if any(r["is_success"] for r in records)
-                else None,
-                "path_progress_final": float(
-                    np.mean([r["final_info"]["path_progress"] for r in records])
-                ),
+                "success_rate": summary["success_rate"],
+                "lateral_error": m["lateral_error"],
+                "lateral_error_max": m["lateral_error_max"],
+                "completion_time": None if np.isnan(m["completion_time"]) else m["completion_time"],
+                "path_progress_final": float(np.mean(final)),
                 "per_episode": [
                     {"seed": r["seed"], "is_success": r["is_success"], "length": r["length"]}
                     for r in records
