@@ -30,8 +30,9 @@ format: $(STAMP)
 	$(VENV)/bin/ruff format .
 	$(VENV)/bin/ruff check --fix .
 
+# -n auto: one pytest worker per core (pytest-xdist); plain `pytest -q` runs serially.
 test: lint
-	$(VENV)/bin/pytest -q
+	$(VENV)/bin/pytest -q -n auto
 
 test-slow: $(STAMP)
 	$(VENV)/bin/pytest -m slow
