@@ -11,20 +11,24 @@ of the algorithm, checked against its signature; ``policy_kwargs`` as plain YAML
 ``{type, sigma}``), ``n_envs``, ``vec_env`` (``auto``, ``dummy`` or ``subproc``),
 ``total_timesteps``, ``seed``, ``eval_freq``,
 ``eval_episodes``, ``checkpoint_freq`` (both in total env steps; 0 disables), ``normalize``
-(bool or VecNormalize options), ``device``, ``torch_threads`` and ``baseline`` (the CMA-ES
-search of ``snake baseline``).
+(bool or VecNormalize options), ``device``, ``torch_threads``, ``baseline`` (the CMA-ES
+search of ``snake baseline``) and ``init_action`` (the policy's deterministic action at the start
+of training: a list, or a ``snake baseline`` JSON whose ``tuned_action`` is used; see
+:func:`agents.train.apply_init_action`).
 """
 
 from __future__ import annotations
 
 import copy
 import inspect
+import json
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 
 from agents.errors import ConfigError
@@ -54,7 +58,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
         "policy_kwargs": {
             "net_arch": {"pi": [64, 64], "vf": [64, 64]},
             "activation_fn": "tanh",
-            "log_std_init": -1.0,
+            "log_std_init": -1.6,
         },
     },
     "n_envs": 2,
@@ -76,6 +80,8 @@ DEFAULT_CONFIG: dict[str, Any] = {
         "eval_episodes": 10,
         "n_workers": 2,
     },
+    # the tuned scripted gait, benchmarks/results/scripted/forward_serpenoid.json (tuned_action)
+    "init_action": [-0.3969182, -0.21329108, -0.022032434, 0.8455281],
 }
 
 _REQUIRED = object()
@@ -176,6 +182,19 @@ _FIELDS: dict[str, _Field] = {
         "an integer >= 1 or null", lambda v: v is None or (_is_int(v) and v >= 1), None
     ),
     "baseline": _Field("a mapping", lambda v: isinstance(v, Mapping), {}),
+    "init_action": _Field(
+        "null, a list of numbers in [-1, 1] or the path of a `snake baseline` JSON",
+        lambda v: (
+            v is None
+            or (isinstance(v, str) and bool(v.strip()))
+            or (
+                isinstance(v, list)
+                and bool(v)
+                and all(_is_number(x) and -1.0 <= x <= 1.0 for x in v)
+            )
+        ),
+        None,
+    ),
 }
 
 #: Top-level keys a config may have.
@@ -511,6 +530,47 @@ def _activation(name: str) -> type:
     }[name]
 
 
+def resolve_init_action(cfg: Mapping[str, Any], action_space: Any) -> np.ndarray | None:
+    """The action ``cfg["init_action"]`` asks the policy to start at, checked against the env.
+
+    Args:
+        cfg: A resolved config.
+        action_space: The env's (Box) action space.
+
+    Returns:
+        The action as float32, or ``None`` when the config has no ``init_action``.
+
+    Raises:
+        ConfigError: If the file cannot be read, holds no ``tuned_action``, or the action does
+            not fit the action space.
+    """
+    spec = cfg.get("init_action")
+    if spec is None:
+        return None
+    source = "init_action"
+    if isinstance(spec, str):
+        path = Path(spec).expanduser()
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise ConfigError(f"init_action: cannot read {path}: {exc}") from None
+        spec = data.get("tuned_action") if isinstance(data, dict) else None
+        if not isinstance(spec, list):
+            raise ConfigError(f"init_action: {path} has no 'tuned_action' list")
+        source = f"init_action ({path})"
+    action = np.asarray(spec, dtype=np.float32)
+    shape = tuple(action_space.shape)
+    if action.shape != shape:
+        raise ConfigError(
+            f"{source} has {action.size} values but the action space of {cfg['env_id']} "
+            f"{cfg['env_kwargs']} has shape {shape}"
+        )
+    low, high = action_space.low, action_space.high
+    if not (np.all(action >= low) and np.all(action <= high)):
+        raise ConfigError(f"{source} {action.tolist()} is outside the action space [{low}, {high}]")
+    return action
+
+
 def build_algo_kwargs(cfg: Mapping[str, Any], action_dim: int) -> dict[str, Any]:
     """Turn the plain-YAML ``algo_kwargs`` into keyword arguments for the SB3 constructor.
 
@@ -534,7 +594,6 @@ def build_algo_kwargs(cfg: Mapping[str, Any], action_dim: int) -> dict[str, Any]
         out["train_freq"] = tuple(out["train_freq"])
     noise = out.get("action_noise")
     if isinstance(noise, Mapping):
-        import numpy as np
         from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
 
         sigma = float(noise.get("sigma", 0.1)) * np.ones(action_dim)

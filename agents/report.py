@@ -153,6 +153,7 @@ def write_report(run_dir: Path) -> Path:
     if isinstance(wall, int | float):
         lines.append(f"| training wall time | {wall:.1f} s |")
     lines.append(f"| seed | {cfg['seed']} |")
+    lines.append(f"| policy start | {_start_note(cfg.get('init_action'))} |")
     lines.append(f"| n_envs | {cfg['n_envs']} |")
     if run.command.is_file():
         for command in run.command.read_text(encoding="utf-8").splitlines():
@@ -202,6 +203,21 @@ def write_report(run_dir: Path) -> Path:
     lines += ["## Config", "", "```yaml", dump_config(cfg).rstrip(), "```", ""]
     run.report.write_text("\n".join(lines), encoding="utf-8")
     return run.report
+
+
+def _start_note(init_action: Any) -> str:
+    """How the run's policy started (the ``init_action`` config key)."""
+    if init_action is None:
+        return "stable-baselines3's initialisation (mean action ~0)"
+    where = (
+        f"`{init_action}`"
+        if isinstance(init_action, str)
+        else "[" + ", ".join(f"{a:.3f}" for a in init_action) + "]"
+    )
+    return (
+        f"warm start: mean action at {where} (`init_action`); when that is the scripted gait, "
+        "the ratios below are what training added to it"
+    )
 
 
 def _baseline_note(baseline: Mapping[str, Any]) -> str:

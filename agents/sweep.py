@@ -49,7 +49,13 @@ from typing import Any
 
 import yaml
 
-from agents.config import DEFAULT_CONFIG, dump_config, load_config, validate_config
+from agents.config import (
+    DEFAULT_CONFIG,
+    dump_config,
+    load_config,
+    resolve_init_action,
+    validate_config,
+)
 from agents.envs import check_env
 from agents.errors import ConfigError, SnakeCLIError
 from agents.formatting import json_ready
@@ -196,15 +202,15 @@ def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
         cfg["vec_env"], cfg["torch_threads"] = "dummy", 1
         trials.append(Trial(tname, values, cfg))
     if check_envs:
-        seen = set()
+        spaces: dict[str, Any] = {}
         for t in trials:
             env = json.dumps([t.config["env_id"], t.config["env_kwargs"]], sort_keys=True)
-            if env not in seen:
-                seen.add(env)
-                try:
-                    check_env(t.config["env_id"], t.config["env_kwargs"])
-                except ConfigError as exc:
-                    raise ConfigError(f"{src}, trial {t.name}: {exc}") from None
+            try:
+                if env not in spaces:
+                    spaces[env] = check_env(t.config["env_id"], t.config["env_kwargs"])[1]
+                resolve_init_action(t.config, spaces[env])
+            except ConfigError as exc:
+                raise ConfigError(f"{src}, trial {t.name}: {exc}") from None
     return Sweep(name, path, base or "(embedded default)", dict(grid), dict(overrides),
                  episodes, trials)  # fmt: skip
 

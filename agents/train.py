@@ -28,7 +28,13 @@ from agents.callbacks import (
     sb3_callbacks,
     utc_now,
 )
-from agents.config import algo_class, build_algo_kwargs, dump_config, vecnormalize_kwargs
+from agents.config import (
+    algo_class,
+    build_algo_kwargs,
+    dump_config,
+    resolve_init_action,
+    vecnormalize_kwargs,
+)
 from agents.envs import EnvFactory, check_env, make_vec_env
 from agents.errors import ConfigError, SnakeCLIError
 from agents.plots import plot_learning_curve
@@ -152,6 +158,46 @@ def _wrap_normalize(venv: Any, cfg: Mapping[str, Any], stats: Path | None) -> An
     return VecNormalize(venv, **norm)
 
 
+def apply_init_action(model: Any, action: np.ndarray) -> None:
+    """Make a freshly built policy's deterministic action ``action`` (a warm start).
+
+    The last layer of the policy's action mean gets ``action`` as its bias (through ``atanh``
+    when the policy squashes its output, as SAC, TD3 and DDPG do). That layer's weights are
+    small: PPO and A2C initialise them orthogonally with gain 0.01, and for SAC, TD3 and DDPG
+    they are scaled to 1 % here, so the mean action is ``action`` up to ~1 % whatever the
+    observation, and exploration is centred on it. Training then changes the layer like any
+    other. Used on new runs only; a resumed run keeps its weights.
+
+    Args:
+        model: A stable-baselines3 model just constructed.
+        action: The action, inside the action space.
+    """
+    import torch
+
+    policy = model.policy
+    squash = bool(getattr(policy, "squash_output", False))
+    if hasattr(policy, "action_net"):  # PPO, A2C
+        layer = policy.action_net
+    else:  # SAC: actor.mu is a Linear; TD3/DDPG: a Sequential ending in Linear, Tanh
+        mu = model.actor.mu
+        layer = (
+            mu
+            if isinstance(mu, torch.nn.Linear)
+            else [m for m in mu.modules() if isinstance(m, torch.nn.Linear)][-1]
+        )
+        squash = True
+        with torch.no_grad():
+            layer.weight.mul_(0.01)
+    # the policy acts in [-1, 1] when it squashes (SB3 rescales to the Box); PPO acts in the Box
+    target = model.policy.scale_action(action) if squash else action
+    target = np.arctanh(np.clip(target, -0.999, 0.999)) if squash else target
+    with torch.no_grad():
+        layer.bias.copy_(torch.as_tensor(target, dtype=layer.bias.dtype))
+    target_actor = getattr(model, "actor_target", None)
+    if target_actor is not None:
+        target_actor.load_state_dict(model.actor.state_dict())
+
+
 def train(
     cfg: dict[str, Any],
     run_dir: Path,
@@ -189,6 +235,7 @@ def train(
     cls = algo_class(cfg["algo"])
     _, action_space = check_env(cfg["env_id"], cfg["env_kwargs"])
     algo_kwargs = build_algo_kwargs(cfg, int(np.prod(action_space.shape)))
+    init_action = resolve_init_action(cfg, action_space)
 
     stop = StopRequest()
     with stop.installed():
@@ -212,6 +259,8 @@ def train(
         except (TypeError, ValueError, AssertionError) as exc:
             venv.close()
             raise ConfigError(f"{cfg['algo']} rejected algo_kwargs: {exc}") from None
+        if init_action is not None:
+            apply_init_action(model, init_action)
         run.config.write_text(dump_config(cfg), encoding="utf-8")
         run.command.write_text(shlex.join(command) + "\n", encoding="utf-8")
         state = {

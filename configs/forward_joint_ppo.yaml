@@ -30,3 +30,4 @@ checkpoint_freq: 20000
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
 device: cpu
 torch_threads: 1
+init_action: null          # the policy starts at stable-baselines3's initialisation (see forward_ppo.yaml)

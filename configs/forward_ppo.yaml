@@ -20,7 +20,7 @@ algo_kwargs:
   policy_kwargs:
     net_arch: {pi: [64, 64], vf: [64, 64]}
     activation_fn: tanh
-    log_std_init: -1.0    # exploration std 0.37: a steadier gait than std 1 on [-1, 1]
+    log_std_init: -1.6    # exploration std 0.2 around the starting gait (init_action)
 n_envs: 2
 vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
 total_timesteps: 49152
@@ -39,3 +39,8 @@ baseline:                 # `snake baseline`: CMA-ES over a constant action (scr
   episodes_per_candidate: 2
   eval_episodes: 10
   n_workers: 2
+# Warm start: the policy's mean action starts at the tuned scripted gait (tuned_action of
+# benchmarks/results/scripted/forward_serpenoid.json, the gait make train compares with), so
+# training learns what a constant gait cannot -- steering back to the target heading -- instead
+# of searching the gait from a standing start. null: stable-baselines3's own initialisation.
+init_action: [-0.3969182, -0.21329108, -0.022032434, 0.8455281]

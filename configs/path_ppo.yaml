@@ -37,3 +37,4 @@ baseline:
   episodes_per_candidate: 2
   eval_episodes: 5
   n_workers: 2
+init_action: null          # the policy starts at stable-baselines3's initialisation (see forward_ppo.yaml)

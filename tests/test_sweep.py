@@ -61,6 +61,13 @@ def test_a_grid_becomes_one_validated_config_per_point(tmp_path):
         ({"grid": {"env_kwargs.shape": ["nope"]}}, "trial 000_shape=nope"),
         ({"grid": {"algo_kwargs.n_stepz": [8]}}, "n_stepz"),
         ({"episodes": 0}, "'episodes' must be an integer >= 1"),
+        (  # a serpenoid warm start does not fit sidewinding's five parameters
+            {
+                "grid": {"env_kwargs.shape": ["serpenoid", "sidewinding"]},
+                "overrides": {"init_action": [0.0, 0.0, 0.0, 0.5]},
+            },
+            "trial 001_shape=sidewinding: init_action has 4 values",
+        ),
     ],
 )
 def test_a_bad_sweep_file_is_one_line_error_before_anything_runs(tmp_path, fields, message):

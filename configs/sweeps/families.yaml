@@ -7,6 +7,7 @@ grid:
   seed: [0, 1, 2, 3, 4]
 overrides:
   total_timesteps: 200000
+  init_action: null   # from SB3's initialisation: the base's warm start is serpenoid's gait
   eval_freq: 16384
   checkpoint_freq: 16384
 episodes: 10

@@ -6,6 +6,7 @@ grid:
   seed: [0, 1]
 overrides:
   total_timesteps: 2048
+  init_action: null   # from SB3's initialisation: the base's warm start is serpenoid's gait
   algo_kwargs.n_steps: 256
   algo_kwargs.batch_size: 64
   eval_freq: 1024

@@ -1,0 +1,98 @@
+"""``init_action``: a training run starts its policy at a given gait (warm start)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from tiny import tiny_config
+
+import snake_env  # noqa: F401  (registers the ids)
+from agents.config import (
+    DEFAULT_CONFIG,
+    algo_class,
+    build_algo_kwargs,
+    resolve_init_action,
+    validate_config,
+)
+from agents.errors import ConfigError
+from agents.train import apply_init_action
+
+ROOT = Path(__file__).resolve().parents[1]
+GAIT = ROOT / "benchmarks" / "results" / "scripted" / "forward_serpenoid.json"
+START = [0.5, -0.25, 0.1, 0.75]
+
+
+def _model(cfg: dict):
+    cfg = validate_config(cfg)
+    env = gym.make(cfg["env_id"], **cfg["env_kwargs"])
+    kwargs = build_algo_kwargs(cfg, 4)
+    return algo_class(cfg["algo"])(cfg["policy"], env, seed=0, **kwargs), env, cfg
+
+
+def test_the_default_config_starts_at_the_committed_scripted_gait():
+    tuned = json.loads(GAIT.read_text())["tuned_action"]
+    assert np.array_equal(
+        np.float32(DEFAULT_CONFIG["init_action"]), np.asarray(tuned, dtype=np.float32)
+    )
+
+
+@pytest.mark.parametrize(
+    "algo, algo_kwargs",
+    [
+        ("PPO", {"n_steps": 64, "batch_size": 32, "policy_kwargs": {"net_arch": [16, 16]}}),
+        ("SAC", {"learning_starts": 0, "policy_kwargs": {"net_arch": [16, 16]}}),
+        ("TD3", {"learning_starts": 0, "policy_kwargs": {"net_arch": [16, 16]}}),
+    ],
+)
+def test_a_new_policy_acts_at_init_action_whatever_it_observes(algo, algo_kwargs):
+    cfg = tiny_config(algo=algo, algo_kwargs=algo_kwargs, normalize=False, init_action=START)
+    model, env, cfg = _model(cfg)
+    before = [model.predict(env.observation_space.sample(), deterministic=True)[0]]
+    apply_init_action(model, resolve_init_action(cfg, env.action_space))
+    for seed in range(5):
+        obs, _ = env.reset(seed=seed)
+        action, _ = model.predict(obs, deterministic=True)
+        assert action == pytest.approx(START, abs=0.05)
+    assert before[0] != pytest.approx(START, abs=0.05)
+    if algo == "TD3":  # the target actor starts as the actor
+        obs = model.policy.obs_to_tensor(obs)[0]
+        assert model.actor_target(obs).tolist() == model.actor(obs).tolist()
+    env.close()
+
+
+def test_init_action_reads_a_snake_baseline_json(tmp_path):
+    path = tmp_path / "gait.json"
+    path.write_text(json.dumps({"tuned_action": START}))
+    cfg = validate_config(tiny_config(init_action=str(path)))
+    space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
+    assert resolve_init_action(cfg, space).tolist() == pytest.approx(START)
+    assert resolve_init_action(validate_config(tiny_config()), space) is None
+
+
+@pytest.mark.parametrize(
+    "value, message",
+    [
+        ([0.1, 0.2], "has 2 values but the action space"),
+        ("missing.json", "cannot read"),
+        ("nokey.json", "has no 'tuned_action' list"),
+    ],
+)
+def test_a_bad_init_action_is_a_one_line_error_before_training(tmp_path, value, message):
+    (tmp_path / "nokey.json").write_text(json.dumps({"returns": [1.0]}))
+    if isinstance(value, str):
+        value = str(tmp_path / value)
+    cfg = validate_config(tiny_config(init_action=value))
+    space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
+    with pytest.raises(ConfigError, match=message) as err:
+        resolve_init_action(cfg, space)
+    assert "\n" not in str(err.value)
+
+
+@pytest.mark.parametrize("value", [[1.5, 0.0, 0.0, 0.0], [], "", {"a": 1}, ["x"]])
+def test_the_config_check_rejects_init_actions_outside_the_box_or_of_wrong_type(value):
+    with pytest.raises(ConfigError, match="init_action"):
+        validate_config(tiny_config(init_action=value))
