@@ -29,7 +29,7 @@ algo_kwargs:
       - 64
       - 64
     activation_fn: tanh
-    log_std_init: -1.0
+    log_std_init: -1.6
 n_envs: 1
 total_timesteps: 100000
 seed: 0
