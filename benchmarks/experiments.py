@@ -1226,7 +1226,8 @@ def build_report(paths: Paths, args: argparse.Namespace) -> str:
         "actuator limits (7 N m, 2.209 rad/s) for every action space. PPO with one shared "
         "hyperparameter set (`configs/experiments/*.yaml`, the algo section of "
         "`configs/forward_ppo.yaml`: lr 1e-3, rollout 1024, batch 128, 10 epochs, 64x64 tanh, "
-        f"log_std_init {ALGO_SECTION['algo_kwargs']['policy_kwargs']['log_std_init']}, VecNormalize), the same budget for every family, one env per run, "
+        f"log_std_init {ALGO_SECTION['algo_kwargs']['policy_kwargs']['log_std_init']}, "
+        "VecNormalize), the same budget for every family, one env per run, "
         "torch 1 thread. Final metrics: deterministic policy, the same 10 episodes "
         f"(seeds {EVAL_FIRST_SEED}-{EVAL_FIRST_SEED + EVAL_EPISODES - 1}) for every policy "
         "and scripted gait; per-step info values averaged per episode, then over episodes.",
