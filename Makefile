@@ -39,8 +39,12 @@ test-slow: $(STAMP)
 
 train: $(STAMP)
 	$(VENV)/bin/snake train configs/forward_ppo.yaml --run-dir runs/forward_ppo --overwrite
-	$(VENV)/bin/snake evaluate runs/forward_ppo --episodes 10 --json runs/forward_ppo/eval.json
-	$(VENV)/bin/snake baseline configs/forward_ppo.yaml --from $(GAIT) --json runs/forward_ppo/baseline.json
+	@# the policy's evaluation and the scripted gait's, side by side (one core each); then both outputs
+	$(VENV)/bin/snake baseline configs/forward_ppo.yaml --from $(GAIT) \
+	    --json runs/forward_ppo/baseline.json > runs/forward_ppo/baseline.log 2>&1 & pid=$$!; \
+	$(VENV)/bin/snake evaluate runs/forward_ppo --episodes 10 --json runs/forward_ppo/eval.json; \
+	status=$$?; wait $$pid; base=$$?; cat runs/forward_ppo/baseline.log; \
+	[ $$status -eq 0 ] && [ $$base -eq 0 ]
 	$(VENV)/bin/snake report runs/forward_ppo
 	@grep -m1 "scripted gait\*\*" runs/forward_ppo/report.md || true
 	@echo "Report: runs/forward_ppo/report.md"

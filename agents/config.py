@@ -65,7 +65,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
     "vec_env": "auto",
     "total_timesteps": 49152,
     "seed": 0,
-    "eval_freq": 8192,
+    "eval_freq": 16384,
     "eval_episodes": 3,
     "checkpoint_freq": 8192,
     "normalize": {"norm_obs": True, "norm_reward": True, "clip_obs": 10.0},

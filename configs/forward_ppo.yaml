@@ -25,7 +25,7 @@ n_envs: 2
 vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
 total_timesteps: 49152
 seed: 0
-eval_freq: 8192           # in total env steps (divided by n_envs for the callback)
+eval_freq: 16384          # in total env steps (divided by n_envs for the callback)
 eval_episodes: 3
 checkpoint_freq: 8192     # in total env steps
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
