@@ -563,7 +563,8 @@ def resolve_init_action(cfg: Mapping[str, Any], action_space: Any) -> np.ndarray
     if action.shape != shape:
         raise ConfigError(
             f"{source} has {action.size} values but the action space of {cfg['env_id']} "
-            f"{cfg['env_kwargs']} has shape {shape}"
+            f"{cfg['env_kwargs']} has shape {shape} (give {int(np.prod(shape))} values, or "
+            "init_action: null for the algorithm's own start)"
         )
     low, high = action_space.low, action_space.high
     if not (np.all(action >= low) and np.all(action <= high)):
