@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
+import numpy as np
 
 from agents.errors import ConfigError
 
@@ -124,7 +125,9 @@ def make_vec_env(
         monitor_append: Append to existing monitor files (when resuming a run).
         vec_env: ``"subproc"`` (one process per env), ``"dummy"`` (all in this process: one
             CPU, as a sweep trial gets) or ``"auto"`` (subproc when ``n_envs > 1``). The
-            rollouts are the same either way.
+            rollouts, and so the trained models, are the same either way: the dummy env keeps
+            the env's float64 rewards as the subproc one does (SB3's ``DummyVecEnv`` stores
+            them as float32, which changed the first rewards at 1e-9 and made runs diverge).
 
     Returns:
         A stable-baselines3 ``VecEnv``.
@@ -139,5 +142,7 @@ def make_vec_env(
             monitor_file = str(monitor_dir / str(rank))
         factories.append(EnvFactory(env_id, dict(env_kwargs), monitor_file, monitor_append))
     if vec_env == "dummy" or (vec_env == "auto" and n_envs == 1):
-        return DummyVecEnv(factories)
+        venv = DummyVecEnv(factories)
+        venv.buf_rews = np.zeros(n_envs, dtype=np.float64)  # as SubprocVecEnv returns them
+        return venv
     return SubprocVecEnv(factories)
