@@ -1,16 +1,20 @@
 # PPO on SnakePath-v3 (follow a seeded path: lines, arcs, S-bends) with the serpenoid gait family.
 # Evaluation reports success_rate, lateral error (mean, max) and completion time.
+# Started at the scripted forward gait (init_action) with make train's PPO settings and a lateral
+# weight of 0.25 per m (the task's default 1.0 made every run slow down or stand still): seeds 0
+# and 1 reached the end in 80 % and 100 % of episodes (README, "SnakePath").
 env_id: snake_env:SnakePath-v3
 env_kwargs:
   shape: serpenoid
   n_segments: 8
+  lateral_weight: 0.25   # reward per m of lateral error (task default 1.0)
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:
-  n_steps: 1024
-  batch_size: 256
+  n_steps: 512            # per env; rollout = n_steps * n_envs
+  batch_size: 128
   n_epochs: 10
-  learning_rate: 0.0003
+  learning_rate: 0.001
   gamma: 0.99
   gae_lambda: 0.95
   clip_range: 0.2
@@ -18,14 +22,14 @@ algo_kwargs:
   policy_kwargs:
     net_arch: {pi: [64, 64], vf: [64, 64]}
     activation_fn: tanh
-    log_std_init: -1.0
+    log_std_init: -1.6
 n_envs: 2
 vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
-total_timesteps: 200000
+total_timesteps: 49152
 seed: 0
-eval_freq: 20000
+eval_freq: 16384
 eval_episodes: 5
-checkpoint_freq: 20000
+checkpoint_freq: 16384
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
 device: cpu
 torch_threads: 1
@@ -37,4 +41,4 @@ baseline:
   episodes_per_candidate: 2
   eval_episodes: 5
   n_workers: 2
-init_action: null          # the policy starts at stable-baselines3's initialisation (see forward_ppo.yaml)
+init_action: [-0.3969182, -0.21329108, -0.022032434, 0.8455281]  # the scripted forward gait

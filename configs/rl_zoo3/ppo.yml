@@ -50,18 +50,20 @@ SnakePath-v3:
   env_kwargs:
     shape: serpenoid
     n_segments: 8
+    lateral_weight: 0.25
   normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
   n_envs: 2
-  n_timesteps: !!float 2e5
+  n_timesteps: 49152
   policy: MlpPolicy
-  n_steps: 1024
-  batch_size: 256
+  n_steps: 512
+  batch_size: 128
   n_epochs: 10
-  learning_rate: !!float 3e-4
+  learning_rate: !!float 1e-3
   gamma: 0.99
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs:
     net_arch: {pi: [64, 64], vf: [64, 64]}
-    log_std_init: -1.0
+    log_std_init: -1.6
+  # path_ppo.yaml's init_action (warm start at the scripted gait) has no zoo equivalent
