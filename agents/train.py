@@ -188,9 +188,9 @@ def apply_init_action(model: Any, action: np.ndarray) -> None:
         squash = True
         with torch.no_grad():
             layer.weight.mul_(0.01)
-    # the policy acts in [-1, 1] when it squashes (SB3 rescales to the Box); PPO acts in the Box
-    target = model.policy.scale_action(action) if squash else action
-    target = np.arctanh(np.clip(target, -0.999, 0.999)) if squash else target
+    target = action  # PPO and A2C act in the Box itself
+    if squash:  # the policy acts in tanh's [-1, 1], which SB3 rescales to the Box
+        target = np.arctanh(np.clip(model.policy.scale_action(action), -0.999, 0.999))
     with torch.no_grad():
         layer.bias.copy_(torch.as_tensor(target, dtype=layer.bias.dtype))
     target_actor = getattr(model, "actor_target", None)
