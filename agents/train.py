@@ -35,7 +35,7 @@ from agents.config import (
     resolve_init_action,
     vecnormalize_kwargs,
 )
-from agents.envs import EnvFactory, check_env, make_vec_env
+from agents.envs import check_env, make_vec_env
 from agents.errors import ConfigError, SnakeCLIError
 from agents.plots import plot_learning_curve
 from agents.run import Checkpoint, RunDir
@@ -71,9 +71,9 @@ def progress_bar_available() -> bool:
 def _make_eval_env(cfg: Mapping[str, Any], seed: int | None) -> Any:
     if cfg["eval_freq"] <= 0:
         return None
-    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+    from stable_baselines3.common.vec_env import VecNormalize
 
-    env = DummyVecEnv([EnvFactory(cfg["env_id"], dict(cfg["env_kwargs"]))])
+    env = make_vec_env(cfg["env_id"], cfg["env_kwargs"], 1, vec_env="dummy")
     if seed is not None:
         env.seed(seed + EVAL_SEED_OFFSET)
     norm = vecnormalize_kwargs(cfg)
