@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import json
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -75,11 +75,23 @@ def verdict(
         return None
     if not all(isinstance(v, int | float) for v in episodes):
         return None
+    return {"metric": key, "scripted_mean": float(ref), **bar_check(episodes, ref)}
+
+
+def bar_check(episodes: Sequence[float], ref: float) -> dict[str, Any]:
+    """Episode values over the scripted mean ``ref`` and whether both bars hold.
+
+    Args:
+        episodes: One value per evaluation episode (e.g. forward velocity, m/s).
+        ref: The scripted gait's mean of the same metric (> 0).
+
+    Returns:
+        ``ratios``, ``min_ratio``, ``mean_ratio``, ``every_episode_ok`` (every ratio >=
+        :data:`EPISODE_BAR`) and ``mean_ok`` (mean ratio >= :data:`MEAN_BAR`).
+    """
     ratios = [float(v) / ref for v in episodes]
     mean = float(np.mean(ratios))
     return {
-        "metric": key,
-        "scripted_mean": float(ref),
         "ratios": ratios,
         "min_ratio": min(ratios),
         "mean_ratio": mean,

@@ -15,41 +15,42 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from agents.report import EPISODE_BAR, MEAN_BAR, bar_check
+
 X = "\u00d7"  # the multiplication sign the tables use ("1.05x")
+#: Issue 11 item 2: a training seed counts when its mean reaches this fraction of the scripted mean.
+SEED_BAR = 0.9
 
 
 def seed_table(data: Mapping[str, Any]) -> list[str]:
-    """Markdown lines: the table, then how many seeds meet each bar."""
-    bars = data["bars"]
+    """Markdown lines: the table, then how many seeds meet each bar.
+
+    The bars are ``make train``'s (:func:`agents.report.bar_check`), which the file records.
+    """
+    if (data["bars"]["every_episode"], data["bars"]["mean"]) != (EPISODE_BAR, MEAN_BAR):
+        raise ValueError(f"the file's bars {data['bars']} are not make train's")
     ref = data["scripted"]["forward_velocity"]
     lines = [
         "| training seed | mean m/s | worst episode m/s | mean / scripted | worst / scripted "
-        f"| bars (every ≥ {bars['every_episode']}{X}, mean ≥ {bars['mean']}{X}) | power W |",
+        f"| bars (every ≥ {EPISODE_BAR}{X}, mean ≥ {MEAN_BAR}{X}) | power W |",
         "|---:|---:|---:|---:|---:|---|---:|",
     ]
-    runs = data["runs"]
-    for r in runs:
-        worst = min(r["per_episode"])
-        every = worst / ref >= bars["every_episode"]
-        mean = r["forward_velocity"] / ref >= bars["mean"]
+    checks = [(r, bar_check(r["per_episode"], ref)) for r in data["runs"]]
+    for r, v in checks:
         lines.append(
-            f"| {r['seed']} | {r['forward_velocity']:.3f} | {worst:.3f} "
-            f"| {r['forward_velocity'] / ref:.2f}{X} | {worst / ref:.2f}{X} "
-            f"| {'yes' if every else 'no'} / {'yes' if mean else 'no'} | {r['power']:.1f} |"
+            f"| {r['seed']} | {r['forward_velocity']:.3f} | {min(r['per_episode']):.3f} "
+            f"| {v['mean_ratio']:.2f}{X} | {v['min_ratio']:.2f}{X} "
+            f"| {'yes' if v['every_episode_ok'] else 'no'} / {'yes' if v['mean_ok'] else 'no'} "
+            f"| {r['power']:.1f} |"
         )
-    n = len(runs)
-    at_09 = sum(r["forward_velocity"] / ref >= 0.9 for r in runs)
-    every = sum(min(r["per_episode"]) / ref >= bars["every_episode"] for r in runs)
-    both = sum(
-        min(r["per_episode"]) / ref >= bars["every_episode"]
-        and r["forward_velocity"] / ref >= bars["mean"]
-        for r in runs
-    )
+    n = len(checks)
+    at_09 = sum(v["mean_ratio"] >= SEED_BAR for _, v in checks)
+    every = sum(v["every_episode_ok"] for _, v in checks)
+    both = sum(v["every_episode_ok"] and v["mean_ok"] for _, v in checks)
     lines += [
         "",
-        f"{at_09} of {n} seeds reach a mean ≥ 0.9{X} the scripted gait ({ref:.3f} m/s); "
-        f"{every} of {n} have every episode ≥ {bars['every_episode']}{X}; {both} of {n} meet both "
-        "bars.",
+        f"{at_09} of {n} seeds reach a mean ≥ {SEED_BAR}{X} the scripted gait ({ref:.3f} m/s); "
+        f"{every} of {n} have every episode ≥ {EPISODE_BAR}{X}; {both} of {n} meet both bars.",
     ]
     return lines
 
