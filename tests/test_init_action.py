@@ -15,6 +15,7 @@ from agents.config import (
     DEFAULT_CONFIG,
     algo_class,
     build_algo_kwargs,
+    load_config,
     resolve_init_action,
     validate_config,
 )
@@ -38,6 +39,14 @@ def test_the_default_config_starts_at_the_committed_scripted_gait():
     assert np.array_equal(
         np.float32(DEFAULT_CONFIG["init_action"]), np.asarray(tuned, dtype=np.float32)
     )
+
+
+@pytest.mark.parametrize("name", ["forward_ppo.yaml", "path_ppo.yaml"])
+def test_shipped_warm_starts_are_the_committed_scripted_gait(name):
+    """The configs copy the gait's action; a re-tuned gait must be copied into each."""
+    cfg = load_config(ROOT / "configs" / name)
+    tuned = json.loads(GAIT.read_text())["tuned_action"]
+    assert np.array_equal(np.float32(cfg["init_action"]), np.asarray(tuned, dtype=np.float32))
 
 
 @pytest.mark.parametrize(
