@@ -1,10 +1,12 @@
 # Issue 11, item 3: every action space with the same PPO settings, 5 seeds, 200k steps.
-# One trial is one CPU; 30 trials take days on 2 cores -- run it on a cluster with --address.
+# One trial is one CPU; 30 trials take ~11 h on 2 cores -- run it on a cluster with --address.
+# Seed-major (trials run in grid order): every family's seed 0 comes first, so a partial sweep
+# already shows each family.
 name: families
 base: configs/forward_ppo.yaml
 grid:
-  env_kwargs.shape: [serpenoid, sidewinding, rolling, bezier, modes, joint]
   seed: [0, 1, 2, 3, 4]
+  env_kwargs.shape: [serpenoid, sidewinding, rolling, bezier, modes, joint]
 overrides:
   total_timesteps: 200000
   init_action: null   # from SB3's initialisation: the base's warm start is serpenoid's gait
