@@ -11,13 +11,20 @@ into mappings: ``env_kwargs.shape``, ``algo_kwargs.learning_rate``)::
     overrides:
       total_timesteps: 100000
     episodes: 10                        # final evaluation episodes (default: 10)
+    transfer:                           # optional: the same episodes on other snake lengths
+      n_segments: [5, 12, 16]
+    run: train                          # or baseline: tune a scripted gait (snake baseline)
 
 Every grid point is one trial: the same training code as ``snake train`` (:func:`agents.train.
 train`) into its own run folder ``<storage>/<name>/trials/<trial>/`` (so ``snake evaluate``,
 ``snake report`` and ``snake train --resume`` work on it), reporting each periodic evaluation
 to Tune (``timesteps``, ``mean_return``), then a final evaluation (``eval.json`` in the run
-folder). A trial is one process on one CPU (its envs step in that process, torch uses one
-thread), so ``--max-concurrent`` trials run side by side.
+folder; with ``transfer``, ``transfer.json`` with the same evaluation on every listed
+``n_segments``, as ``snake evaluate --n-segments`` does, for action spaces that keep their size
+across lengths). With ``run: baseline`` a trial is ``snake baseline`` on its config instead:
+CMA-ES tunes a constant action (one search process) and ``baseline.json`` holds the tuned gait's
+evaluation on ``episodes`` episodes. A trial is one process on one CPU (its envs step in that
+process, torch uses one thread), so ``--max-concurrent`` trials run side by side.
 
 Ray runs the trials: without ``--address`` it starts inside this process on this machine
 (nothing to install or start by hand); ``--address auto`` joins the cluster this machine is
@@ -56,13 +63,15 @@ from agents.config import (
     resolve_init_action,
     validate_config,
 )
-from agents.envs import check_env
+from agents.envs import check_env, make_env
 from agents.errors import ConfigError, SnakeCLIError
 from agents.formatting import json_ready
 from agents.run import RunDir
 
 #: Top-level keys of a sweep file.
-SWEEP_KEYS = ("name", "base", "grid", "overrides", "episodes")
+SWEEP_KEYS = ("name", "base", "grid", "overrides", "episodes", "transfer", "run")
+#: What a trial does: ``snake train`` + final evaluation, or ``snake baseline``.
+RUN_KINDS = ("train", "baseline")
 #: Final metrics each trial reports and ``results.csv`` has (from the trial's ``eval.json``).
 RESULT_METRICS = (
     "mean_return",
@@ -95,6 +104,8 @@ class Sweep:
     overrides: dict[str, Any]
     episodes: int
     trials: list[Trial]
+    run: str = "train"
+    transfer: tuple[int, ...] = ()
 
     def folder(self, storage: Path) -> Path:
         """The sweep's folder under ``storage``."""
@@ -185,8 +196,14 @@ def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
     if both:
         raise ConfigError(f"{src}: {both[0]!r} is both in 'grid' and in 'overrides'")
     episodes = raw.get("episodes", 10)
-    if not isinstance(episodes, int) or isinstance(episodes, bool) or episodes < 1:
+    if not _positive_int(episodes):
         raise ConfigError(f"{src}: 'episodes' must be an integer >= 1")
+    run = raw.get("run", "train")
+    if run not in RUN_KINDS:
+        raise ConfigError(f"{src}: 'run' must be one of {', '.join(RUN_KINDS)}, got {run!r}")
+    transfer = _transfer_segments(raw.get("transfer"), src)
+    if transfer and run != "train":
+        raise ConfigError(f"{src}: 'transfer' evaluates trained policies; run {run!r} has none")
 
     base_cfg = load_config(base) if base is not None else copy.deepcopy(DEFAULT_CONFIG)
     trials = []
@@ -209,26 +226,111 @@ def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
                 if env not in spaces:
                     spaces[env] = check_env(t.config["env_id"], t.config["env_kwargs"])[1]
                 resolve_init_action(t.config, spaces[env])
-            except ConfigError as exc:
+                if run == "baseline":
+                    _check_scriptable(t.config)
+            except (ConfigError, SnakeCLIError) as exc:
                 raise ConfigError(f"{src}, trial {t.name}: {exc}") from None
     return Sweep(name, path, base or "(embedded default)", dict(grid), dict(overrides),
-                 episodes, trials)  # fmt: skip
+                 episodes, trials, run, transfer)  # fmt: skip
+
+
+def _positive_int(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 1
+
+
+def _transfer_segments(raw: Any, src: str) -> tuple[int, ...]:
+    if raw is None:
+        return ()
+    segments = raw.get("n_segments") if isinstance(raw, Mapping) else None
+    if (
+        set(raw) != {"n_segments"}
+        or not isinstance(segments, list)
+        or not segments
+        or not all(_positive_int(m) and m >= 2 for m in segments)
+    ):
+        raise ConfigError(f"{src}: 'transfer' must be {{n_segments: [list of integers >= 2]}}")
+    return tuple(dict.fromkeys(segments))
+
+
+def _check_scriptable(cfg: Mapping[str, Any]) -> None:
+    from agents.baseline import check_scriptable
+
+    env = make_env(cfg["env_id"], cfg["env_kwargs"])
+    try:
+        check_scriptable(env, cfg["env_kwargs"])
+    finally:
+        env.close()
 
 
 def _trial_metrics(run: RunDir) -> dict[str, Any] | None:
-    if not run.eval_json.is_file():
-        return None
-    data = json.loads(run.eval_json.read_text(encoding="utf-8"))
-    return {k: data.get(k) for k in RESULT_METRICS}
+    """Final metrics of a trained trial (``eval.json``) or of a baseline one (``baseline.json``)."""
+    for path in (run.eval_json, run.baseline_json):
+        if path.is_file():
+            data = json.loads(path.read_text(encoding="utf-8"))
+            return {k: data.get(k) for k in RESULT_METRICS}
+    return None
 
 
-def run_trial(cfg: dict[str, Any], run_dir: str, episodes: int, report: Any = None) -> dict:
+def transfer_path(run: RunDir) -> Path:
+    """Where a trial's evaluation on other snake lengths goes."""
+    return run.root / "transfer.json"
+
+
+def run_transfer(run: RunDir, segments: Sequence[int], episodes: int) -> dict[str, Any]:
+    """Evaluate ``run``'s policy on each of ``segments`` (what ``--n-segments`` does).
+
+    Lengths already in ``transfer.json`` are not run again. An action space whose size depends
+    on the length (joint space) cannot be transferred: the file says so instead.
+    """
+    from agents.evaluate import evaluate_run
+    from agents.formatting import write_json
+
+    path = transfer_path(run)
+    data = json.loads(path.read_text(encoding="utf-8")) if path.is_file() else {}
+    by_segments = dict(data.get("by_segments") or {})
+    cfg = run.load_config()
+    todo = [m for m in segments if str(m) not in by_segments]
+    trained_space = check_env(cfg["env_id"], cfg["env_kwargs"])[1] if todo else None
+    for m in todo:
+        if data.get("not_transferable"):
+            break
+        kwargs = {**cfg["env_kwargs"], "n_segments": m}
+        _, action_space = check_env(cfg["env_id"], kwargs)
+        if action_space.shape != trained_space.shape:
+            data["not_transferable"] = (
+                f"the action space changes with the length ({trained_space.shape} on "
+                f"{cfg['env_kwargs'].get('n_segments')} segments, {action_space.shape} on {m})"
+            )
+            break
+        result = evaluate_run(run.root, episodes=episodes, n_segments=m)
+        by_segments[str(m)] = result
+        data["by_segments"] = by_segments
+        write_json(data, path)  # after every length: an interrupted trial keeps the others
+    data["segments"] = list(segments)
+    data["by_segments"] = by_segments
+    write_json(data, path)
+    return data
+
+
+def run_trial(
+    cfg: dict[str, Any],
+    run_dir: str,
+    episodes: int,
+    report: Any = None,
+    *,
+    run_kind: str = "train",
+    transfer: Sequence[int] = (),
+) -> dict:
     """Train (or finish training) one trial into ``run_dir``, evaluate it, return its metrics.
 
     A completed run with an ``eval.json`` is not trained again; an interrupted one resumes
     from its newest checkpoint; anything else starts over. ``report(metrics)`` (Ray Tune's
-    ``tune.report`` in a sweep) gets every periodic evaluation and the final metrics.
+    ``tune.report`` in a sweep) gets every periodic evaluation and the final metrics. With
+    ``transfer``, the policy is then evaluated on those snake lengths (``transfer.json``).
+    ``run_kind="baseline"`` tunes the config's scripted gait instead (``baseline.json``).
     """
+    if run_kind == "baseline":
+        return _run_baseline_trial(cfg, Path(run_dir), episodes, report)
     from agents.evaluate import evaluate_run
     from agents.formatting import write_json
     from agents.train import resume, train
@@ -258,8 +360,29 @@ def run_trial(cfg: dict[str, Any], run_dir: str, episodes: int, report: Any = No
         result = evaluate_run(run.root, episodes=episodes)
         write_json(result, run.eval_json)
         metrics = _trial_metrics(run)
+    if transfer:
+        run_transfer(run, transfer, episodes)
     final = {**metrics, "timesteps": int(run.read_state().get("num_timesteps") or 0)}
     final = {k: v for k, v in json_ready(final).items() if v is not None}
+    if report is not None:
+        report({**final, "done": True})
+    return final
+
+
+def _run_baseline_trial(cfg: dict[str, Any], root: Path, episodes: int, report: Any) -> dict:
+    """``snake baseline`` as a trial: the tuned gait's evaluation in ``baseline.json``."""
+    from agents.baseline import run_baseline
+    from agents.formatting import write_json
+
+    run = RunDir(root)
+    if not run.baseline_json.is_file():
+        root.mkdir(parents=True, exist_ok=True)
+        run.config.write_text(dump_config(cfg), encoding="utf-8")
+        result = run_baseline(cfg, episodes=episodes, n_workers=1, verbose=False)
+        tmp = root / "baseline.json.tmp"
+        write_json(result, tmp)
+        tmp.replace(run.baseline_json)  # a baseline.json is always a finished search
+    final = {k: v for k, v in json_ready(_trial_metrics(run) or {}).items() if v is not None}
     if report is not None:
         report({**final, "done": True})
     return final
@@ -270,7 +393,14 @@ def _tune_trial(config: dict[str, Any], specs: dict[str, dict[str, Any]]) -> Non
     from ray import tune
 
     spec = specs[config["trial"]]
-    run_trial(spec["config"], spec["run_dir"], spec["episodes"], report=tune.report)
+    run_trial(
+        spec["config"],
+        spec["run_dir"],
+        spec["episodes"],
+        report=tune.report,
+        run_kind=spec["run"],
+        transfer=spec["transfer"],
+    )
 
 
 def _manifest(sweep: Sweep) -> dict[str, Any]:
@@ -280,6 +410,8 @@ def _manifest(sweep: Sweep) -> dict[str, Any]:
         "grid": sweep.grid,
         "overrides": sweep.overrides,
         "episodes": sweep.episodes,
+        "run": sweep.run,
+        "transfer": {"n_segments": list(sweep.transfer)} if sweep.transfer else None,
         "trials": [t.name for t in sweep.trials],
     }
 
@@ -310,17 +442,35 @@ def trial_rows(sweep: Sweep, storage: Path, errors: Mapping[str, str] | None = N
         status = state.get("status", "pending")
         if status == "completed" and not metrics:
             status = "trained"  # evaluation still to do
+        if sweep.run == "baseline":
+            status = "completed" if metrics else "pending"
+            baseline = json.loads(run.baseline_json.read_text("utf-8")) if metrics else {}
+            state = {"wall_time_s": baseline.get("search_time_s")}
         if errors and t.name in errors:
             status = "error"
         row = {"trial": t.name, **t.values, "status": status}
         row.update({k: metrics.get(k) for k in RESULT_METRICS})
         row["timesteps"] = state.get("num_timesteps")
         row["wall_time_s"] = state.get("wall_time_s")
+        if sweep.transfer:
+            row["transfer_body_lengths_per_s"] = _transfer_speeds(run)
         row["run_dir"] = str(run.root)
         if errors and t.name in errors:
             row["error"] = errors[t.name]
         rows.append(row)
     return rows
+
+
+def _transfer_speeds(run: RunDir) -> dict[str, Any] | None:
+    """``{"5": BL/s, ...}`` from a trial's ``transfer.json`` (None before it is written)."""
+    path = transfer_path(run)
+    if not path.is_file():
+        return None
+    data = json.loads(path.read_text(encoding="utf-8"))
+    if data.get("not_transferable"):
+        return {"not_transferable": data["not_transferable"]}
+    by = data.get("by_segments") or {}
+    return {m: by[m].get("body_lengths_per_s") for m in sorted(by, key=int)}
 
 
 def write_results(sweep: Sweep, storage: Path, rows: Sequence[Mapping[str, Any]]) -> Path:
@@ -395,6 +545,8 @@ def run_sweep(
             "config": t.config,
             "run_dir": str(sweep.run_dir(storage, t)),
             "episodes": sweep.episodes,
+            "run": sweep.run,
+            "transfer": sweep.transfer,
         }
         for t in sweep.trials
     }

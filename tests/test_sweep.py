@@ -14,7 +14,7 @@ from tiny import TINY
 
 from agents.cli import main
 from agents.errors import ConfigError
-from agents.sweep import load_sweep, set_dotted, trial_name
+from agents.sweep import load_sweep, run_trial, set_dotted, trial_name, trial_rows
 
 
 def write_sweep(tmp_path: Path, **fields) -> Path:
@@ -58,6 +58,14 @@ def test_a_grid_becomes_one_validated_config_per_point(tmp_path):
         ({"grid": {"seed": [0]}, "overrides": {"seed": 1}}, "both in 'grid' and in 'overrides'"),
         ({"grid": {"seed": [0, -1]}}, "trial 001_seed=-1: key 'seed' must be"),
         ({"grid": {"total_timesteps.x": [1]}}, "'total_timesteps' is not a mapping"),
+        ({"run": "play"}, "'run' must be one of train, baseline"),
+        ({"transfer": {"n_segments": [1]}}, "'transfer' must be {n_segments: [list"),
+        ({"transfer": [5, 12]}, "'transfer' must be {n_segments: [list"),
+        ({"run": "baseline", "transfer": {"n_segments": [5]}}, "run 'baseline' has none"),
+        (
+            {"run": "baseline", "grid": {"env_kwargs.shape": ["serpenoid", "joint"]}},
+            "trial 001_shape=joint: no scripted baseline for shape 'joint'",
+        ),
         ({"grid": {"env_kwargs.shape": ["nope"]}}, "trial 000_shape=nope"),
         ({"grid": {"algo_kwargs.n_stepz": [8]}}, "n_stepz"),
         ({"episodes": 0}, "'episodes' must be an integer >= 1"),
@@ -169,3 +177,62 @@ def test_shipped_sweep_files_are_valid(path, monkeypatch):
     monkeypatch.chdir(Path(__file__).resolve().parents[1])  # bases are relative to the repo
     sweep = load_sweep(path)  # every config validated, every env built once
     assert sweep.trials and sweep.name == path.stem
+
+
+def test_a_trial_evaluates_its_policy_on_other_lengths(tmp_path):
+    """``transfer``: transfer.json has the final evaluation again on every listed length."""
+    path = write_sweep(
+        tmp_path,
+        grid={"env_kwargs.shape": ["serpenoid", "joint"]},
+        transfer={"n_segments": [3, 5]},
+    )
+    sweep = load_sweep(path)
+    storage = tmp_path / "out"
+    for t in sweep.trials:
+        run_trial(t.config, str(sweep.run_dir(storage, t)), 2, transfer=sweep.transfer)
+    serp, joint = (sweep.run_dir(storage, t) for t in sweep.trials)
+    data = json.loads((serp / "transfer.json").read_text())
+    assert data["segments"] == [3, 5] and sorted(data["by_segments"]) == ["3", "5"]
+    for m in (3, 5):
+        ev = data["by_segments"][str(m)]
+        assert ev["env_kwargs"]["n_segments"] == m and ev["episodes"] == 2
+    again = subprocess.run(  # the same numbers as the command a user would type
+        [sys.executable, "-m", "agents", "evaluate", str(serp), "--episodes", "2",
+         "--n-segments", "5", "--json", str(tmp_path / "e5.json")],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert again.returncode == 0, again.stderr[-1000:]
+    e5 = json.loads((tmp_path / "e5.json").read_text())
+    assert e5["mean_return"] == data["by_segments"]["5"]["mean_return"]
+    jdata = json.loads((joint / "transfer.json").read_text())
+    assert "action space changes with the length" in jdata["not_transferable"]
+    assert not jdata["by_segments"]
+    rows = trial_rows(sweep, storage)
+    assert set(rows[0]["transfer_body_lengths_per_s"]) == {"3", "5"}
+    assert "not_transferable" in rows[1]["transfer_body_lengths_per_s"]
+
+
+def test_a_baseline_sweep_tunes_a_scripted_gait_per_trial(tmp_path):
+    """``run: baseline``: each trial is a CMA-ES search; results.csv rows come from it."""
+    base = tmp_path / "tiny.yaml"
+    cfg = {**TINY, "baseline": {"budget": 4, "popsize": 2, "episode_steps": 16,
+                                "episodes_per_candidate": 1, "eval_episodes": 1}}  # fmt: skip
+    base.write_text(yaml.safe_dump(cfg), encoding="utf-8")
+    path = tmp_path / "scripted.yaml"
+    path.write_text(yaml.safe_dump({"name": "s", "base": str(base), "run": "baseline",
+                                    "grid": {"env_kwargs.shape": ["serpenoid", "rolling"]},
+                                    "episodes": 2}), encoding="utf-8")  # fmt: skip
+    sweep = load_sweep(path)
+    storage = tmp_path / "out"
+    t = sweep.trials[0]
+    final = run_trial(t.config, str(sweep.run_dir(storage, t)), 2, run_kind="baseline")
+    result = json.loads((sweep.run_dir(storage, t) / "baseline.json").read_text())
+    assert result["episodes"] == 2 and result["budget"]["evaluations_used"] <= 4
+    assert final["mean_return"] == result["mean_return"]
+    rows = trial_rows(sweep, storage)
+    assert [r["status"] for r in rows] == ["completed", "pending"]
+    assert rows[0]["forward_velocity"] == result["forward_velocity"]
+    assert rows[0]["wall_time_s"] == result["search_time_s"]
+    stamp = (sweep.run_dir(storage, t) / "baseline.json").stat().st_mtime_ns
+    run_trial(t.config, str(sweep.run_dir(storage, t)), 2, run_kind="baseline")
+    assert (sweep.run_dir(storage, t) / "baseline.json").stat().st_mtime_ns == stamp  # no rerun

@@ -13,3 +13,5 @@ overrides:
   eval_freq: 16384
   checkpoint_freq: 16384
 episodes: 10
+transfer:             # each policy also on other snake lengths (joint space cannot: its size changes)
+  n_segments: [5, 12, 16]
