@@ -1,0 +1,141 @@
+"""Section 7: statements generated from the numbers of sections 3-6 (no wording per outcome)."""
+
+from __future__ import annotations
+
+from benchmarks.report.common import LABEL, LEARN_BAR, X, fmt, stats
+from benchmarks.report.data import SweepResult
+from benchmarks.report.learning import SEEDS_NEEDED, planned, speed
+from benchmarks.report.scripted import scripted_by_family
+from benchmarks.report.transfer import kept
+
+
+def _learning(families: SweepResult) -> list[str]:
+    names, seeds = planned(families)
+    by = families.by_family()
+    out = []
+    met, failed, open_ = [], [], []
+    for f in names:
+        trials = by.get(f, [])
+        ok = sum((speed(t) or 0) >= LEARN_BAR for t in trials)
+        text = f"{LABEL[f]} ({ok} of {len(trials)} finished)"
+        if ok >= SEEDS_NEEDED:
+            met.append(text)
+        elif ok + len(seeds) - len(trials) < SEEDS_NEEDED:
+            failed.append(text)
+        else:
+            open_.append(text)
+    out.append(
+        f"- **Every family learns (≥ {LEARN_BAR} BL/s on ≥ {SEEDS_NEEDED} of {len(seeds)} "
+        "seeds)?** "
+        + (f"Met: {', '.join(met)}. " if met else "")
+        + (f"**Not met: {', '.join(failed)}.** " if failed else "")
+        + (f"Still open (seeds to run): {', '.join(open_)}." if open_ else "")
+    )
+    speeds = {f: stats([speed(t) for t in by[f]]) for f in names if f in by}
+    if "joint" in speeds and len(speeds) > 1:
+        j = speeds["joint"]
+        better, worse, unclear = [], [], []
+        for f, s in speeds.items():
+            if f == "joint" or s is None:
+                continue
+            text = f"{LABEL[f]} ({fmt(s['mean'])} vs {fmt(j['mean'])} BL/s)"
+            if abs(s["mean"] - j["mean"]) <= max(s["std"], j["std"]) and min(s["n"], j["n"]) > 1:
+                unclear.append(text)
+            elif s["mean"] > j["mean"]:
+                better.append(text)
+            else:
+                worse.append(text)
+        out.append(
+            "- **Shape actions against joint actions (same config, budget and seeds).** "
+            + (f"Faster than joint space: {', '.join(better)}. " if better else "")
+            + (f"**Slower than joint space: {', '.join(worse)}.** " if worse else "")
+            + (f"Within the seed spread of joint space: {', '.join(unclear)}." if unclear else "")
+        )
+    ranked = sorted((f for f in speeds if speeds[f]), key=lambda f: -speeds[f]["mean"])
+    if len(ranked) > 1:
+        out.append(
+            "- Ranking by mean speed: "
+            + " > ".join(f"{LABEL[f]} ({fmt(speeds[f]['mean'])})" for f in ranked)
+            + "."
+        )
+    if any(s and s["n"] < 3 for s in speeds.values()):
+        out.append(
+            "- **Seeds.** Fewer than 3 finished seeds for "
+            + ", ".join(f"{LABEL[f]} ({s['n']})" for f, s in speeds.items() if s and s["n"] < 3)
+            + ": PPO runs of this length differ a lot between seeds, so these numbers are one "
+            "or two training outcomes, suggestive only."
+        )
+    return out
+
+
+def _scripted(scripted: SweepResult | None, families: SweepResult | None) -> list[str]:
+    gaits, by = scripted_by_family(scripted), families.by_family() if families else {}
+    parts = []
+    for f, g in gaits.items():
+        s = stats([speed(t) for t in by.get(f, [])])
+        ref = g.baseline["body_lengths_per_s"]
+        if s and ref:
+            parts.append(f"{LABEL[f]} {s['mean'] / ref:.2f}{X}")
+    if not parts:
+        return []
+    return [
+        "- **Learned (from SB3's start) / tuned scripted gait, mean speed:** "
+        + ", ".join(parts)
+        + f". Below 1{X}, a constant gait of the same family that a short CMA-ES search found "
+        "beats what PPO learned in the budget."
+    ]
+
+
+def _transfer(families: SweepResult | None) -> list[str]:
+    out = []
+    per_family: dict[str, list[float]] = {}
+    for t in families.done() if families else []:
+        pct = kept(t)
+        if pct:
+            per_family.setdefault(t.family, []).append(min(pct.values()))
+    if per_family:
+        out.append(
+            "- **Transfer:** the worst kept speed over the other lengths, per policy: "
+            + "; ".join(
+                f"{LABEL[f]} {', '.join(f'{v:.0f}%' for v in vals)}"
+                for f, vals in per_family.items()
+            )
+            + "."
+        )
+    return out
+
+
+def section(
+    scripted: SweepResult | None, families: SweepResult | None, goal: SweepResult | None
+) -> list[str]:
+    """Section 7 of the report."""
+    out = ["## 7. Discussion", ""]
+    if families is not None and families.done():
+        out += _learning(families)
+    out += _scripted(scripted, families)
+    out += _transfer(families)
+    goals = goal.done() if goal else []
+    if goals:
+        out.append(
+            "- **Goal task:** "
+            + "; ".join(f"{t.name} success {fmt(t.result.get('success_rate'), 2)}" for t in goals)
+            + "."
+        )
+    if families is not None and families.done():
+        cfg = families.done()[0].config
+        std = (cfg.get("algo_kwargs", {}).get("policy_kwargs") or {}).get("log_std_init")
+        start = "SB3's initial policy" if cfg.get("init_action") is None else "a warm start"
+        base = families.sweep.get("base")
+        out.append(
+            f"- **Fairness.** One hyperparameter set for every action space (`{base}`'s "
+            f"{cfg.get('algo')} section, `log_std_init` {std}) from {start}; not tuned for "
+            "any family and not re-tuned after seeing results (issue 12's `snake tune` is the "
+            "tool for that). Conclusions are about this budget, not asymptotic performance."
+        )
+    out += [
+        "- **Physics.** Coulomb friction 0.3 on every segment, the same for every direction "
+        "(SnakeForward-v3); absolute speeds depend on it and are not those of a real snake on "
+        "real ground.",
+        "",
+    ]
+    return out

@@ -1,0 +1,125 @@
+"""Section 3: every action space learning SnakeForward from SB3's start (the families sweep)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from benchmarks.report import figures
+from benchmarks.report.common import (
+    FAMILIES,
+    LABEL,
+    LEARN_BAR,
+    fmt,
+    fmt_stats,
+    minutes,
+    rel,
+    stats,
+)
+from benchmarks.report.data import SweepResult, TrialResult
+
+#: Issue 11 item 3: a family learns when this many of its 5 seeds reach LEARN_BAR.
+SEEDS_NEEDED = 4
+
+
+def planned(sweep: SweepResult) -> tuple[list[str], list[int]]:
+    """The action spaces and seeds the sweep file lists."""
+    grid = sweep.sweep.get("grid") or {}
+    families = grid.get("env_kwargs.shape") or sorted({t.family for t in sweep.trials})
+    return [f for f in FAMILIES if f in families], list(grid.get("seed") or [])
+
+
+def speed(t: TrialResult) -> float | None:
+    """A finished trial's final speed in body lengths per second."""
+    return (t.result or {}).get("body_lengths_per_s")
+
+
+def setup_line(sweep: SweepResult) -> str:
+    """What the sweep ran: base config, overrides, evaluation episodes."""
+    s = sweep.sweep
+    over = ", ".join(f"`{k}: {json.dumps(v)}`" for k, v in (s.get("overrides") or {}).items())
+    return (
+        f"Sweep `{sweep.name}` (`configs/sweeps/{sweep.name}.yaml`): base `{s.get('base')}`, "
+        f"grid {', '.join(f'`{k}`' for k in s.get('grid') or {})}, overrides {over or 'none'}; "
+        f"each finished policy evaluated on {s.get('episodes')} deterministic episodes from "
+        "reset seed 10000 + training seed."
+    )
+
+
+def section(families: SweepResult | None, fig_dir: Path) -> list[str]:
+    """Section 3 of the report."""
+    out = ["## 3. Learning: every action space from SB3's start (issue 11, item 3)", ""]
+    if families is None:
+        return [*out, "The families sweep has not been collected yet (`make results`).", ""]
+    names, seeds = planned(families)
+    by_family = families.by_family()
+    out += [setup_line(families), ""]
+    fig = fig_dir / "results_learning_curves.png"
+    title = "PPO on SnakeForward, one config for every action space: mean over seeds, band min-max"
+    if figures.learning_curves(by_family, fig, title):
+        out += [f"![learning curves](figures/{fig.name})", ""]
+    out += [
+        f"Item 3's bar: a family learns when ≥ {SEEDS_NEEDED} of its {len(seeds)} seeds reach "
+        f"≥ {LEARN_BAR} body lengths/s at the sweep's budget. Mean ± population std over the "
+        "finished seeds; each seed's value is the mean of its evaluation episodes.",
+        "",
+        "| action space | seeds finished | env steps | return | speed (BL/s) | speed (m/s) "
+        f"| power (W) | cost of transport | seeds ≥ {LEARN_BAR} BL/s | item 3 |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---|",
+    ]
+    for family in names:
+        trials = by_family.get(family, [])
+        if not trials:
+            out.append(f"| {LABEL[family]} | none of {len(seeds)} | | | | | | | | not run |")
+            continue
+        res = [t.result for t in trials]
+        ok = sum((speed(t) or 0) >= LEARN_BAR for t in trials)
+        if ok >= SEEDS_NEEDED:
+            verdict = "**met**"
+        elif ok + len(seeds) - len(trials) < SEEDS_NEEDED:
+            verdict = "**not met**"
+        else:
+            verdict = f"open ({len(seeds) - len(trials)} seeds to run)"
+        steps = sorted({int(t.state.get("num_timesteps") or 0) for t in trials})
+        out.append(
+            f"| {LABEL[family]} | {len(trials)} of {len(seeds)} "
+            f"(seed{'s' if len(trials) > 1 else ''} {', '.join(str(t.seed) for t in trials)}) "
+            f"| {', '.join(map(str, steps))} | {fmt_stats(stats([r['mean_return'] for r in res]))} "
+            f"| {fmt_stats(stats([r['body_lengths_per_s'] for r in res]))} "
+            f"| {fmt_stats(stats([r['forward_velocity'] for r in res]))} "
+            f"| {fmt_stats(stats([r['power'] for r in res]))} "
+            f"| {fmt_stats(stats([r['cost_of_transport'] for r in res]))} "
+            f"| {ok} of {len(trials)} | {verdict} |"
+        )
+    if not by_family:
+        return [*out, "", "No trial has finished yet.", ""]
+    out += [
+        "",
+        "Per seed (every policy is committed: `snake evaluate FOLDER --episodes 10` reproduces "
+        "its row; s.e. = standard error of the mean forward velocity over the episodes):",
+        "",
+        "| trial | return | speed (BL/s) | speed (m/s) | s.e. (m/s) | worst episode (m/s) "
+        "| power (W) | slip ratio | training wall time | policy folder |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|",
+    ]
+    for family in names:
+        for t in by_family.get(family, []):
+            r = t.result
+            per_ep = [e["metrics"].get("forward_velocity") for e in r.get("per_episode") or []]
+            se = stats(per_ep)
+            se_val = se["std"] / max(se["n"] - 1, 1) ** 0.5 if se else None
+            out.append(
+                f"| {t.name} | {fmt(r['mean_return'])} | {fmt(r['body_lengths_per_s'])} "
+                f"| {fmt(r['forward_velocity'])} | {fmt(se_val)} | {fmt(se and se['min'])} "
+                f"| {fmt(r['power'])} | {fmt(r.get('slip_ratio'))} "
+                f"| {minutes(t.state.get('wall_time_s'))} | `{rel(t.folder)}` |"
+            )
+    out.append("")
+    pending = [t.name for t in families.trials if not t.done]
+    if pending:
+        out += [
+            f"Not finished yet ({len(pending)} of {len(families.trials)} trials; the sweep "
+            f"resumes where it stopped): {', '.join(pending)}.",
+            "",
+        ]
+    return out

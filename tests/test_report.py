@@ -1,0 +1,104 @@
+"""``benchmarks.report``: tiny sweeps are collected into a committed copy and written up."""
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+from tiny import TINY, tiny_config
+
+from agents.evaluate import evaluate_run
+from agents.sweep import load_sweep, run_trial
+from benchmarks.report import writer
+from benchmarks.report.common import fmt
+from benchmarks.report.data import collect, load
+
+
+def _sweep_file(tmp: Path, name: str, base: dict, **fields) -> Path:
+    (tmp / f"{name}_base.yaml").write_text(yaml.safe_dump(base), encoding="utf-8")
+    sweep = {"name": name, "base": str(tmp / f"{name}_base.yaml"), "episodes": 2, **fields}
+    path = tmp / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(sweep, sort_keys=False), encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def committed(tmp_path_factory):
+    """Three tiny sweeps run trial by trial (no Ray), then collected: (storage, dest, files)."""
+    tmp = tmp_path_factory.mktemp("report")
+    baseline = {"budget": 4, "popsize": 2, "episode_steps": 16, "episodes_per_candidate": 1,
+                "eval_episodes": 1}  # fmt: skip
+    goal = tiny_config(env_id="snake_env:SnakeGoal-v3")
+    files = {
+        "families": _sweep_file(
+            tmp, "families", TINY, grid={"seed": [0], "env_kwargs.shape": ["serpenoid", "joint"]},
+            transfer={"n_segments": [3]},
+        ),
+        "scripted": _sweep_file(
+            tmp, "scripted", {**TINY, "baseline": baseline}, run="baseline",
+            grid={"env_kwargs.shape": ["serpenoid", "rolling"]},
+        ),
+        "goal": _sweep_file(tmp, "goal", goal, grid={"seed": [0, 1]}),
+    }  # fmt: skip
+    storage = tmp / "storage"
+    for name, path in files.items():
+        sweep = load_sweep(path)
+        # the last scripted and goal trials stay unrun: the report must say so
+        todo = sweep.trials if name == "families" else sweep.trials[:1]
+        for t in todo:
+            run_trial(t.config, str(sweep.run_dir(storage, t)), sweep.episodes,
+                      run_kind=sweep.run, transfer=sweep.transfer)  # fmt: skip
+    dest = tmp / "committed"
+    written = collect(storage, dest, files=files)
+    assert [p.parent.name for p in written] == ["families", "scripted", "goal"]
+    return storage, dest, files
+
+
+def test_collect_keeps_the_policy_and_results_but_not_checkpoints(committed):
+    storage, dest, _ = committed
+    fam = load("families", dest)
+    assert [t.name for t in fam.done()] == ["000_seed=0_shape=serpenoid", "001_seed=0_shape=joint"]
+    t = fam.done()[0]
+    assert t.folder.parent == dest / "families" / "trials"
+    assert (t.folder / "model.zip").is_file() and not (t.folder / "checkpoints").exists()
+    assert t.eval == json.loads(
+        (storage / "families" / "trials" / t.name / "eval.json").read_text()
+    )
+    # the committed copy is a complete run folder: snake evaluate gives the same numbers
+    again = evaluate_run(t.folder, episodes=2)
+    assert again["mean_return"] == t.eval["mean_return"]
+    scripted = load("scripted", dest)
+    assert [x.row["status"] for x in scripted.trials] == ["completed", "pending"]
+    assert scripted.trials[1].folder is None
+
+
+def test_the_report_shows_every_finished_trial_and_lists_the_rest(committed, tmp_path):
+    _, dest, _ = committed
+    text = writer.build(dest, tmp_path / "figs")
+    fam, scr, goal = (load(n, dest) for n in ("families", "scripted", "goal"))
+    serp, joint = fam.done()
+    # section 3: the per-seed row carries the trial's own evaluation
+    row = next(line for line in text.splitlines() if line.startswith(f"| {serp.name} | "))
+    assert f"| {fmt(serp.eval['body_lengths_per_s'])} |" in row
+    assert f"| {fmt(serp.eval['mean_return'])} |" in row
+    # section 4: the scripted gait of serpenoid against the learned policy
+    gait = scr.done()[0].baseline
+    ratio = serp.eval["body_lengths_per_s"] / gait["body_lengths_per_s"]
+    line = next(
+        x
+        for x in text.splitlines()
+        if x.startswith("| serpenoid | " + fmt(gait["body_lengths_per_s"]))
+    )
+    assert f"{fmt(ratio, 2)}\u00d7" in line
+    # section 5: transfer to 3 segments; joint space cannot
+    three = serp.transfer["by_segments"]["3"]["body_lengths_per_s"]
+    assert any(x.startswith(f"| {serp.name} |") and fmt(three) in x
+               for x in text.split("## 5.")[1].splitlines())  # fmt: skip
+    assert "Not transferable: joint (baseline action)" in text
+    assert joint.transfer["not_transferable"]
+    # section 6 and 8: the finished goal trial, and the unrun trials by name
+    assert goal.done()[0].name in text.split("## 6.")[1].split("## 7.")[0]
+    assert "scripted/001_shape=rolling" in text and "goal/001_seed=1" in text
+    assert (tmp_path / "figs" / "results_learning_curves.png").is_file()
+    assert (tmp_path / "figs" / "results_transfer.png").is_file()
+    assert "`snake_env:SnakeForward-v3`" in text and "`snake_env:SnakeGoal-v3`" in text
