@@ -53,10 +53,16 @@ train: $(STAMP)
 tune-gait: $(STAMP)
 	$(VENV)/bin/snake baseline configs/forward_ppo.yaml --json $(GAIT)
 
-# Issue 5 experiments (hours of CPU; not part of CI). Resumable: finished runs are skipped.
+# The experiment suite as sweep files (a day of CPU on 2 cores; not part of CI), then
+# docs/RESULTS.md from their results. Resumable: running it again skips finished trials and
+# resumes interrupted ones. SWEEPS=DIR puts the run folders elsewhere; SNAKE_SWEEP_ARGS adds
+# e.g. `--address auto` (a Ray cluster) or `--max-concurrent 1`.
+SWEEPS ?= runs/sweeps
 results: $(STAMP)
-	$(PY) benchmarks/experiments.py configs --check
-	$(PY) benchmarks/experiments.py all --jobs 2
+	for s in scripted families goal; do $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --check > /dev/null || exit 1; done
+	for s in scripted families goal; do \
+	    $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --storage $(SWEEPS) $(SNAKE_SWEEP_ARGS) || exit 1; done
+	$(PY) -m benchmarks.report all --storage $(SWEEPS)
 
 fig2: $(STAMP)
 	$(PY) -m snake_env.figures fig2 --out docs/figures/fig2_bezier_chain.png

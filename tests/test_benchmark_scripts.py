@@ -19,13 +19,11 @@ def test_benchmark_script_imports(path, monkeypatch):
     assert callable(getattr(module, "main", None))
 
 
-def test_experiment_configs_match_their_template(monkeypatch):
-    """``make results`` starts with ``experiments.py configs --check``: the committed files
-    must be what the template (the default config's PPO section) gives."""
-    monkeypatch.syspath_prepend(str(BENCHMARKS))
-    path = BENCHMARKS / "experiments.py"
-    spec = importlib.util.spec_from_file_location("_bench_experiments_check", path)
-    module = importlib.util.module_from_spec(spec)
-    monkeypatch.setitem(sys.modules, spec.name, module)
-    spec.loader.exec_module(module)
-    assert module.main(["configs", "--check"]) == 0
+def test_the_report_package_runs_as_a_command(tmp_path):
+    """``make results`` ends with ``python -m benchmarks.report all``: it must run here too."""
+    from benchmarks.report.__main__ import main
+
+    out = tmp_path / "RESULTS.md"
+    assert main(["write", "--out", str(out), "--figures", str(tmp_path)]) == 0
+    text = out.read_text(encoding="utf-8")
+    assert text.startswith("# Results") and "## 8. Runs" in text
