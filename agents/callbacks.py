@@ -8,6 +8,7 @@ SIGINT/SIGTERM.
 from __future__ import annotations
 
 import datetime as _dt
+import math
 import signal
 import sys
 import threading
@@ -21,7 +22,14 @@ from typing import Any
 
 import numpy as np
 
-from agents.run import CHECKPOINT_PREFIX, RunDir, load_eval_history, write_eval_history
+from agents.run import (
+    CHECKPOINT_PREFIX,
+    EVAL_CURVE_METRICS,
+    RunDir,
+    load_eval_history,
+    write_eval_history,
+)
+from snake_env.metrics import step_means
 
 #: Algorithms with a replay buffer (saved beside their checkpoints).
 OFF_POLICY = ("SAC", "TD3", "DDPG")
@@ -168,7 +176,12 @@ def make_callbacks(
             return result
 
     class HistoryEvalCallback(cb.EvalCallback):
-        """SB3's EvalCallback that keeps the history across resumes and mirrors it to CSV."""
+        """SB3's EvalCallback that keeps the history across resumes and mirrors it to CSV.
+
+        Each evaluation also records, per episode, the step means of the
+        :data:`~agents.run.EVAL_CURVE_METRICS` ``info`` values (speed, power), so the curve
+        says when a policy first reached a given speed.
+        """
 
         def _init_callback(self) -> None:
             with warnings.catch_warnings():
@@ -180,14 +193,34 @@ def make_callbacks(
             self.evaluations_results = prior["results"]
             self.evaluations_length = prior["ep_lengths"]
             self.evaluations_successes = prior["successes"]
+            self.evaluations_metrics = {
+                k: prior["metrics"].get(k, [[math.nan] * len(r) for r in prior["results"]])
+                for k in EVAL_CURVE_METRICS
+            }
+            self._episode_steps: dict[int, dict[str, list[float]]] = {}
+            self._episode_means: list[dict[str, float]] = []
             if prior["timesteps"]:
                 self.best_mean_reward = max(float(np.mean(r)) for r in prior["results"])
             write_eval_history(run, self)
 
+        def _log_success_callback(self, locals_: dict[str, Any], globals_: dict[str, Any]) -> None:
+            super()._log_success_callback(locals_, globals_)
+            steps = self._episode_steps.setdefault(int(locals_["i"]), {})
+            for key in EVAL_CURVE_METRICS:
+                value = locals_["info"].get(key)
+                steps.setdefault(key, []).append(math.nan if value is None else float(value))
+            if locals_["done"]:
+                self._episode_means.append(step_means(self._episode_steps.pop(int(locals_["i"]))))
+
         def _on_step(self) -> bool:
             before = len(self.evaluations_timesteps)
+            if self.eval_freq > 0 and self.n_calls % self.eval_freq == 0:  # an evaluation now
+                self._episode_steps, self._episode_means = {}, []
             result = super()._on_step()
             if len(self.evaluations_timesteps) > before:
+                for key in EVAL_CURVE_METRICS:
+                    values = [m[key] for m in self._episode_means] or [math.nan]
+                    self.evaluations_metrics[key].append(values)
                 write_eval_history(run, self)
                 if on_eval is not None:
                     returns = [float(x) for x in self.evaluations_results[-1]]

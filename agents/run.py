@@ -203,7 +203,12 @@ class RunDir:
         return models[-1] if models else None
 
 
-def load_eval_history(path: Path, max_timesteps: int | None = None) -> dict[str, list[Any]]:
+#: ``info`` values the periodic evaluation also records, per episode (step means, the
+#: definition of :func:`snake_env.metrics.step_means`), so a curve can be read in m/s or BL/s.
+EVAL_CURVE_METRICS = ("forward_velocity", "body_lengths_per_s", "power")
+
+
+def load_eval_history(path: Path, max_timesteps: int | None = None) -> dict[str, Any]:
     """Read an ``evaluations.npz``; keep entries up to ``max_timesteps`` if given.
 
     Args:
@@ -212,13 +217,16 @@ def load_eval_history(path: Path, max_timesteps: int | None = None) -> dict[str,
             run that a resume from an older checkpoint discards).
 
     Returns:
-        Lists ``timesteps``, ``results``, ``ep_lengths`` and ``successes`` (may be empty).
+        Lists ``timesteps``, ``results``, ``ep_lengths`` and ``successes`` (may be empty), and
+        ``metrics``: per :data:`EVAL_CURVE_METRICS` key, each evaluation's per-episode values
+        (a key is missing when the file has no such record for every evaluation kept).
     """
-    empty: dict[str, list[Any]] = {
+    empty: dict[str, Any] = {
         "timesteps": [],
         "results": [],
         "ep_lengths": [],
         "successes": [],
+        "metrics": {},
     }
     if not path.is_file():
         return empty
@@ -233,6 +241,11 @@ def load_eval_history(path: Path, max_timesteps: int | None = None) -> dict[str,
         }
         if "successes" in data and len(data["successes"]) == len(timesteps):
             out["successes"] = [[bool(x) for x in data["successes"][i]] for i in keep]
+        out["metrics"] = {
+            key: [[float(x) for x in data[f"metric_{key}"][i]] for i in keep]
+            for key in EVAL_CURVE_METRICS
+            if f"metric_{key}" in data and len(data[f"metric_{key}"]) == len(timesteps)
+        }
     return out
 
 
@@ -243,7 +256,13 @@ def write_eval_history(run: RunDir, callback: Any) -> None:
     lengths = callback.evaluations_length
     successes = callback.evaluations_successes
     has_success = len(successes) == len(timesteps) and len(timesteps) > 0
-    extra = {"successes": successes} if has_success else {}
+    extra: dict[str, Any] = {"successes": successes} if has_success else {}
+    metrics = {
+        key: values
+        for key, values in getattr(callback, "evaluations_metrics", {}).items()
+        if len(values) == len(timesteps) and len(timesteps) > 0
+    }
+    extra.update({f"metric_{key}": values for key, values in metrics.items()})
     np.savez(run.evaluations_npz, timesteps=timesteps, results=results, ep_lengths=lengths, **extra)
     header = [
         "timesteps",
@@ -255,6 +274,7 @@ def write_eval_history(run: RunDir, callback: Any) -> None:
     ]
     if has_success:
         header.append("success_rate")
+    header += [f"mean_{key}" for key in metrics]
     with run.evaluations_csv.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(header)
@@ -270,4 +290,5 @@ def write_eval_history(run: RunDir, callback: Any) -> None:
             ]
             if has_success:
                 row.append(f"{np.mean(successes[i]):.6g}")
+            row += [f"{np.nanmean(values[i]):.6g}" for values in metrics.values()]
             writer.writerow(row)

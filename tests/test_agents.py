@@ -27,7 +27,7 @@ from agents.baseline import run_baseline
 from agents.config import validate_config
 from agents.episodes import run_episodes, summarize
 from agents.evaluate import eval_env_kwargs
-from agents.run import RunDir
+from agents.run import RunDir, load_eval_history
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV_ID = "snake_env:SnakeForward-v3"
@@ -126,6 +126,16 @@ def test_train_writes_the_run_folder(trained_run):
     assert rows[0].startswith("timesteps,mean_return,std_return")
     assert [int(r.split(",")[0]) for r in rows[1:]] == [128, 256]
     assert [float(r.split(",")[1]) for r in rows[1:]] == pytest.approx(npz_means, rel=1e-5)
+    # ... and each evaluation episode's speed and power (step means of its info values): with
+    # the default weights the return is length x (forward velocity - 0.01 W^-1 x power)
+    history = load_eval_history(run.evaluations_npz)
+    assert set(history["metrics"]) == {"forward_velocity", "body_lengths_per_s", "power"}
+    for returns, lengths, v, p in zip(history["results"], history["ep_lengths"],
+                                      history["metrics"]["forward_velocity"],
+                                      history["metrics"]["power"], strict=True):  # fmt: skip
+        expected = [n * (vi - 0.01 * pi) for n, vi, pi in zip(lengths, v, p, strict=True)]
+        assert returns == pytest.approx(expected, abs=1e-6)  # Monitor rounds returns to 1e-6
+    assert rows[0].endswith("mean_forward_velocity,mean_body_lengths_per_s,mean_power")
     assert run.learning_curve.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert list((run.root / "monitor").glob("*.monitor.csv"))
 
@@ -161,6 +171,7 @@ def test_resume_continues_counter_optimizer_normalization_and_tensorboard(run_co
     assert [p.name for p in run.tb.iterdir()] == ["PPO_1"]  # same TensorBoard run
     with np.load(run.evaluations_npz) as data:
         assert list(data["timesteps"]) == [128, 256, 384]
+        assert data["metric_body_lengths_per_s"].shape[0] == 3  # the speeds carried over too
     assert run.read_state()["status"] == "completed"
     assert len(run.command.read_text().splitlines()) == 2
     assert run.load_config()["total_timesteps"] == 384

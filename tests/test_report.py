@@ -12,6 +12,7 @@ from agents.sweep import load_sweep, run_trial
 from benchmarks.report import writer
 from benchmarks.report.common import fmt
 from benchmarks.report.data import collect, load
+from benchmarks.report.learning import first_reached
 
 
 def _sweep_file(tmp: Path, name: str, base: dict, **fields) -> Path:
@@ -99,6 +100,10 @@ def test_the_report_shows_every_finished_trial_and_lists_the_rest(committed, tmp
     # section 6 and 8: the finished goal trial, and the unrun trials by name
     assert goal.done()[0].name in text.split("## 6.")[1].split("## 7.")[0]
     assert "scripted/001_shape=rolling" in text and "goal/001_seed=1" in text
+    # the budget a seed needed: the first periodic evaluation at the bar (speeds are recorded)
+    assert len(serp.history["metrics"]["body_lengths_per_s"]) == len(serp.history["timesteps"])
+    assert first_reached(serp, bar=-1.0) == serp.history["timesteps"][0]
+    assert first_reached(serp, bar=1e9) is None
     assert (tmp_path / "figs" / "results_learning_curves.png").is_file()
     assert (tmp_path / "figs" / "results_transfer.png").is_file()
     assert "`snake_env:SnakeForward-v3`" in text and "`snake_env:SnakeGoal-v3`" in text

@@ -34,6 +34,22 @@ def speed(t: TrialResult) -> float | None:
     return (t.result or {}).get("body_lengths_per_s")
 
 
+def first_reached(t: TrialResult, bar: float = LEARN_BAR) -> int | None:
+    """Env steps of the first periodic evaluation whose mean speed reached ``bar`` BL/s."""
+    speeds = (t.history.get("metrics") or {}).get("body_lengths_per_s") or []
+    for step, values in zip(t.history.get("timesteps") or [], speeds, strict=False):
+        if values and sum(values) / len(values) >= bar:
+            return int(step)
+    return None
+
+
+def _budget_cell(t: TrialResult) -> str:
+    if not (t.history.get("metrics") or {}).get("body_lengths_per_s"):
+        return "not recorded"
+    step = first_reached(t)
+    return "never" if step is None else str(step)
+
+
 def setup_line(sweep: SweepResult) -> str:
     """What the sweep ran: base config, overrides, evaluation episodes."""
     s = sweep.sweep
@@ -61,16 +77,19 @@ def section(families: SweepResult | None, fig_dir: Path) -> list[str]:
     out += [
         f"Item 3's bar: a family learns when ≥ {SEEDS_NEEDED} of its {len(seeds)} seeds reach "
         f"≥ {LEARN_BAR} body lengths/s at the sweep's budget. Mean ± population std over the "
-        "finished seeds; each seed's value is the mean of its evaluation episodes.",
+        "finished seeds; each seed's value is the mean of its final evaluation episodes. The "
+        "budget a seed needed is the first periodic evaluation during training (the config's "
+        "`eval_episodes`, deterministic) whose mean speed reached the bar.",
         "",
         "| action space | seeds finished | env steps | return | speed (BL/s) | speed (m/s) "
-        f"| power (W) | cost of transport | seeds ≥ {LEARN_BAR} BL/s | item 3 |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---|",
+        f"| power (W) | cost of transport | seeds ≥ {LEARN_BAR} BL/s | first ≥ {LEARN_BAR} BL/s at "
+        "(env steps, per seed) | item 3 |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---|---|",
     ]
     for family in names:
         trials = by_family.get(family, [])
         if not trials:
-            out.append(f"| {LABEL[family]} | none of {len(seeds)} | | | | | | | | not run |")
+            out.append(f"| {LABEL[family]} | none of {len(seeds)} | | | | | | | | | not run |")
             continue
         res = [t.result for t in trials]
         ok = sum((speed(t) or 0) >= LEARN_BAR for t in trials)
@@ -89,7 +108,7 @@ def section(families: SweepResult | None, fig_dir: Path) -> list[str]:
             f"| {fmt_stats(stats([r['forward_velocity'] for r in res]))} "
             f"| {fmt_stats(stats([r['power'] for r in res]))} "
             f"| {fmt_stats(stats([r['cost_of_transport'] for r in res]))} "
-            f"| {ok} of {len(trials)} | {verdict} |"
+            f"| {ok} of {len(trials)} | {', '.join(_budget_cell(t) for t in trials)} | {verdict} |"
         )
     if not by_family:
         return [*out, "", "No trial has finished yet.", ""]
