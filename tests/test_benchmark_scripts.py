@@ -26,4 +26,4 @@ def test_the_report_package_runs_as_a_command(tmp_path):
     out = tmp_path / "RESULTS.md"
     assert main(["write", "--out", str(out), "--figures", str(tmp_path)]) == 0
     text = out.read_text(encoding="utf-8")
-    assert text.startswith("# Results") and "## 8. Runs" in text
+    assert text.startswith("# Results") and "## 9. Runs" in text and "### SnakePath" in text

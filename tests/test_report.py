@@ -97,7 +97,7 @@ def test_the_report_shows_every_finished_trial_and_lists_the_rest(committed, tmp
                for x in text.split("## 5.")[1].splitlines())  # fmt: skip
     assert "Not transferable: joint (baseline action)" in text
     assert joint.transfer["not_transferable"]
-    # section 6 and 8: the finished goal trial, and the unrun trials by name
+    # sections 6 and 9: the finished goal trial, and the unrun trials by name
     assert goal.done()[0].name in text.split("## 6.")[1].split("## 7.")[0]
     assert "scripted/001_shape=rolling" in text and "goal/001_seed=1" in text
     # the budget a seed needed: the first periodic evaluation at the bar (speeds are recorded)

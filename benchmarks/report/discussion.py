@@ -133,9 +133,10 @@ def section(
             "tool for that). Conclusions are about this budget, not asymptotic performance."
         )
     out += [
-        "- **Physics.** Coulomb friction 0.3 on every segment, the same for every direction "
-        "(SnakeForward-v3); absolute speeds depend on it and are not those of a real snake on "
-        "real ground.",
+        "- **Physics.** Anisotropic Coulomb ground friction, 0.3 across the body and 0.03 "
+        "along it at any heading (SnakeForward-v3's default, `friction_ratio` 10: like passive "
+        "wheels, which makes undulation efficient); absolute speeds depend on it and are not "
+        "those of a real snake on real ground.",
         "",
     ]
     return out

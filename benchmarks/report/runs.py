@@ -1,4 +1,4 @@
-"""Section 8: every trial of every sweep, with its status, budget, wall time and provenance."""
+"""Section 9: every trial of every sweep, with its status, budget, wall time and provenance."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ from benchmarks.report.data import SweepResult
 
 
 def section(sweeps: list[SweepResult]) -> list[str]:
-    """Section 8 of the report."""
+    """Section 9 of the report."""
     out = [
-        "## 8. Runs, wall times and what has not been run",
+        "## 9. Runs, wall times and what has not been run",
         "",
         "| sweep | trial | status | env steps | wall time | commit | finished |",
         "|---|---|---|---:|---:|---|---|",

@@ -1,4 +1,4 @@
-"""The whole report: a header on what made it, then sections 0-8 in order."""
+"""The whole report: a header on what made it, then sections 0-9 in order."""
 
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ from benchmarks.report import (
     paper,
     runs,
     scripted,
+    tasks,
     transfer,
 )
 from benchmarks.report.common import FIGURES, RESULTS_MD, SWEEP_RESULTS, rel
@@ -66,6 +67,7 @@ def build(source: Path = SWEEP_RESULTS, fig_dir: Path = FIGURES) -> str:
         *transfer.section(fam, fig_dir),
         *goal.section(gol),
         *discussion.section(scr, fam, gol),
+        *tasks.section(),
         *runs.section(sweeps),
     ]
     return "\n".join(lines)

@@ -1,0 +1,101 @@
+"""Section 8: the tasks and grounds of issue 13 -- SnakePath and terrain, scripted and learned."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from benchmarks.report.common import RESULTS, fmt, read_json
+
+
+def _made(meta: Mapping[str, Any]) -> str:
+    commit = meta.get("commit", "n/a")
+    return f"`{meta.get('env_id', 'n/a')}`, {str(meta.get('date', 'n/a'))[:10]}, commit {commit}"
+
+
+def _path() -> list[str]:
+    out = ["### SnakePath", ""]
+    steering = read_json(RESULTS / "path_steering.json")
+    if steering is not None:
+        meta = steering["meta"]
+        out += [
+            "Scripted yardstick (`benchmarks/path_steering.py`): the `make train` serpenoid gait "
+            f"({meta.get('gait')}) with a proportional turn law on the heading error to the path "
+            f"point {meta.get('lookahead')} m ahead, {meta.get('episodes')} episodes "
+            f"(`benchmarks/results/path_steering.json`, {_made(meta)}):",
+            "",
+            "| turn gain | success | lateral error (m) | max lateral error (m) "
+            "| time to the end (s) |",
+            "|---:|---:|---:|---:|---:|",
+        ]
+        for gain, r in steering["gains"].items():
+            out.append(
+                f"| {gain} | {fmt(r['success_rate'], 2)} | {fmt(r['lateral_error'])} "
+                f"| {fmt(r['lateral_error_max'])} | {fmt(r['completion_time'], 2)} |"
+            )
+        out.append("")
+    learned = read_json(RESULTS / "path_learned.json")
+    if learned is not None:
+        prov = learned.get("provenance") or {}
+        out += [
+            f"Learned (`benchmarks/results/path_learned.json`, `{learned['env_id']}`, "
+            f"{prov.get('date', 'n/a')}, {prov.get('commit', 'n/a')}; 10 deterministic episodes "
+            "each):",
+            "",
+            "| run | training seed | env steps | success | lateral error (m) | max lateral "
+            "error (m) | time to the end (s) | what |",
+            "|---|---:|---:|---:|---:|---:|---:|---|",
+        ]
+        for name, r in learned["runs"].items():
+            out.append(
+                f"| {name} | {r.get('training_seed')} | {r.get('timesteps')} "
+                f"| {fmt(r.get('success_rate'), 2)} | {fmt(r.get('lateral_error'))} "
+                f"| {fmt(r.get('lateral_error_max'))} | {fmt(r.get('completion_time'), 2)} "
+                f"| {r.get('what') or r.get('config')} |"
+            )
+        out.append("")
+    return out
+
+
+def _terrain() -> list[str]:
+    out = ["### Terrain", ""]
+    data = read_json(RESULTS / "terrain_families.json")
+    if data is not None:
+        meta, names = data["meta"], list(data["terrains"])
+        out += [
+            "One constant-action gait per family, set on flat ground and not re-tuned "
+            f"(`benchmarks/terrain_families.py`), reset seeds {meta.get('seeds')}, "
+            f"{meta.get('steps')} steps, averaged from step {meta.get('averaged_from_step')} "
+            f"(`benchmarks/results/terrain_families.json`, {_made(meta)}). Each cell: forward "
+            "velocity along the body axis at reset (uphill, up the stairs) / horizontal speed, "
+            "m/s:",
+            "",
+            "| family (gait) | " + " | ".join(names) + " |",
+            "|---|" + "---:|" * len(names),
+        ]
+        for family, by in data["results"].items():
+            src = data["gaits"][family].get("source", "")
+            cells = [
+                f"{by[t]['forward_velocity']:+.2f} / {by[t]['horizontal_speed']:.2f}"
+                if t in by else "n/a"
+                for t in names
+            ]  # fmt: skip
+            out.append(f"| {family} ({src}) | " + " | ".join(cells) + " |")
+        out.append("")
+    learned = read_json(RESULTS / "terrain_learned.json")
+    if learned is not None:
+        lv, sv = learned["learned"], learned["scripted"]
+        out += [
+            f"Learned (`benchmarks/results/terrain_learned.json`): {learned['what']}: the "
+            f"policy {fmt(lv['forward_velocity'])} m/s (worst episode "
+            f"{fmt(min(lv['per_episode']))}), the scripted gait {fmt(sv['forward_velocity'])} m/s "
+            f"(worst {fmt(min(sv['per_episode']))}). Other families and terrains are not trained "
+            "yet.",
+            "",
+        ]
+    return out
+
+
+def section() -> list[str]:
+    """Section 8 of the report."""
+    return ["## 8. Other tasks and terrain (issue 13)", "", *_path(), *_terrain()]
