@@ -4,7 +4,15 @@ from __future__ import annotations
 
 
 class SnakeCLIError(Exception):
-    """A user-facing error: bad input, missing files, an unsupported combination of options."""
+    """A user-facing error: bad input, missing files, an unsupported combination of options.
+
+    The message is always one line: a line break that comes from the input (a YAML key or value
+    with a newline in it) is shown escaped, as a backslash and ``n``.
+    """
+
+    def __init__(self, message: object = "", *args: object) -> None:
+        text = str(message)
+        super().__init__(text.replace("\r", "\\r").replace("\n", "\\n"), *args)
 
 
 class ConfigError(SnakeCLIError):
