@@ -17,13 +17,27 @@ from collections.abc import Sequence
 from snake_env.control import SHAPES
 from snake_env.plugins import LiveNames
 from snake_env.shapes import ShapeFamily, register_shape
-from snake_env.tasks import REGISTERED_IDS, ForwardTask, GoalTask, PathTask, Task, register_task
+from snake_env.tasks import (
+    REGISTERED_IDS,
+    ClimbTask,
+    ForwardTask,
+    GoalTask,
+    PathTask,
+    Task,
+    register_task,
+)
 
 __version__ = "0.1.0"
 
 register_task(ForwardTask, id="SnakeForward-v3", max_episode_steps=200)
 register_task(GoalTask, id="SnakeGoal-v3", max_episode_steps=400)
 register_task(PathTask, id="SnakePath-v3", max_episode_steps=400)
+register_task(
+    ClimbTask,
+    id="SnakePole-v3",
+    max_episode_steps=300,
+    kwargs={"shape": "helix", "terrain": "pole", "n_segments": 12},
+)
 
 
 #: Environment ids registered by ``register_task`` (the two built-in ones first).

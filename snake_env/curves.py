@@ -220,6 +220,46 @@ class BezierCurve(_SecondOrderCurve):
 
 
 # ----------------------------------------------------------------------------------------------
+# Helices
+# ----------------------------------------------------------------------------------------------
+class HelixCurve(_SecondOrderCurve):
+    """Circular helices about the vertical through ``(0, radius, 0)``, batched, by arc length.
+
+    ``p(s) = (R sin(w s), R (1 - cos(w s)), c w s)`` with ``w = 1 / sqrt(R^2 + c^2)``: it starts
+    at the origin heading along +x and climbs by ``2 pi c`` per turn (``c < 0`` descends).
+
+    Args:
+        radius: ``R`` (m), ``(B,)`` or a number, > 0.
+        lead: ``c`` (m per radian of turn), same shape.
+        length: arc length of the curve (m).
+    """
+
+    arclength = True
+
+    def __init__(self, radius: ArrayF | float, lead: ArrayF | float, length: float) -> None:
+        r = np.atleast_1d(np.asarray(radius, dtype=float))
+        c = np.broadcast_to(np.asarray(lead, dtype=float), r.shape).copy()
+        if not (np.all(r > 0) and np.all(np.isfinite(c)) and length > 0):
+            raise ValueError("a helix needs radius > 0, a finite lead and length > 0")
+        self.radius, self.lead, self.length = r, c, float(length)
+        self.batch_size = r.size
+        self._w = 1.0 / np.sqrt(r**2 + c**2)
+        self.t_span = (0.0, self.length)
+
+    def _eval_d2(self, t: ArrayF) -> tuple[ArrayF, ArrayF, ArrayF]:
+        r, c, w = (x[:, None] for x in (self.radius, self.lead, self._w))
+        a = w * np.asarray(t, dtype=float)
+        sin, cos = np.sin(a), np.cos(a)
+        p = np.stack([r * sin, r * (1.0 - cos), c * a], axis=-1)
+        dp = np.stack([r * w * cos, r * w * sin, np.broadcast_to(c * w, a.shape)], axis=-1)
+        d2p = np.stack([-r * w**2 * sin, r * w**2 * cos, np.zeros_like(a)], axis=-1)
+        return p, dp, d2p
+
+    def _take(self, b: int) -> HelixCurve:
+        return HelixCurve(self.radius[b], self.lead[b], self.length)
+
+
+# ----------------------------------------------------------------------------------------------
 # Curves defined by body-frame bending rates
 # ----------------------------------------------------------------------------------------------
 @lru_cache(maxsize=64)

@@ -468,6 +468,7 @@ class SnakeEnv(gym.Env, EzPickle):
         q, dq, _ = self.robot.joint_state()
         state = self._measure(0.0, (q, dq))
         self._com_height0 = float(state.com[2])
+        self.task.see_terrain(self.terrain)
         self.task.reset(self.np_random, state)
         self._state = state
         if self.render_mode is not None:

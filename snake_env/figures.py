@@ -207,8 +207,9 @@ def shape_gallery(out: str | Path, dpi: int = 110) -> Path:
                 values = f"{family.dim} parameters (control-point offsets, m)"
             if family.phase_drives_roll:
                 values += "; the phase rolls the body about the curve"
-            if len(values) > 70:  # two lines
-                cut = values.index(", ", len(values) // 2 - 10) + 2
+            if len(values) > 70:  # two lines, broken at the separator nearest the middle
+                seps = [i + 2 for i in range(len(values)) if values[i : i + 2] in (", ", "; ")]
+                cut = min(seps, key=lambda i: abs(i - len(values) // 2))
                 values = values[:cut] + "\n" + values[cut:]
             view = "side view (x, z)" if col == 3 else "top view (x, y)"
             ax.set_title(f"{shape}: {name}, {view}\n{values}", fontsize=6.5)

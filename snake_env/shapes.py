@@ -33,6 +33,9 @@ bezier          ``degree`` control points P_1..P_n relative to the head, each of
                 straight rest position (i / n * 1.2 L, 0, 0) by [-0.25, 0.25] L in x,
                 [-0.4, 0.4] L in y, [-0.15, 0.15] L in z; travelling (default): frequency
                 [-1.5, 1.5] Hz, the Bezier is one period of a curve periodic in arc length
+helix           radius of the centre line [max(0.05, 0.55 L / M), max(0.25, 3 x that)] m (a
+                segment is a chord of the coil), rise per turn [0, 0.3] m, roll frequency
+                [-1, 1] Hz (drives theta_x0); the coil's axis is vertical
 modes           ``n_yaw`` + ``n_pitch`` modal weights, curvature
                 kappa(s) = sum_i a_i cos(i pi (s - c) / L), |a_i| <= 1.2 M / (L n);
                 travelling (default): frequency [-1.5, 1.5] Hz, ``c`` advances 2 L per cycle
@@ -53,7 +56,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from snake_env._kernels import parallel_transport
-from snake_env.curves import BezierCurve, Curve, IntegratedCurve
+from snake_env.curves import BezierCurve, Curve, HelixCurve, IntegratedCurve
 from snake_env.plugins import check_plugin, lookup
 
 ArrayF = np.ndarray
@@ -503,6 +506,37 @@ class Modes(ShapeFamily):
         return self.integrated_curve(omega, p.shape[0])
 
 
+class Helix(ShapeFamily):
+    """A coil of constant radius and pitch (``HelixCurve``); the phase rolls the body.
+
+    Made for climbing a pole: the coil's axis is vertical (the curve is built that way in the
+    shape frame), so a body wound round a pole grips it when the commanded radius is smaller
+    than the pole's plus the body's, and rolling the body about its own axis (the phase
+    drives the roll angle theta_x0, as for ``rolling``) screws the coil along the pole.
+    """
+
+    name = "helix"
+    has_phase = True
+    phase_drives_roll = True
+
+    #: The smallest coil radius as a multiple of the segment length: a segment is a chord of
+    #: the coil, so it cannot be longer than the coil's diameter (10 % margin).
+    MIN_RADIUS_PER_SEGMENT = 0.55
+
+    def make_params(self) -> tuple[Param, ...]:
+        """Parameters of the family, with bounds (see the module table)."""
+        low = max(0.05, self.MIN_RADIUS_PER_SEGMENT * self.length / self.n_segments)
+        return (
+            Param("radius", low, max(0.25, 3.0 * low), "m", "radius of the body's centre line"),
+            Param("pitch", 0.0, 0.3, "m", "rise per turn"),
+            Param("frequency", -1.0, 1.0, "Hz", "roll frequency (theta_x0 rate / 2 pi)"),
+        )
+
+    def build_curve(self, p: ArrayF, phase: ArrayF) -> Curve:
+        """Helices of radius ``p[:, 0]`` rising ``p[:, 1]`` per turn."""
+        return HelixCurve(p[:, 0], p[:, 1] / (2.0 * np.pi), EXTENSION * self.length)
+
+
 #: Curve families by name (``joint``, the direct joint-space baseline, is handled by the env).
 #: Add one with :func:`register_shape`.
 FAMILIES: dict[str, type[ShapeFamily]] = {}
@@ -537,7 +571,7 @@ def register_shape(cls: type[ShapeFamily], *, overwrite: bool = False) -> type[S
     return cls
 
 
-for _cls in (Serpenoid, Sidewinding, Rolling, Bezier, Modes):
+for _cls in (Serpenoid, Sidewinding, Rolling, Bezier, Modes, Helix):
     register_shape(_cls)
 
 

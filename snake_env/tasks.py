@@ -10,6 +10,7 @@ registering.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -81,6 +82,13 @@ class Task:
     def reset(self, np_random: np.random.Generator, state: SnakeState) -> None:
         """Start an episode from ``state``: the heading is the body axis (:func:`body_axis`)."""
         self.heading = body_axis(state)
+
+    def see_terrain(self, terrain: Any) -> None:
+        """Called at every reset once the terrain is built, before :meth:`reset` (default: no-op).
+
+        A task that aims at a terrain feature reads it here (``terrain.landmark()``: the pole's
+        axis for ``SnakePole``).
+        """
 
     def observation(self, state: SnakeState) -> ArrayF:
         """Task part of the observation (``obs_dim`` floats)."""
@@ -346,6 +354,88 @@ class PathTask(Task):
         return out
 
 
+class ClimbTask(Task):
+    """Climb: raise the centre of mass (``SnakePole``: up a pole, with the ``helix`` family).
+
+    ``reward = climb_weight * (z - z_prev) / dt - energy_weight * power`` with ``z`` the COM
+    height; success (which ends the episode) once the COM is ``success_height`` above its
+    height at reset. The observation is the vector from the head to the vertical axis to climb
+    round, at the head's height, in the head frame (m): the terrain's landmark (the pole's axis
+    for ``SnakePole``), else the COM's horizontal position at reset.
+
+    Args:
+        energy_weight: weight of the mechanical power (per W).
+        climb_weight: weight of the climbing rate (per m/s).
+        success_height: height gain that counts as success (m).
+        success_bonus: reward given once on success.
+    """
+
+    name = "climb"
+    obs_dim = 3
+    obs_bound = 5.0  # m
+
+    def __init__(
+        self,
+        energy_weight: float = 0.01,
+        climb_weight: float = 1.0,
+        success_height: float = 0.3,
+        success_bonus: float = 10.0,
+    ) -> None:
+        super().__init__(energy_weight)
+        if not (np.isfinite(success_height) and success_height > 0):
+            raise ValueError(f"success_height must be a positive number, got {success_height!r}")
+        self.climb_weight = float(climb_weight)
+        self.success_height = float(success_height)
+        self.success_bonus = float(success_bonus)
+        self.axis = np.zeros(2)
+        self._landmark: ArrayF | None = None
+        self._z0 = 0.0
+        self._prev = 0.0
+
+    def see_terrain(self, terrain: Any) -> None:
+        """Aim for the terrain's landmark (the pole), if it has one."""
+        self._landmark = terrain.landmark()
+
+    def reset(self, np_random: np.random.Generator, state: SnakeState) -> None:
+        """Remember the COM's height and the axis to climb round."""
+        super().reset(np_random, state)
+        landmark = self._landmark
+        self.axis = state.com[:2].copy() if landmark is None else np.asarray(landmark, float)[:2]
+        self._z0 = self._prev = float(state.com[2])
+
+    def observation(self, state: SnakeState) -> ArrayF:
+        """The coil's axis from the head, in the head frame (m)."""
+        d = np.array([self.axis[0] - state.head[0], self.axis[1] - state.head[1], 0.0])
+        return state.head_rotation.T @ d
+
+    def reward(self, state: SnakeState) -> tuple[float, dict]:
+        """Climbing, success and energy terms."""
+        z = float(state.com[2])
+        terms = {
+            "reward_climb": self.climb_weight * (z - self._prev) / state.dt,
+            "reward_success": self.success_bonus if self.is_success(state) else 0.0,
+            "reward_energy": -self.energy_weight * state.power,
+        }
+        self._prev = z
+        return float(sum(terms.values())), terms
+
+    def is_success(self, state: SnakeState) -> bool:
+        """The COM is ``success_height`` above its height at reset."""
+        return float(state.com[2]) - self._z0 >= self.success_height
+
+    def terminated(self, state: SnakeState) -> bool:
+        """The episode ends on success."""
+        return self.is_success(state)
+
+    def reset_info(self, state: SnakeState) -> dict:
+        """``is_success`` is False at the start."""
+        return {"is_success": False}
+
+    def info(self, state: SnakeState) -> dict:
+        """``climbed`` (m above the start, COM) and ``is_success``."""
+        return {"climbed": float(state.com[2]) - self._z0, "is_success": self.is_success(state)}
+
+
 #: Tasks by name; add one with :func:`register_task`.
 TASKS: dict[str, type[Task]] = {}
 
@@ -422,3 +512,4 @@ def resolve_task(task: str) -> type[Task]:
 register_task(ForwardTask)
 register_task(GoalTask)
 register_task(PathTask)
+register_task(ClimbTask)

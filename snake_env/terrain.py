@@ -21,6 +21,9 @@ argument).
 - ``pegs`` (``radius`` 0.02 m, ``spacing`` 0.3 m): vertical cylinders 0.2 m tall on a square
   grid of pitch ``spacing`` jittered by a quarter pitch, over :data:`EXTENT`; pegs closer than
   ``radius + 0.05 m`` to the body's axis at reset are left out.
+- ``pole`` (``radius`` 0.05 m, ``height`` 2 m): a vertical cylinder through the centre of the
+  body's coil at reset (a circle fitted to the joints seen from above; the ``helix`` family's
+  coil), ``SnakePole``'s pole. A body that is not coiled round it is an error.
 
 All of them have the ground's friction (the snake's friction law acts on every contact with
 them). No PyBullet at import time beyond the client passed in.
@@ -36,7 +39,7 @@ import numpy as np
 ArrayF = np.ndarray
 
 #: Terrain names (the env's ``terrain`` argument).
-TERRAINS = ("flat", "rough", "slope", "stairs", "pegs")
+TERRAINS = ("flat", "rough", "slope", "stairs", "pegs", "pole")
 
 GROUND_FRICTION = 1.0  # PyBullet multiplies the two bodies' coefficients; the snake's are set
 #: ``(x_min, x_max, y_min, y_max)`` (m) of the rough and pegged area: 8 m ahead of the head,
@@ -93,6 +96,10 @@ class Terrain:
     def height(self, xy: ArrayF) -> ArrayF:
         """Surface height (m) under horizontal points ``(n, 2)``."""
         return np.zeros(len(xy))
+
+    def landmark(self) -> ArrayF | None:
+        """Horizontal position (m) of the feature a task aims for (the pole's axis), or None."""
+        return None
 
 
 def _static(client: Any, shape: int, position: list[float], visual: int = -1) -> int:
@@ -282,6 +289,82 @@ class Pegs(Terrain):
         return bodies
 
 
+class Pole(Terrain):
+    """A vertical pole through the centre of the body's coil at reset (for ``helix``)."""
+
+    name = "pole"
+    defaults: ClassVar[dict[str, float]] = {"radius": 0.05, "height": 2.0}
+    #: The pole's surface stays this far inside the coil's joints at reset (m): the body's
+    #: radius (0.0255 m) and 4.5 mm.
+    CLEARANCE = 0.03
+    #: The body must wind at least this far round the pole at reset (turns): three sides.
+    MIN_TURNS = 0.75
+
+    def check(self) -> None:
+        """``radius`` in [0.01, 0.3] m, ``height`` in (0, 10] m."""
+        p = self.params
+        if not 0.01 <= p["radius"] <= 0.3:
+            raise ValueError("terrain 'pole': radius must be in [0.01, 0.3] m")
+        if not 0 < p["height"] <= 10:
+            raise ValueError("terrain 'pole': height must be in (0, 10] m")
+        self.centre = np.zeros(2)
+
+    def build(
+        self, client: Any, rng: np.random.Generator, body_xy: ArrayF, visual: bool = True
+    ) -> list[int]:
+        """Fit a circle to the body's joints (seen from above) and stand the pole at its centre.
+
+        Raises:
+            ValueError: the coil is too tight for the pole (or the body is not coiled).
+        """
+        p = self.params
+        xy = np.asarray(body_xy, dtype=float)
+        centre, radius = fit_circle(xy)
+        rel = xy - centre
+        turns = abs(np.diff(np.unwrap(np.arctan2(rel[:, 1], rel[:, 0]))).sum()) / (2 * np.pi)
+        off = float(np.max(np.abs(np.linalg.norm(rel, axis=1) - radius)))
+        if turns < self.MIN_TURNS or off > 0.25 * radius:
+            raise ValueError(
+                f"terrain 'pole': the body is not coiled round a vertical axis at reset (its "
+                f"joints go {turns:.2f} turns round their fitted circle, at most {off:.3f} m off "
+                f"it; a pole needs {self.MIN_TURNS} turns); use the helix shape family"
+            )
+        inner = float(np.min(np.linalg.norm(rel, axis=1)))
+        if not inner - self.CLEARANCE >= p["radius"]:
+            raise ValueError(
+                f"terrain 'pole': the body's coil at reset (joints {inner:.3f} m from its "
+                f"centre) does not fit round a pole of radius {p['radius']} m; use the helix "
+                "shape family or a thinner pole"
+            )
+        self.centre = centre
+        shape = client.createCollisionShape(
+            client.GEOM_CYLINDER, radius=p["radius"], height=p["height"]
+        )
+        look = -1
+        if visual:
+            look = client.createVisualShape(
+                client.GEOM_CYLINDER,
+                radius=p["radius"],
+                length=p["height"],
+                rgbaColor=[0.55, 0.45, 0.35, 1.0],
+            )
+        pos = [float(centre[0]), float(centre[1]), 0.5 * p["height"]]
+        return [_static(client, shape, pos, look)]
+
+    def landmark(self) -> ArrayF:
+        """The pole's axis (horizontal position, m) of the last build."""
+        return self.centre.copy()
+
+
+def fit_circle(points: ArrayF) -> tuple[ArrayF, float]:
+    """Least-squares circle through planar points ``(n, 2)``: ``(centre, radius)`` (Kasa fit)."""
+    x, y = points[:, 0], points[:, 1]
+    a = np.column_stack([2 * x, 2 * y, np.ones_like(x)])
+    sol, *_ = np.linalg.lstsq(a, x**2 + y**2, rcond=None)
+    centre = sol[:2]
+    return centre, float(np.sqrt(max(sol[2] + centre @ centre, 0.0)))
+
+
 def _distance_to_polyline(points: ArrayF, line: ArrayF) -> ArrayF:
     """Horizontal distance of each point ``(n, 2)`` to the polyline ``(m, 2)``."""
     a, b = line[:-1], line[1:]
@@ -293,7 +376,7 @@ def _distance_to_polyline(points: ArrayF, line: ArrayF) -> ArrayF:
 
 
 _CLASSES: dict[str, type[Terrain]] = {
-    cls.name: cls for cls in (Terrain, Rough, Slope, Stairs, Pegs)
+    cls.name: cls for cls in (Terrain, Rough, Slope, Stairs, Pegs, Pole)
 }
 
 

@@ -292,7 +292,9 @@ def test_rl_zoo3_file_is_keyed_by_env_id_and_uses_ppo_hyperparameters():
 
     data = yaml.safe_load(ZOO_FILE.read_text())
     assert (
-        set(data) == set(snake_env.ENV_IDS) == {"SnakeForward-v3", "SnakeGoal-v3", "SnakePath-v3"}
+        set(data)
+        == set(snake_env.ENV_IDS)
+        == {"SnakeForward-v3", "SnakeGoal-v3", "SnakePath-v3", "SnakePole-v3"}
     )
     ppo_keys = set(PPO.__init__.__code__.co_varnames)
     for env_id, hyper in data.items():

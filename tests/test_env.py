@@ -21,14 +21,24 @@ def make(env_id="snake_env:SnakeForward-v3", **kw):
 
 
 def test_ids_and_shapes_are_exported():
-    assert snake_env.ENV_IDS == ("SnakeForward-v3", "SnakeGoal-v3", "SnakePath-v3")
-    assert snake_env.SHAPES == ("serpenoid", "sidewinding", "rolling", "bezier", "modes", "joint")
+    assert snake_env.ENV_IDS == ("SnakeForward-v3", "SnakeGoal-v3", "SnakePath-v3", "SnakePole-v3")
+    assert snake_env.SHAPES == (
+        "serpenoid", "sidewinding", "rolling", "bezier", "modes", "helix", "joint"
+    )  # fmt: skip
     for env_id in snake_env.ENV_IDS:
         assert gym.spec(env_id).max_episode_steps > 0
 
 
-@pytest.mark.parametrize("env_id", IDS)
-@pytest.mark.parametrize("shape", snake_env.SHAPES)
+#: Every id with every action family, except SnakePole, whose pole needs a coiled body (helix).
+ID_SHAPES = [
+    (env_id, shape)
+    for env_id in IDS
+    for shape in snake_env.SHAPES
+    if env_id != "snake_env:SnakePole-v3" or shape == "helix"
+]
+
+
+@pytest.mark.parametrize(("env_id", "shape"), ID_SHAPES)
 def test_both_checkers_pass(env_id, shape):
     env = make(env_id, shape=shape)
     with warnings.catch_warnings():
@@ -56,8 +66,8 @@ def test_spaces_info_and_reward_terms(shape):
     assert info["body_lengths_per_s"] == pytest.approx(
         info["forward_velocity"] / env.unwrapped.body_length
     )
-    # every family with a travelling wave reports its slip (rolling and joint have none)
-    assert ("slip_ratio" in info) == (shape not in ("rolling", "joint"))
+    # every family with a travelling wave reports its slip (rolling, helix and joint have none)
+    assert ("slip_ratio" in info) == (shape not in ("rolling", "helix", "joint"))
     assert ("wave_speed" in info) == ("slip_ratio" in info)
     if "slip_ratio" in info:
         assert info["slip_ratio"] == pytest.approx(info["horizontal_speed"] / info["wave_speed"])

@@ -226,7 +226,9 @@ def test_registration_errors_are_one_line_and_change_nothing():
     TASKS.pop("other_task", None)
     register_task(ForwardTask, id="SnakeForward-v3", max_episode_steps=200)  # same: a no-op
     assert FAMILIES == before_f and TASKS == before_t
-    assert tuple(snake_env.ENV_IDS) == ("SnakeForward-v3", "SnakeGoal-v3", "SnakePath-v3")
+    assert tuple(snake_env.ENV_IDS) == (
+        "SnakeForward-v3", "SnakeGoal-v3", "SnakePath-v3", "SnakePole-v3"
+    )  # fmt: skip
 
 
 @pytest.mark.parametrize(
@@ -257,6 +259,6 @@ def test_a_task_by_import_path_needs_no_registration():
 
 def test_builtin_families_and_tasks_come_from_the_registries():
     assert tuple(snake_env.SHAPES) == (*FAMILIES, "joint")
-    assert set(FAMILIES) == {"serpenoid", "sidewinding", "rolling", "bezier", "modes"}
-    assert {"forward", "goal", "path"} <= set(TASKS)
+    assert set(FAMILIES) == {"serpenoid", "sidewinding", "rolling", "bezier", "modes", "helix"}
+    assert {"forward", "goal", "path", "climb"} <= set(TASKS)
     assert shapes.resolve_family("serpenoid") is FAMILIES["serpenoid"]

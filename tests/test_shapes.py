@@ -16,6 +16,7 @@ KWARGS = {
     "serpenoid": [{}],
     "sidewinding": [{}],
     "rolling": [{}],
+    "helix": [{}],
     "bezier": [{}, {"degree": 1}, {"degree": 2}, {"degree": 6}, {"travelling": False}],
     "modes": [
         {},
@@ -39,7 +40,7 @@ def links(n_segments: int, length: float) -> np.ndarray:
 
 
 def test_registry():
-    assert set(FAMILIES) == {"serpenoid", "sidewinding", "rolling", "bezier", "modes"}
+    assert set(FAMILIES) == {"serpenoid", "sidewinding", "rolling", "bezier", "modes", "helix"}
     for name, cls in FAMILIES.items():
         assert issubclass(cls, ShapeFamily) and cls.name == name
     with pytest.raises(ValueError, match=r"unknown shape .spiral."):
@@ -66,6 +67,7 @@ def test_dimensions_and_flags(case):
         "serpenoid": 4,
         "sidewinding": 5,
         "rolling": 2,
+        "helix": 3,
         "bezier": 3 * kw.get("degree", 4) + travelling,
         "modes": kw.get("n_yaw", 3) + kw.get("n_pitch", 2) + travelling,
     }[name]
@@ -73,7 +75,7 @@ def test_dimensions_and_flags(case):
     # every family has a gait phase except the static forms
     assert fam.has_phase == travelling
     assert (fam.params[-1].name == "frequency") == travelling
-    assert fam.phase_drives_roll == (name == "rolling")
+    assert fam.phase_drives_roll == (name in ("rolling", "helix"))
 
 
 @pytest.mark.parametrize("case", CASES, ids=case_id)
@@ -294,6 +296,26 @@ def test_rolling_is_an_arc_with_the_given_bend():
     s = np.linspace(0, 1.5, 31)
     exact = np.stack([np.sin(k * s) / k, (1 - np.cos(k * s)) / k, 0 * s], 1)
     np.testing.assert_allclose(curve(s), exact, atol=1e-8)
+
+
+def test_helix_is_a_coil_of_the_given_radius_and_rise():
+    fam = make_family("helix", 8, 1.0)
+    assert {p.name: (p.low, p.high) for p in fam.params} == {
+        "radius": (0.55 * 1.0 / 8, 0.25),  # a segment (1/8 m) is a chord: at most the diameter
+        "pitch": (0.0, 0.3),
+        "frequency": (-1.0, 1.0),
+    }
+    radius, rise = 0.1, 0.2
+    curve = fam.curve(np.array([radius, rise, 0.0]))
+    s = np.linspace(0.0, 1.0, 201)
+    p = curve(s)
+    # by arc length: unit speed; every point at the radius from the vertical axis (0, R)
+    np.testing.assert_allclose(np.linalg.norm(curve.derivative(s), axis=1), 1.0, atol=1e-9)
+    np.testing.assert_allclose(np.hypot(p[:, 0], p[:, 1] - radius), radius, atol=1e-9)
+    # it starts at the head heading along +x and rises `rise` per turn
+    np.testing.assert_allclose(p[0], 0.0, atol=1e-12)
+    turn = 2 * np.pi * np.hypot(radius, rise / (2 * np.pi))  # arc length of one turn
+    assert curve(np.array([turn]))[0] == pytest.approx([0.0, 0.0, rise], abs=1e-9)
 
 
 def test_bezier_family_control_points():

@@ -8,25 +8,38 @@ from checkers import assert_both_checkers_pass
 from snake_env.terrain import TERRAINS, make_terrain
 
 ID = "snake_env:SnakeForward-v3"
+POLE_ID = "snake_env:SnakePole-v3"  # the pole needs a coiled body: SnakePole's helix family
 GAIT = np.array([-0.407, -0.213, 0.0, 0.847])  # the tuned scripted serpenoid, turn 0
+COIL = np.array([-0.9, -0.7, 0.2])  # a tight helix rolling slowly
+
+
+def _make(terrain, **kwargs):
+    """The terrain's env: SnakeForward, or SnakePole (helix family) for the pole."""
+    if terrain == "pole":
+        return gym.make(POLE_ID, **kwargs)
+    return gym.make(ID, terrain=terrain, **kwargs)
 
 
 def _rollout(env, seed, n):
     obs, _ = env.reset(seed=seed)
     out = [obs]
+    action = GAIT if env.action_space.shape == GAIT.shape else COIL
     for _ in range(n):
-        out.append(env.step(GAIT)[0])
+        out.append(env.step(action)[0])
     return np.array(out)
 
 
 @pytest.mark.parametrize("terrain", TERRAINS)
 def test_every_terrain_passes_both_checkers(terrain):
-    assert_both_checkers_pass(ID, terrain=terrain, n_segments=4)
+    if terrain == "pole":
+        assert_both_checkers_pass(POLE_ID, n_segments=8)
+    else:
+        assert_both_checkers_pass(ID, terrain=terrain, n_segments=4)
 
 
 @pytest.mark.parametrize("terrain", TERRAINS)
 def test_the_same_seed_gives_the_same_ground_and_rollout(terrain):
-    a, b = gym.make(ID, terrain=terrain), gym.make(ID, terrain=terrain)
+    a, b = _make(terrain), _make(terrain)
     try:
         np.testing.assert_array_equal(_rollout(a, 4, 5), _rollout(b, 4, 5))
     finally:
@@ -124,9 +137,40 @@ def test_pegs_keep_clear_of_the_body_and_stairs_rise_ahead():
         ("stairs", {"steps": 2.5}, "steps"),
         ("pegs", {"spacing": 0.05}, "spacing"),
         ("flat", {"amplitude": 0.1}, "no"),
+        ("pole", {"radius": 0.5}, "radius"),
+        ("pole", {"height": -1.0}, "height"),
     ],
 )
 def test_bad_terrain_arguments_are_one_line_errors(terrain, kwargs, fragment):
     with pytest.raises(ValueError, match=fragment) as err:
         gym.make(ID, terrain=terrain, terrain_kwargs=kwargs)
     assert "\n" not in str(err.value)
+
+
+def test_the_pole_stands_inside_the_coil_and_a_straight_body_is_refused():
+    env = gym.make(POLE_ID)
+    try:
+        obs, _ = env.reset(seed=0)
+        base = env.unwrapped
+        pole, pts = base.terrain, base.robot.body_points()
+        # through the coil's centre, clear of every joint by the body's radius and more
+        gap = np.linalg.norm(pts[:, :2] - pole.centre, axis=1) - pole.params["radius"]
+        assert gap.min() >= pole.CLEARANCE - 1e-9
+        # the observation's task part is the pole's axis from the head, in the head frame
+        state = base._state  # what the last observation was made from
+        d = np.r_[pole.centre - state.head[:2], 0.0]
+        np.testing.assert_allclose(base.task.observation(state), state.head_rotation.T @ d)
+        _, reward, _, _, info = env.step(COIL)
+        terms = {k: v for k, v in info.items() if k.startswith("reward_")}
+        assert set(terms) == {"reward_climb", "reward_success", "reward_energy"}
+        assert reward == pytest.approx(sum(terms.values()))
+        assert isinstance(info["climbed"], float) and info["is_success"] is False
+    finally:
+        env.close()
+    straight = gym.make(ID, terrain="pole")
+    try:
+        with pytest.raises(ValueError, match="not coiled round a vertical axis") as err:
+            straight.reset(seed=0)
+        assert "\n" not in str(err.value)
+    finally:
+        straight.close()

@@ -67,3 +67,24 @@ SnakePath-v3:
     net_arch: {pi: [64, 64], vf: [64, 64]}
     log_std_init: -1.6
   # path_ppo.yaml's init_action (warm start at the scripted gait) has no zoo equivalent
+
+SnakePole-v3:
+  env_kwargs:
+    shape: helix
+    terrain: pole
+    n_segments: 12
+  normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
+  n_envs: 2
+  n_timesteps: 200000
+  policy: MlpPolicy
+  n_steps: 512
+  batch_size: 128
+  n_epochs: 10
+  learning_rate: !!float 1e-3
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs:
+    net_arch: {pi: [64, 64], vf: [64, 64]}
+    log_std_init: -1.0
