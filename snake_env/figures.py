@@ -204,7 +204,8 @@ def shape_gallery(out: str | Path, dpi: int = 110) -> Path:
                     f"{p.name} {v:.2g}" for p, v in zip(family.params, physical, strict=True)
                 )
             else:
-                values = f"{family.dim} parameters (control-point offsets, m)"
+                names = ", ".join(p.name for p in family.params[:3])
+                values = f"{family.dim} parameters ({names}, ...)"
             if family.phase_drives_roll:
                 values += "; the phase rolls the body about the curve"
             if len(values) > 70:  # two lines, broken at the separator nearest the middle
