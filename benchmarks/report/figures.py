@@ -20,31 +20,41 @@ def _figure(size: tuple[float, float]):
     return fig
 
 
-def learning_curves(by_family: Mapping[str, Sequence[TrialResult]], out: Path, title: str) -> bool:
-    """Deterministic evaluation return against env steps: mean over seeds, min-max band."""
-    fig = _figure((7.5, 4.3))
-    ax = fig.add_subplot(1, 1, 1)
+def learning_curves(
+    by_family: Mapping[str, Sequence[TrialResult]], out: Path, title: str, bar: float
+) -> bool:
+    """Evaluation return and speed (BL/s) against env steps: mean over seeds, min-max band."""
+    fig = _figure((11, 4.3))
+    panels = [(fig.add_subplot(1, 2, 1), None), (fig.add_subplot(1, 2, 2), "body_lengths_per_s")]
     drawn = False
-    for family, trials in by_family.items():
-        curves = [t.history for t in trials if t.history.get("timesteps")]
-        if not curves:
-            continue
-        n = min(len(c["timesteps"]) for c in curves)
-        steps = np.asarray(curves[0]["timesteps"][:n])
-        vals = np.asarray([[np.mean(r) for r in c["results"][:n]] for c in curves])
-        label = f"{LABEL[family]} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
-        ax.plot(steps, vals.mean(axis=0), color=COLOR[family], marker="o", ms=3, label=label)
-        if len(curves) > 1:
-            ax.fill_between(steps, vals.min(axis=0), vals.max(axis=0), color=COLOR[family],
-                            alpha=0.2)  # fmt: skip
-        drawn = True
+    for ax, metric in panels:
+        for family, trials in by_family.items():
+            curves = []
+            for t in trials:
+                values = t.history.get("results") if metric is None else (
+                    (t.history.get("metrics") or {}).get(metric))  # fmt: skip
+                if t.history.get("timesteps") and values:
+                    curves.append((t.history["timesteps"], [float(np.mean(v)) for v in values]))
+            if not curves:
+                continue
+            n = min(len(c[0]) for c in curves)
+            steps = np.asarray(curves[0][0][:n])
+            vals = np.asarray([c[1][:n] for c in curves])
+            label = f"{LABEL[family]} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
+            ax.plot(steps, vals.mean(axis=0), color=COLOR[family], marker="o", ms=3, label=label)
+            if len(curves) > 1:
+                ax.fill_between(steps, vals.min(axis=0), vals.max(axis=0), color=COLOR[family],
+                                alpha=0.2)  # fmt: skip
+            drawn = True
+        ax.set_xlabel("env steps")
+        ax.grid(True, alpha=0.3)
     if not drawn:
         return False
-    ax.set_xlabel("env steps")
-    ax.set_ylabel("evaluation return (deterministic)")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
-    ax.set_title(title, fontsize=10)
+    panels[0][0].set_ylabel("evaluation return (deterministic)")
+    panels[1][0].set_ylabel("evaluation speed (body lengths/s)")
+    panels[1][0].axhline(bar, color="gray", ls="--", lw=1)
+    panels[0][0].legend(fontsize=8, loc="upper left")
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out)

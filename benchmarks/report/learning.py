@@ -71,8 +71,11 @@ def section(families: SweepResult | None, fig_dir: Path) -> list[str]:
     by_family = families.by_family()
     out += [setup_line(families), ""]
     fig = fig_dir / "results_learning_curves.png"
-    title = "PPO on SnakeForward, one config for every action space: mean over seeds, band min-max"
-    if figures.learning_curves(by_family, fig, title):
+    title = (
+        "PPO on SnakeForward, one config for every action space: mean over seeds, band min-max "
+        f"(dashed: {LEARN_BAR} BL/s)"
+    )
+    if figures.learning_curves(by_family, fig, title, LEARN_BAR):
         out += [f"![learning curves](figures/{fig.name})", ""]
     out += [
         f"Item 3's bar: a family learns when ≥ {SEEDS_NEEDED} of its {len(seeds)} seeds reach "

@@ -96,6 +96,42 @@ def _terrain() -> list[str]:
     return out
 
 
+def _pole() -> list[str]:
+    out = ["### SnakePole", ""]
+    data = read_json(RESULTS / "pole_climb.json")
+    if data is None:
+        return [*out, "`benchmarks/results/pole_climb.json` is not there "
+                "(`python benchmarks/pole_climb.py`).", ""]  # fmt: skip
+    meta, grid = data["meta"], data["grid"]
+    n = len(meta.get("seeds") or [])
+    best = sorted(grid, key=lambda r: -r["peak_climbed"])
+    succ = sum(r["successes"] for r in grid)
+    out += [
+        f"Constant helix gaits (`benchmarks/pole_climb.py`): {len(grid)} settings of coil radius, "
+        f"rise per turn and roll frequency, {n} reset seeds, {meta.get('steps')} steps each "
+        f"(`benchmarks/results/pole_climb.json`, {_made(meta)}). Climbed = COM height above its "
+        f"start (m). Successes (0.3 m): {succ} of {len(grid) * n} episodes. The five highest "
+        "peaks, and the same gaits without the pole:",
+        "",
+        "| radius (m) | rise per turn (m) | roll (Hz) | climbed at the end | peak | peak "
+        "without the pole |",
+        "|---:|---:|---:|---:|---:|---:|",
+    ]
+    flat = {tuple(r["action"]): r for r in data.get("best_without_pole") or []}
+    for r in best[:5]:
+        p = r["physical"]
+        alone = flat.get(tuple(r["action"]))
+        without = f"{alone['peak_climbed']:+.3f}" if alone else "not run"
+        out.append(
+            f"| {fmt(p['radius'])} | {fmt(p['pitch'])} | {fmt(p['frequency'], 2)} "
+            f"| {r['final_climbed']:+.3f} | {r['peak_climbed']:+.3f} "
+            f"| {without} |"
+        )
+    ends = [r["final_climbed"] for r in grid]
+    out += ["", f"Height at the end over all settings: {min(ends):+.3f} to {max(ends):+.3f} m.", ""]
+    return out
+
+
 def section() -> list[str]:
     """Section 8 of the report."""
-    return ["## 8. Other tasks and terrain (issue 13)", "", *_path(), *_terrain()]
+    return ["## 8. Other tasks and terrain (issue 13)", "", *_path(), *_terrain(), *_pole()]
