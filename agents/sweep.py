@@ -243,7 +243,8 @@ def _transfer_segments(raw: Any, src: str) -> tuple[int, ...]:
         return ()
     segments = raw.get("n_segments") if isinstance(raw, Mapping) else None
     if (
-        set(raw) != {"n_segments"}
+        not isinstance(raw, Mapping)
+        or set(raw) != {"n_segments"}
         or not isinstance(segments, list)
         or not segments
         or not all(_positive_int(m) and m >= 2 for m in segments)

@@ -61,6 +61,8 @@ def test_a_grid_becomes_one_validated_config_per_point(tmp_path):
         ({"run": "play"}, "'run' must be one of train, baseline"),
         ({"transfer": {"n_segments": [1]}}, "'transfer' must be {n_segments: [list"),
         ({"transfer": [5, 12]}, "'transfer' must be {n_segments: [list"),
+        ({"transfer": 5}, "'transfer' must be {n_segments: [list"),
+        ({"transfer": {"n_segments": [5], "seeds": 2}}, "'transfer' must be {n_segments: [list"),
         ({"run": "baseline", "transfer": {"n_segments": [5]}}, "run 'baseline' has none"),
         (
             {"run": "baseline", "grid": {"env_kwargs.shape": ["serpenoid", "joint"]}},
