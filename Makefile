@@ -53,14 +53,14 @@ train: $(STAMP)
 tune-gait: $(STAMP)
 	$(VENV)/bin/snake baseline configs/forward_ppo.yaml --json $(GAIT)
 
-# The experiment suite as sweep files (a day of CPU on 2 cores; not part of CI), then
+# The experiment suite as sweep files (about two days of CPU on 2 cores; not part of CI), then
 # docs/RESULTS.md from their results. Resumable: running it again skips finished trials and
 # resumes interrupted ones. SWEEPS=DIR puts the run folders elsewhere; SNAKE_SWEEP_ARGS adds
 # e.g. `--address auto` (a Ray cluster) or `--max-concurrent 1`.
 SWEEPS ?= runs/sweeps
 results: $(STAMP)
-	for s in scripted families goal; do $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --check > /dev/null || exit 1; done
-	for s in scripted families goal; do \
+	for s in scripted families goal terrain; do $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --check > /dev/null || exit 1; done
+	for s in scripted families goal terrain; do \
 	    $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --storage $(SWEEPS) $(SNAKE_SWEEP_ARGS) || exit 1; done
 	$(PY) -m benchmarks.report all --storage $(SWEEPS)
 

@@ -40,18 +40,22 @@ def committed(tmp_path_factory):
             grid={"env_kwargs.shape": ["serpenoid", "rolling"]},
         ),
         "goal": _sweep_file(tmp, "goal", goal, grid={"seed": [0, 1]}),
+        "terrain": _sweep_file(
+            tmp, "terrain", TINY, grid={"env_kwargs.terrain": ["rough"],
+                                        "env_kwargs.shape": ["serpenoid"]},
+        ),
     }  # fmt: skip
     storage = tmp / "storage"
     for name, path in files.items():
         sweep = load_sweep(path)
         # the last scripted and goal trials stay unrun: the report must say so
-        todo = sweep.trials if name == "families" else sweep.trials[:1]
+        todo = sweep.trials if name in ("families", "terrain") else sweep.trials[:1]
         for t in todo:
             run_trial(t.config, str(sweep.run_dir(storage, t)), sweep.episodes,
                       run_kind=sweep.run, transfer=sweep.transfer)  # fmt: skip
     dest = tmp / "committed"
     written = collect(storage, dest, files=files)
-    assert [p.parent.name for p in written] == ["families", "scripted", "goal"]
+    assert [p.parent.name for p in written] == ["families", "scripted", "goal", "terrain"]
     return storage, dest, files
 
 
@@ -106,4 +110,9 @@ def test_the_report_shows_every_finished_trial_and_lists_the_rest(committed, tmp
     assert first_reached(serp, bar=1e9) is None
     assert (tmp_path / "figs" / "results_learning_curves.png").is_file()
     assert (tmp_path / "figs" / "results_transfer.png").is_file()
+    # section 8: the policy learned on rough ground, beside the scripted terrain table
+    rough = load("terrain", dest).done()[0].eval["forward_velocity"]
+    sec8 = text.split("## 8.")[1].split("## 9.")[0].splitlines()
+    line = next(x for x in sec8 if x.startswith("| serpenoid | ") and "1 seed" in x)
+    assert f"{fmt(rough)} (1 seed)" in line
     assert "`snake_env:SnakeForward-v3`" in text and "`snake_env:SnakeGoal-v3`" in text

@@ -19,6 +19,7 @@ SWEEP_FILES = {
     "scripted": ROOT / "configs" / "sweeps" / "scripted.yaml",
     "families": ROOT / "configs" / "sweeps" / "families.yaml",
     "goal": ROOT / "configs" / "sweeps" / "goal.yaml",
+    "terrain": ROOT / "configs" / "sweeps" / "terrain.yaml",
 }
 #: What a finished trial keeps in the repository: enough for ``snake evaluate`` on it and for
 #: every table (no checkpoints, TensorBoard or monitor logs).

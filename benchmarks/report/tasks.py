@@ -5,7 +5,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from benchmarks.report.common import RESULTS, fmt, read_json
+from benchmarks.report.common import LABEL, RESULTS, fmt, fmt_stats, read_json, stats
+from benchmarks.report.data import SweepResult
 
 
 def _made(meta: Mapping[str, Any]) -> str:
@@ -96,6 +97,33 @@ def _terrain() -> list[str]:
     return out
 
 
+def _terrain_learned(sweep: SweepResult | None) -> list[str]:
+    """The terrain sweep: mean final speed per ground and family, seeds finished."""
+    if sweep is None:
+        return ["The terrain sweep (`configs/sweeps/terrain.yaml`) has not been collected yet.", ""]
+    by: dict[tuple[str, str], list[float]] = {}
+    for t in sweep.done():
+        ground = t.config["env_kwargs"].get("terrain", "flat")
+        by.setdefault((ground, t.family), []).append(t.result["forward_velocity"])
+    grounds = list((sweep.sweep.get("grid") or {}).get("env_kwargs.terrain") or [])
+    families = list((sweep.sweep.get("grid") or {}).get("env_kwargs.shape") or [])
+    out = [
+        f"Learned (sweep `terrain`, {len(sweep.done())} of {len(sweep.trials)} trials finished; "
+        f"the base config's PPO from SB3's start, {sweep.sweep.get('episodes')} evaluation "
+        "episodes each): forward velocity, m/s, mean ± std over the finished seeds:",
+        "",
+        "| family | " + " | ".join(grounds) + " |",
+        "|---|" + "---:|" * len(grounds),
+    ]
+    for f in families:
+        out.append(
+            f"| {LABEL.get(f, f)} | "
+            + " | ".join(fmt_stats(stats(by.get((g, f), []))) for g in grounds)
+            + " |"
+        )
+    return [*out, ""]
+
+
 def _pole() -> list[str]:
     out = ["### SnakePole", ""]
     data = read_json(RESULTS / "pole_climb.json")
@@ -132,6 +160,13 @@ def _pole() -> list[str]:
     return out
 
 
-def section() -> list[str]:
-    """Section 8 of the report."""
-    return ["## 8. Other tasks and terrain (issue 13)", "", *_path(), *_terrain(), *_pole()]
+def section(terrain: SweepResult | None = None) -> list[str]:
+    """Section 8 of the report (``terrain``: the collected terrain sweep)."""
+    return [
+        "## 8. Other tasks and terrain (issue 13)",
+        "",
+        *_path(),
+        *_terrain(),
+        *_terrain_learned(terrain),
+        *_pole(),
+    ]
