@@ -139,6 +139,16 @@ def _build_parser() -> argparse.ArgumentParser:
         help="frames per second of the video (default: real time, the env's control rate)",
     )
     evaluate.add_argument(
+        "--size", type=_size, metavar="WxH", help="frame size of the video (default: the env's)"
+    )
+    evaluate.add_argument(
+        "--stride",
+        type=_positive_int,
+        default=1,
+        metavar="K",
+        help="keep every K-th frame of the video (still real time; a smaller file)",
+    )
+    evaluate.add_argument(
         "--n-segments",
         type=_positive_int,
         metavar="M",
@@ -378,6 +388,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         video=args.video,
         camera=args.camera,
         fps=args.fps,
+        size=args.size,
+        stride=args.stride,
     )
     title = (
         f"{result['algo']} policy of {args.run_dir} on {result['env_id']} "

@@ -130,6 +130,8 @@ def evaluate_run(
     video: Path | None = None,
     camera: str | None = None,
     fps: float | None = None,
+    size: tuple[int, int] | None = None,
+    stride: int = 1,
 ) -> dict[str, Any]:
     """Evaluate a run's final model on deterministic episodes.
 
@@ -142,6 +144,8 @@ def evaluate_run(
         video: Write the first episode to this ``.gif`` / ``.mp4`` file.
         camera: The video's camera (``"follow"``, ``"top"``, ``"side"``; env default).
         fps: The video's frames per second (default: real time, the env's control rate).
+        size: The video's frame size ``(width, height)`` in pixels (default: the env's).
+        stride: Keep every ``stride``-th frame of the video (the default fps stays real time).
 
     Returns:
         The evaluation result (see :func:`summarize`) plus run information.
@@ -150,6 +154,8 @@ def evaluate_run(
         check_video_path(video)
     if fps is not None and not (math.isfinite(fps) and fps > 0):
         raise SnakeCLIError(f"--fps must be a positive number, got {fps!r}")
+    if stride < 1:
+        raise SnakeCLIError(f"--stride must be >= 1, got {stride}")
     run = RunDir(run_dir).require()
     cfg = run.load_config()
     kwargs = eval_env_kwargs(cfg, n_segments, shape)
@@ -158,6 +164,8 @@ def evaluate_run(
         kwargs_env = {**kwargs, "render_mode": "rgb_array"}
         if camera is not None:
             kwargs_env["camera"] = camera
+        if size is not None:
+            kwargs_env["render_width"], kwargs_env["render_height"] = size
     else:
         kwargs_env = kwargs
     env = make_env(cfg["env_id"], kwargs_env)
@@ -181,7 +189,8 @@ def evaluate_run(
             }
         )
         if video is not None:
-            writer = write_video(frames, video, fps or video_fps(env, kwargs))
+            frames = frames[::stride]
+            writer = write_video(frames, video, fps or video_fps(env, kwargs) / stride)
             result["video"] = {"path": str(video), "frames": len(frames), "writer": writer}
     finally:
         env.close()

@@ -453,6 +453,20 @@ def test_evaluate_video_has_its_camera_fps_and_numbers(trained_run, tmp_path):
     assert (strip.max(axis=-1) < 40).mean() > 0.5 and (strip.min(axis=-1) > 200).any()
 
 
+def test_evaluate_video_size_and_stride_shrink_the_file_not_the_episodes(trained_run, tmp_path):
+    from PIL import Image
+
+    full, small = tmp_path / "full.json", tmp_path / "small.json"
+    assert run_cli("evaluate", trained_run, "--episodes", "1", "--json", full) == 0
+    args = ["--video", tmp_path / "s.gif", "--size", "120x90", "--stride", "4", "--json", small]
+    assert run_cli("evaluate", trained_run, "--episodes", "1", *args) == 0
+    with Image.open(tmp_path / "s.gif") as gif:
+        assert gif.size == (120, 90) and gif.n_frames == len(range(0, EPISODE_STEPS + 1, 4))
+        assert gif.info["duration"] == 400  # still real time: 4 control steps of 0.1 s a frame
+    a, b = (json.loads(p.read_text()) for p in (full, small))
+    assert a["returns"] == b["returns"]  # rendering and thinning leave the episode as it was
+
+
 def test_overlay_line_carries_time_speed_and_power():
     from agents.video import overlay_line
 

@@ -12,6 +12,7 @@ from agents.sweep import load_sweep, run_trial
 from benchmarks.report import writer
 from benchmarks.report.common import fmt
 from benchmarks.report.data import collect, load
+from benchmarks.report.gifs import make_gifs
 from benchmarks.report.learning import first_reached
 
 
@@ -116,3 +117,19 @@ def test_the_report_shows_every_finished_trial_and_lists_the_rest(committed, tmp
     line = next(x for x in sec8 if x.startswith("| serpenoid | ") and "1 seed" in x)
     assert f"{fmt(rough)} (1 seed)" in line
     assert "`snake_env:SnakeForward-v3`" in text and "`snake_env:SnakeGoal-v3`" in text
+
+
+def test_one_gif_per_family_shows_its_fastest_seed(committed, tmp_path):
+    from PIL import Image
+
+    _, dest, _ = committed
+    index = make_gifs(dest, tmp_path)
+    fam = load("families", dest)
+    assert set(index) == {"serpenoid", "joint"}
+    for family, trials in fam.by_family().items():
+        best = max(trials, key=lambda t: t.eval["body_lengths_per_s"])
+        assert index[family]["trial"] == best.name
+        with Image.open(tmp_path / f"learned_{family}.gif") as gif:
+            assert gif.size == (240, 180) and gif.n_frames == index[family]["frames"]
+    text = writer.build(dest, tmp_path)
+    assert "![serpenoid](figures/learned_serpenoid.gif)" in text

@@ -9,6 +9,7 @@ from pathlib import Path
 from benchmarks.report import __doc__ as DOC  # noqa: N812
 from benchmarks.report.common import FIGURES, RESULTS_MD
 from benchmarks.report.data import SWEEP_FILES, collect
+from benchmarks.report.gifs import make_gifs
 from benchmarks.report.writer import write
 
 
@@ -19,7 +20,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         description=DOC.splitlines()[0],
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    ap.add_argument("command", choices=("collect", "write", "all"))
+    ap.add_argument("command", choices=("collect", "gifs", "write", "all"))
     ap.add_argument("--storage", type=Path, default=Path("runs/sweeps"),
                     help="where `snake sweep` ran the sweeps (default: runs/sweeps)")  # fmt: skip
     ap.add_argument("--sweeps", nargs="+", choices=list(SWEEP_FILES), default=None,
@@ -29,6 +30,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.command in ("collect", "all"):
         collect(args.storage, names=args.sweeps)
+    if args.command in ("gifs", "all"):
+        make_gifs(fig_dir=args.figures)
     if args.command in ("write", "all"):
         print(f"wrote {write(args.out, args.figures)}")
     return 0

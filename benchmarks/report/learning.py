@@ -13,6 +13,7 @@ from benchmarks.report.common import (
     fmt,
     fmt_stats,
     minutes,
+    read_json,
     rel,
     stats,
 )
@@ -48,6 +49,26 @@ def _budget_cell(t: TrialResult) -> str:
         return "not recorded"
     step = first_reached(t)
     return "never" if step is None else str(step)
+
+
+def _gif_table(fig_dir: Path) -> list[str]:
+    """The learned gaits as GIFs (``python -m benchmarks.report gifs``), when they are there."""
+    index = read_json(fig_dir / "learned_gifs.json")
+    if not index:
+        return []
+    out = [
+        "The fastest seed of each action space on reset seed 10000 (top view, real time; "
+        "`python -m benchmarks.report gifs`, i.e. `snake evaluate --video`):",
+        "",
+        "| " + " | ".join(LABEL.get(f, f) for f in index) + " |",
+        "|" + "---|" * len(index),
+        "| " + " | ".join(f"![{f}](figures/{g['gif']})" for f, g in index.items()) + " |",
+        "| " + " | ".join(
+            f"{g['trial']}: {fmt(g['body_lengths_per_s'])} BL/s, {fmt(g['power'])} W"
+            for g in index.values()
+        ) + " |",
+    ]  # fmt: skip
+    return out
 
 
 def setup_line(sweep: SweepResult) -> str:
@@ -115,6 +136,7 @@ def section(families: SweepResult | None, fig_dir: Path) -> list[str]:
         )
     if not by_family:
         return [*out, "", "No trial has finished yet.", ""]
+    out += ["", *_gif_table(fig_dir)]
     out += [
         "",
         "Per seed (every policy is committed: `snake evaluate FOLDER --episodes 10` reproduces "
