@@ -198,12 +198,8 @@ def test_a_trial_evaluates_its_policy_on_other_lengths(tmp_path):
     for m in (3, 5):
         ev = data["by_segments"][str(m)]
         assert ev["env_kwargs"]["n_segments"] == m and ev["episodes"] == 2
-    again = subprocess.run(  # the same numbers as the command a user would type
-        [sys.executable, "-m", "agents", "evaluate", str(serp), "--episodes", "2",
-         "--n-segments", "5", "--json", str(tmp_path / "e5.json")],
-        capture_output=True, text=True,
-    )  # fmt: skip
-    assert again.returncode == 0, again.stderr[-1000:]
+    argv = ["evaluate", str(serp), "--episodes", "2", "--n-segments", "5"]
+    assert main([*argv, "--json", str(tmp_path / "e5.json")]) == 0  # what a user would type
     e5 = json.loads((tmp_path / "e5.json").read_text())
     assert e5["mean_return"] == data["by_segments"]["5"]["mean_return"]
     jdata = json.loads((joint / "transfer.json").read_text())
