@@ -17,7 +17,11 @@ def _learning(families: SweepResult) -> list[str]:
     for f in names:
         trials = by.get(f, [])
         ok = sum((speed(t) or 0) >= LEARN_BAR for t in trials)
-        text = f"{LABEL[f]} ({ok} of {len(trials)} finished)"
+        text = (
+            f"{LABEL[f]} ({ok} of {len(trials)} finished seeds at the bar)"
+            if trials
+            else f"{LABEL[f]} (no seed finished)"
+        )
         if ok >= SEEDS_NEEDED:
             met.append(text)
         elif ok + len(seeds) - len(trials) < SEEDS_NEEDED:
