@@ -62,6 +62,13 @@ def positive_range(name: str, value: tuple[float, float]) -> tuple[float, float]
     return lo, hi
 
 
+def positive(name: str, value: float) -> float:
+    """``value`` as a float if it is finite and > 0, else a one-line ValueError."""
+    if not (np.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be a positive number, got {value!r}")
+    return float(value)
+
+
 class Task:
     """Base task: forward velocity along the initial body axis minus an energy cost."""
 
@@ -281,9 +288,8 @@ class PathTask(Task):
         lo, hi = positive_range("path_length", path_length)
         if int(lookahead) != lookahead or lookahead < 1:
             raise ValueError(f"lookahead must be an integer >= 1, got {lookahead!r}")
-        for name, value in (("spacing", spacing), ("success_tolerance", success_tolerance)):
-            if not (np.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a positive number, got {value!r}")
+        positive("spacing", spacing)
+        positive("success_tolerance", success_tolerance)
         self.path_length = (lo, hi)
         self.lookahead = int(lookahead)
         self.obs_dim = 3 * self.lookahead
@@ -373,6 +379,7 @@ class ClimbTask(Task):
     name = "climb"
     obs_dim = 3
     obs_bound = 5.0  # m
+    ends_on_success = True
 
     def __init__(
         self,
@@ -382,10 +389,8 @@ class ClimbTask(Task):
         success_bonus: float = 10.0,
     ) -> None:
         super().__init__(energy_weight)
-        if not (np.isfinite(success_height) and success_height > 0):
-            raise ValueError(f"success_height must be a positive number, got {success_height!r}")
+        self.success_height = positive("success_height", success_height)
         self.climb_weight = float(climb_weight)
-        self.success_height = float(success_height)
         self.success_bonus = float(success_bonus)
         self.axis = np.zeros(2)
         self._landmark: ArrayF | None = None
@@ -422,14 +427,6 @@ class ClimbTask(Task):
     def is_success(self, state: SnakeState) -> bool:
         """The COM is ``success_height`` above its height at reset."""
         return float(state.com[2]) - self._z0 >= self.success_height
-
-    def terminated(self, state: SnakeState) -> bool:
-        """The episode ends on success."""
-        return self.is_success(state)
-
-    def reset_info(self, state: SnakeState) -> dict:
-        """``is_success`` is False at the start."""
-        return {"is_success": False}
 
     def info(self, state: SnakeState) -> dict:
         """``climbed`` (m above the start, COM) and ``is_success``."""

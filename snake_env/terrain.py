@@ -300,6 +300,10 @@ class Pole(Terrain):
     #: The body must wind at least this far round the pole at reset (turns): three sides.
     MIN_TURNS = 0.75
 
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        self.centre = np.zeros(2)  # placed by build()
+
     def check(self) -> None:
         """``radius`` in [0.01, 0.3] m, ``height`` in (0, 10] m."""
         p = self.params
@@ -307,7 +311,6 @@ class Pole(Terrain):
             raise ValueError("terrain 'pole': radius must be in [0.01, 0.3] m")
         if not 0 < p["height"] <= 10:
             raise ValueError("terrain 'pole': height must be in (0, 10] m")
-        self.centre = np.zeros(2)
 
     def build(
         self, client: Any, rng: np.random.Generator, body_xy: ArrayF, visual: bool = True
