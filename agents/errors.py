@@ -15,5 +15,9 @@ class SnakeCLIError(Exception):
         super().__init__(text.replace("\r", "\\r").replace("\n", "\\n"), *args)
 
 
+class LengthTransferError(SnakeCLIError):
+    """A policy cannot run on another snake length: its action space changes with the length."""
+
+
 class ConfigError(SnakeCLIError):
     """The training configuration is invalid (unknown key, wrong type, unknown algorithm...)."""

@@ -20,7 +20,7 @@ import numpy as np
 from agents.config import algo_class
 from agents.envs import make_env
 from agents.episodes import Policy, run_episodes, summarize
-from agents.errors import SnakeCLIError
+from agents.errors import LengthTransferError, SnakeCLIError
 from agents.run import RunDir
 from agents.seeds import EVAL_SEED_OFFSET
 from agents.video import check_video_path, write_video
@@ -48,6 +48,9 @@ def eval_env_kwargs(
 
     For another snake length the env gets ``fixed_obs_segments`` equal to the trained number
     of segments, so the observation keeps the size the policy was trained on.
+
+    Raises:
+        LengthTransferError: The action space changes with the length (joint space).
     """
     kwargs = dict(cfg["env_kwargs"])
     if shape is not None:
@@ -68,7 +71,7 @@ def eval_env_kwargs(
                 cfg["env_id"], {**kwargs, "n_segments": n_segments}, "action_space"
             )
             if action.shape != other.shape:
-                raise SnakeCLIError(
+                raise LengthTransferError(
                     f"--n-segments cannot be used with shape {family!r}: its action has "
                     f"{action.shape[0]} entries at {trained} segments and {other.shape[0]} at "
                     f"{n_segments}, so the policy cannot drive another length"

@@ -64,7 +64,7 @@ from agents.config import (
     validate_config,
 )
 from agents.envs import check_env, make_env
-from agents.errors import ConfigError, SnakeCLIError
+from agents.errors import ConfigError, LengthTransferError, SnakeCLIError
 from agents.formatting import json_ready
 from agents.run import RunDir
 
@@ -225,9 +225,9 @@ def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
             try:
                 if env not in spaces:
                     spaces[env] = check_env(t.config["env_id"], t.config["env_kwargs"])[1]
+                    if run == "baseline":  # the gait depends on the env alone
+                        _check_scriptable(t.config)
                 resolve_init_action(t.config, spaces[env])
-                if run == "baseline":
-                    _check_scriptable(t.config)
             except (ConfigError, SnakeCLIError) as exc:
                 raise ConfigError(f"{src}, trial {t.name}: {exc}") from None
     return Sweep(name, path, base or "(embedded default)", dict(grid), dict(overrides),
@@ -281,7 +281,8 @@ def run_transfer(run: RunDir, segments: Sequence[int], episodes: int) -> dict[st
     """Evaluate ``run``'s policy on each of ``segments`` (what ``--n-segments`` does).
 
     Lengths already in ``transfer.json`` are not run again. An action space whose size depends
-    on the length (joint space) cannot be transferred: the file says so instead.
+    on the length (joint space) cannot be transferred (``snake evaluate --n-segments`` refuses
+    it): the file says so instead.
     """
     from agents.evaluate import evaluate_run
     from agents.formatting import write_json
@@ -289,21 +290,14 @@ def run_transfer(run: RunDir, segments: Sequence[int], episodes: int) -> dict[st
     path = transfer_path(run)
     data = json.loads(path.read_text(encoding="utf-8")) if path.is_file() else {}
     by_segments = dict(data.get("by_segments") or {})
-    cfg = run.load_config()
-    todo = [m for m in segments if str(m) not in by_segments]
-    trained_space = check_env(cfg["env_id"], cfg["env_kwargs"])[1] if todo else None
-    for m in todo:
+    for m in (m for m in segments if str(m) not in by_segments):
         if data.get("not_transferable"):
             break
-        kwargs = {**cfg["env_kwargs"], "n_segments": m}
-        _, action_space = check_env(cfg["env_id"], kwargs)
-        if action_space.shape != trained_space.shape:
-            data["not_transferable"] = (
-                f"the action space changes with the length ({trained_space.shape} on "
-                f"{cfg['env_kwargs'].get('n_segments')} segments, {action_space.shape} on {m})"
-            )
+        try:
+            result = evaluate_run(run.root, episodes=episodes, n_segments=m)
+        except LengthTransferError as exc:
+            data["not_transferable"] = f"the action space changes with the length: {exc}"
             break
-        result = evaluate_run(run.root, episodes=episodes, n_segments=m)
         by_segments[str(m)] = result
         data["by_segments"] = by_segments
         write_json(data, path)  # after every length: an interrupted trial keeps the others
