@@ -10,8 +10,8 @@ from typing import Any
 
 import yaml
 
-from agents.run import load_eval_history
-from agents.sweep import load_sweep, trial_rows, write_results
+from agents.run import RunDir, load_eval_history
+from agents.sweep import load_sweep, transfer_path, trial_rows, write_results
 from benchmarks.report.common import ROOT, SWEEP_RESULTS, read_json, rel
 
 #: The sweeps of ``make results``, by name: the report's sections read these.
@@ -21,19 +21,22 @@ SWEEP_FILES = {
     "goal": ROOT / "configs" / "sweeps" / "goal.yaml",
     "terrain": ROOT / "configs" / "sweeps" / "terrain.yaml",
 }
-#: What a finished trial keeps in the repository: enough for ``snake evaluate`` on it and for
-#: every table (no checkpoints, TensorBoard or monitor logs).
-KEEP = (
-    "config.yaml",
-    "state.json",
-    "model.zip",
-    "vecnormalize.pkl",
-    "evaluations.npz",
-    "evaluations.csv",
-    "eval.json",
-    "transfer.json",
-    "baseline.json",
-)
+
+
+def kept_files(run: RunDir) -> tuple[Path, ...]:
+    """What a finished trial keeps in the repository: enough for ``snake evaluate`` on it and for
+    every table (no checkpoints, TensorBoard or monitor logs)."""
+    return (
+        run.config,
+        run.state,
+        run.model,
+        run.vecnormalize,
+        run.evaluations_npz,
+        run.evaluations_csv,
+        run.eval_json,
+        transfer_path(run),
+        run.baseline_json,
+    )
 
 
 @dataclass
@@ -123,9 +126,9 @@ def collect(
             row = {**row, "run_dir": None}
             if row["status"] == "completed":
                 target.mkdir(parents=True, exist_ok=True)
-                for keep in KEEP:
-                    if (src / keep).is_file():
-                        shutil.copy2(src / keep, target / keep)
+                for keep in kept_files(RunDir(src)):
+                    if keep.is_file():
+                        shutil.copy2(keep, target / keep.name)
                 row["run_dir"] = rel(target)
             rows.append(row)
         write_results(sweep, dest, rows)
@@ -145,12 +148,13 @@ def load(name: str, source: Path = SWEEP_RESULTS) -> SweepResult | None:
         folder = ROOT / row["run_dir"] if row.get("run_dir") else None
         t = TrialResult(row=row, folder=folder)
         if folder is not None:
-            if (folder / "config.yaml").is_file():
-                t.config = yaml.safe_load((folder / "config.yaml").read_text("utf-8")) or {}
-            t.eval = read_json(folder / "eval.json")
-            t.baseline = read_json(folder / "baseline.json")
-            t.transfer = read_json(folder / "transfer.json")
-            t.state = read_json(folder / "state.json") or {}
-            t.history = load_eval_history(folder / "evaluations.npz")
+            run = RunDir(folder)
+            if run.config.is_file():  # as recorded: not re-validated against today's code
+                t.config = yaml.safe_load(run.config.read_text("utf-8")) or {}
+            t.eval = read_json(run.eval_json)
+            t.baseline = read_json(run.baseline_json)
+            t.transfer = read_json(transfer_path(run))
+            t.state = run.read_state()
+            t.history = load_eval_history(run.evaluations_npz)
         trials.append(t)
     return SweepResult(name, data.get("sweep") or {}, data.get("provenance") or {}, trials)
