@@ -3,9 +3,11 @@
 ``SnakeEnv`` composes a :class:`~snake_env.robot.SnakeRobot` (physics), a
 :class:`~snake_env.control.Controller` (action -> joint targets) and a
 :class:`~snake_env.tasks.Task` (reward). Registered ids (``snake_env.ENV_IDS``):
-``SnakeForward-v3`` (task ``"forward"``) and ``SnakeGoal-v3`` (task ``"goal"``), and any id a
-plugin registers with :func:`snake_env.register_task`. The env names no task: the task object
-gives the observation part, the reward terms, its ``info`` entries and the termination.
+``SnakeForward-v3`` (task ``"forward"``), ``SnakeGoal-v3`` (``"goal"``), ``SnakePath-v3``
+(``"path"``), ``SnakePole-v3`` (``"climb"`` with ``shape="helix"``, ``terrain="pole"``, 12
+segments), and any id a plugin registers with :func:`snake_env.register_task`. The env names
+no task: the task object gives the observation part, the reward terms, its ``info`` entries
+and the termination.
 """
 
 from __future__ import annotations
@@ -139,10 +141,12 @@ class SnakeEnv(gym.Env, EzPickle):
     | `shape_kwargs`       | None          | family options (Bezier `degree`, modes `n_yaw`,    |
     |                      |               | `travelling` for both, ...)                        |
     | `fixed_obs_segments` | None          | resample the joint observation to this many segs  |
-    | `terrain`            | `"flat"`      | `"flat"`, `"rough"`, `"slope"`, `"stairs"` or      |
-    |                      |               | `"pegs"` (`snake_env.terrain`); seeded per reset   |
+    | `terrain`            | `"flat"`      | `"flat"`, `"rough"`, `"slope"`, `"stairs"`,        |
+    |                      |               | `"pegs"` or `"pole"` (`snake_env.terrain`; the     |
+    |                      |               | pole needs a coiled body); seeded per reset        |
     | `terrain_kwargs`     | None          | e.g. rough `amplitude` (m), slope `angle` (deg),   |
-    |                      |               | stairs `rise`/`run` (m), pegs `radius`/`spacing`   |
+    |                      |               | stairs `rise`/`run` (m), pegs `radius`/`spacing`,  |
+    |                      |               | pole `radius`/`height` (m)                         |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
 
