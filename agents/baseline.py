@@ -5,8 +5,10 @@ travelling forms of ``bezier`` and ``modes``, their default) the action is the n
 shape-parameter vector and the env advances the gait phase itself, so a constant action is a
 scripted gait. The baseline searches the constant action in ``[-1, 1]^k`` that
 maximizes the mean return of short episodes with CMA-ES (package ``cma``) under a fixed budget
-of objective evaluations, then evaluates the best one on full-length deterministic episodes
-with the same metrics and JSON schema as ``snake evaluate``.
+of objective evaluations, started at ``baseline.x0`` (default ``family``: the family's
+``starting_gait``, the centre of the box except for Bezier and modes, whose centre is a straight
+body that no small change sets moving; ``centre``; or a list), then evaluates the best one on
+full-length deterministic episodes with the same metrics and JSON schema as ``snake evaluate``.
 
 For ``joint`` and the static forms (``shape_kwargs: {travelling: false}``) a constant action is
 one frozen body shape, which cannot move the snake, so there is no scripted baseline for them.
@@ -81,6 +83,33 @@ def physical_parameters(family: Any, unit_params: np.ndarray) -> dict[str, dict[
         return None
 
 
+def search_start(spec: Any, family: Any, dim: int) -> tuple[np.ndarray, str]:
+    """Where CMA-ES starts (config ``baseline.x0``) and a note of where that came from.
+
+    Args:
+        spec: ``"family"`` (the family's :meth:`~snake_env.shapes.ShapeFamily.starting_gait`,
+            the centre for an env without one), ``"centre"`` (zeros) or a list of ``dim``
+            numbers in ``[-1, 1]``.
+        family: The env's shape family or ``None``.
+        dim: The action dimension.
+
+    Returns:
+        The start ``(dim,)`` and ``"family starting_gait"``, ``"centre"`` or ``"config"``.
+    """
+    if spec == "family" and family is not None and hasattr(family, "starting_gait"):
+        x0 = np.asarray(family.starting_gait(), dtype=float).ravel()
+        source = f"{getattr(family, 'name', 'family')} starting_gait"
+    elif spec in ("family", "centre"):
+        x0, source = np.zeros(dim), "centre"
+    else:
+        x0, source = np.asarray(spec, dtype=float).ravel(), "config"
+    if x0.shape != (dim,):
+        raise SnakeCLIError(f"baseline.x0 ({source}) has {x0.size} values, the action has {dim}")
+    if not np.all(np.abs(x0) <= 1.0):
+        raise SnakeCLIError(f"baseline.x0 ({source}) must lie in [-1, 1]")
+    return x0, source
+
+
 def check_scriptable(env: gym.Env, env_kwargs: Mapping[str, Any]) -> str | None:
     """Raise if ``env``'s action has no gait phase (no scripted gait); return the family."""
     shape = getattr(env.unwrapped, "shape", None)
@@ -145,13 +174,14 @@ def run_baseline(
             f"{env_id}: CMA-ES (package cma) needs at least 2 parameters, the action has {dim}"
         )
 
+    x0, x0_source = search_start(opts.get("x0", "family"), family, dim)
     seed = int(cfg["seed"] or 0)
     popsize = min(int(opts["popsize"] or 4 + int(3 * math.log(dim))), opts["budget"])
     popsize = max(popsize, 2)
     generations = max(1, opts["budget"] // popsize)
     search_seeds = [seed + SEARCH_SEED_OFFSET + i for i in range(opts["episodes_per_candidate"])]
     es = cma.CMAEvolutionStrategy(
-        np.zeros(dim),
+        x0,
         float(opts["sigma0"]),
         {
             "bounds": [-1.0, 1.0],
@@ -170,7 +200,7 @@ def run_baseline(
 
     t0 = time.monotonic()
     history: list[dict[str, Any]] = []
-    best_x, best_f = np.zeros(dim), -math.inf
+    best_x, best_f = x0.copy(), -math.inf
     evaluations = 0
     steps_cap = opts["episode_steps"]
     pool = None
@@ -245,7 +275,8 @@ def run_baseline(
             "optimizer": {
                 "name": "CMA-ES",
                 "package": f"cma {cma.__version__}",
-                "x0": [0.0] * dim,
+                "x0": [float(v) for v in x0],
+                "x0_source": x0_source,
                 "sigma0": float(opts["sigma0"]),
                 "bounds": [-1.0, 1.0],
                 "popsize": popsize,

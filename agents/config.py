@@ -79,6 +79,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
         "episodes_per_candidate": 2,
         "eval_episodes": 10,
         "n_workers": 2,
+        "x0": "family",
     },
     # the tuned scripted gait, benchmarks/results/scripted/forward_serpenoid.json (tuned_action)
     "init_action": [-0.3969182, -0.21329108, -0.022032434, 0.8455281],
@@ -153,6 +154,18 @@ _BASELINE_FIELDS: dict[str, _Field] = {
     "episodes_per_candidate": _Field("an integer >= 1", lambda v: _is_int(v) and v >= 1, 1),
     "eval_episodes": _Field("an integer >= 1", lambda v: _is_int(v) and v >= 1, 5),
     "n_workers": _Field("an integer >= 1", lambda v: _is_int(v) and v >= 1, 1),
+    "x0": _Field(
+        "'family', 'centre' or a list of numbers in [-1, 1]",
+        lambda v: (
+            v in ("family", "centre")
+            or (
+                isinstance(v, list | tuple)
+                and len(v) > 0
+                and all(_is_number(x) and -1.0 <= x <= 1.0 for x in v)
+            )
+        ),
+        "family",
+    ),
 }
 
 _FIELDS: dict[str, _Field] = {

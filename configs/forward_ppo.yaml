@@ -39,6 +39,7 @@ baseline:                 # `snake baseline`: CMA-ES over a constant action (scr
   episodes_per_candidate: 2
   eval_episodes: 10
   n_workers: 2
+  x0: family              # CMA-ES start: the family's starting_gait (zeros but for bezier, modes)
 # Warm start: the policy's mean action starts at the tuned scripted gait (tuned_action of
 # benchmarks/results/scripted/forward_serpenoid.json, the gait make train compares with), so
 # training learns what a constant gait cannot -- steering back to the target heading -- instead

@@ -15,6 +15,7 @@ fits; :func:`tests.test_shapes` checks it over random parameters.
 Adding a family (from any package): subclass :class:`ShapeFamily`, implement its two hooks
 :meth:`~ShapeFamily.make_params` and :meth:`~ShapeFamily.build_curve`, then call
 :func:`register_shape` (or pass ``shape="package.module:ClassName"``: no registration needed).
+The optional hook :meth:`~ShapeFamily.starting_gait` says where a scripted search starts.
 A family with ``has_phase`` names its temporal frequency ``"frequency"`` (Hz), and a
 travelling wave its waves per body ``"waves"``: the base class derives ``phase_rate`` and
 ``wave_speed`` from them.
@@ -154,6 +155,20 @@ class ShapeFamily:
             bending rates ``(B, len(s), 3)`` (about y: pitch, about z: yaw).
         """
         raise NotImplementedError
+
+    def starting_gait(self) -> ArrayF:
+        """Hook (optional): a normalized constant action that already moves the snake.
+
+        ``snake baseline`` starts its search here (config ``baseline.x0: family``, the
+        default). The base class returns the centre of the action box (zeros), which is a gait
+        for the wave families (a small frequency already moves them); a family whose centre is
+        a frozen body -- straight, with no wave to speed up, so a search started there sees no
+        change to follow -- returns a travelling wave instead.
+
+        Returns:
+            ``(k,)`` values in ``[-1, 1]``.
+        """
+        return np.zeros(self.dim)
 
     def _column(self, params: ArrayF, name: str) -> ArrayF:
         """The physical parameter ``name`` of ``params`` ``(k,)`` or ``(B, k)``, as ``(B,)``."""
@@ -358,6 +373,20 @@ class Bezier(ShapeFamily):
             out.append(Param("frequency", -1.5, 1.5, "Hz", "cycles of the period per second"))
         return tuple(out)
 
+    def starting_gait(self) -> ArrayF:
+        """Travelling: an S of odd control points offset +-0.6 sideways at 0.6 Hz (else zeros).
+
+        ``P_i`` moves ``0.6 * sin(i pi / 2)`` of its lateral bound (``+, 0, -, 0, ...``): for an
+        even degree the end tangent is parallel to the start's, so the repeated pattern does
+        not turn (degree 4, 8 segments: 0.21 BL/s). The centre is a straight, frozen body.
+        """
+        u = np.zeros(self.dim)
+        if self.travelling:
+            for i in range(1, self.degree + 1):
+                u[3 * (i - 1) + 1] = round(0.6 * np.sin(i * np.pi / 2.0), 12)
+            u[self._index["frequency"]] = 0.4
+        return u
+
     def _bezier(self, p: ArrayF) -> BezierCurve:
         cps = np.zeros((p.shape[0], self.degree + 1, 3))
         cps[:, 1:] = p[:, : 3 * self.degree].reshape(p.shape[0], self.degree, 3)
@@ -476,6 +505,18 @@ class Modes(ShapeFamily):
         if self.travelling:
             out.append(Param("frequency", -1.5, 1.5, "Hz", "cycles of the 2 L period per second"))
         return tuple(out)
+
+    def starting_gait(self) -> ArrayF:
+        """Travelling: one yaw wave per body (mode 2, or the highest) at 0.8, 0.75 Hz (else zeros).
+
+        On 8 segments this constant action moves at 0.63 BL/s; the centre of the box is a
+        straight, frozen body.
+        """
+        u = np.zeros(self.dim)
+        if self.travelling:
+            u[min(2, self.n_yaw - 1)] = 0.8
+            u[self._index["frequency"]] = 0.5
+        return u
 
     def wave_speed(self, params: ArrayF) -> ArrayF:
         """Travelling: ``frequency * 2 L`` (m/s; > 0 head to tail); static: NaN."""

@@ -714,3 +714,27 @@ def test_help_lists_the_options(command, options, capsys):
     out = capsys.readouterr().out
     for option in options:
         assert option in out, option
+
+
+def test_baseline_starts_at_the_familys_starting_gait_or_the_configs(tmp_path, capsys):
+    kwargs = {"shape": "modes", "n_segments": N_SEGMENTS, "max_episode_steps": 20}
+    cfg = validate_config(tiny_config(env_kwargs=kwargs, baseline={"episode_steps": 20}))
+    assert cfg["baseline"]["x0"] == "family"
+    probe = gym.make(ENV_ID, **kwargs)
+    family = probe.unwrapped.controller.family
+    probe.close()
+    result = run_baseline(cfg, budget=2, episodes=1, n_workers=1, verbose=False)
+    assert result["optimizer"]["x0"] == pytest.approx(list(family.starting_gait()))
+    assert result["optimizer"]["x0_source"] == "modes starting_gait"
+    cfg["baseline"]["x0"] = "centre"
+    result = run_baseline(cfg, budget=2, episodes=1, n_workers=1, verbose=False)
+    assert result["optimizer"]["x0"] == [0.0] * family.dim
+    # a start of the wrong size is one line before any episode runs
+    bad = tiny_config(env_kwargs=kwargs, baseline={"episode_steps": 20, "x0": [0.5, 0.5]})
+    config = write_config(tmp_path / "c.yaml", bad)
+    code = run_cli("baseline", config)
+    assert_one_line_error(capsys, code, "baseline", "baseline.x0 (config) has 2 values")
+    bad["baseline"]["x0"] = [2.0] * family.dim
+    config = write_config(tmp_path / "c.yaml", bad)
+    code = run_cli("baseline", config)
+    assert_one_line_error(capsys, code, "baseline", "baseline.x0")

@@ -336,3 +336,18 @@ def test_default_physics_is_converged_against_8x_the_rate():
         if row["rate"] == "1x":
             assert abs(row["speed_err"]) <= 0.05, row["shape"]
             assert abs(row["power_err"]) <= 0.10, row["shape"]
+
+
+@pytest.mark.parametrize("shape", ["bezier", "modes"])
+def test_a_frozen_centre_family_moves_from_its_starting_gait(shape):
+    # the centre of the box is a straight body: the starting gait is where a search begins
+    env = gym.make("snake_env:SnakeForward-v3", shape=shape)
+    gait = env.unwrapped.controller.family.starting_gait().astype(np.float32)
+    travelled = {}
+    for label, action in (("centre", np.zeros_like(gait)), ("gait", gait)):
+        env.reset(seed=0)
+        speeds = [env.step(action)[4]["forward_velocity"] for _ in range(60)]
+        travelled[label] = float(np.mean(speeds[20:]))
+    env.close()
+    assert abs(travelled["centre"]) < 0.01
+    assert travelled["gait"] > 0.1

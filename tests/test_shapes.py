@@ -405,3 +405,25 @@ def test_travelling_bezier_starts_as_the_bezier_and_repeats_its_bend():
         t2 = np.linspace(0.0, 1.5, 40)
         np.testing.assert_allclose(fam.curve(p, 2 * np.pi)(t2), fam.curve(p, 0.0)(t2), atol=1e-9)
         assert fam.wave_speed(p)[0] == pytest.approx(p[-1] * period)
+
+
+@pytest.mark.parametrize("case", CASES, ids=case_id)
+def test_starting_gait_is_an_action_and_a_wave_where_the_centre_is_frozen(case):
+    name, kw = case
+    fam = make_family(name, 8, 1.0, **kw)
+    u = fam.starting_gait()
+    assert u.shape == (fam.dim,) and np.all(np.abs(u) <= 1.0)
+    centre_is_frozen = name in ("bezier", "modes")
+    if not (centre_is_frozen and kw.get("travelling", True)):
+        np.testing.assert_array_equal(u, np.zeros(fam.dim))  # the base class's centre
+        return
+    if kw.get("degree", 4) < 3 or kw.get("n_yaw", 3) < 2:
+        return  # a line, one arc or one constant-curvature mode: no wave to start from
+    p = fam.from_normalized(u)
+    assert fam.wave_speed(p)[0] > 0  # travels head to tail
+    s = np.linspace(0.0, 1.0, 50)
+    pts = np.asarray(fam.curve(p, 0.0)(s)).reshape(-1, 3)
+    assert np.ptp(pts[:, 1]) > 0.05  # a bent body, not the straight centre
+    # the wave moves: a quarter cycle later the body has another shape
+    later = np.asarray(fam.curve(p, np.pi / 2)(s)).reshape(-1, 3)
+    assert np.max(np.abs(later - pts)) > 0.01
