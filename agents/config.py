@@ -42,7 +42,7 @@ DEFAULT_CONFIG_NAME = "forward_ppo"
 #: The shipped ``configs/forward_ppo.yaml``, embedded so ``snake train`` works without a file.
 #: ``tests/test_configs.py`` checks that the two stay identical.
 DEFAULT_CONFIG: dict[str, Any] = {
-    "env_id": "snake_env:SnakeForward-v3",
+    "env_id": "snake_env:SnakeForward-v4",
     "env_kwargs": {"shape": "serpenoid", "n_segments": 8},
     "algo": "PPO",
     "policy": "MlpPolicy",
@@ -82,7 +82,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
         "x0": "family",
     },
     # the tuned scripted gait, benchmarks/results/scripted/forward_serpenoid.json (tuned_action)
-    "init_action": [-0.3969182, -0.21329108, -0.022032434, 0.8455281],
+    "init_action": [-0.3082203, -0.21449637, -0.0028660425, 0.81897503],
 }
 
 _REQUIRED = object()

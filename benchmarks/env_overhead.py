@@ -106,7 +106,7 @@ def hook_cost(n: int = 50000) -> float:
 
 def measure(shape: str, n_segments: int, steps: int) -> dict:
     """Median per-env-step times of env.step, of its physics and of its robot.run."""
-    env = gym.make("snake_env:SnakeForward-v3", shape=shape, n_segments=n_segments)
+    env = gym.make("snake_env:SnakeForward-v4", shape=shape, n_segments=n_segments)
     env.reset(seed=0)
     u = env.unwrapped
     a = gait_action(env)
@@ -198,7 +198,7 @@ def main() -> None:
     print(f"target glue <= 0.10 met in {met} of {len(rows)} rows")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     meta = {
-        "env_id": "snake_env:SnakeForward-v3",
+        "env_id": "snake_env:SnakeForward-v4",
         "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "python": platform.python_version(),
         "machine": platform.machine(),

@@ -29,7 +29,7 @@ import snake_env  # noqa: F401
 from agents.episodes import summarize
 from snake_env.metrics import rollout
 
-ENV_ID = "snake_env:SnakePath-v3"
+ENV_ID = "snake_env:SnakePath-v4"
 SCRIPTED = ROOT / "results" / "scripted" / "forward_serpenoid.json"
 LOOKAHEAD = 0.75  # body lengths
 GAINS = (0.5, 1.0, 2.0)

@@ -43,7 +43,7 @@ import numpy as np
 from snake_env.env import SnakeEnv
 
 ROOT = Path(__file__).resolve().parent
-ENV_ID = "snake_env:SnakeForward-v3"
+ENV_ID = "snake_env:SnakeForward-v4"
 
 #: The tuned constant gaits of docs/RESULTS.md section 4 (physical parameters).
 GAITS = {

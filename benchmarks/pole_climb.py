@@ -1,7 +1,7 @@
 """Can a scripted helix climb SnakePole's pole? A grid of constant helix gaits, with and without it.
 
 Each gait is one constant action of the ``helix`` family (coil radius, rise per turn, roll
-frequency) on ``SnakePole-v3`` (12 segments round a pole of radius 0.05 m) for 150 steps
+frequency) on ``SnakePole-v4`` (12 segments round a pole of radius 0.05 m) for 150 steps
 (15 s) from 3 reset seeds. ``climbed`` is the COM's height above its height at reset (the
 task's ``info``); a gait climbs if it keeps gaining height, so the table gives the height at the
 end and the most reached on the way. The best gaits by their peak are run again on flat ground
@@ -27,7 +27,7 @@ from physics_convergence import ROOT, run_meta  # a sibling script
 
 import snake_env  # noqa: F401
 
-ENV_ID = "snake_env:SnakePole-v3"
+ENV_ID = "snake_env:SnakePole-v4"
 STEPS = 150
 #: Normalized actions: radius from the tightest coil up, rise per turn, roll frequency.
 RADIUS = (-1.0, -0.9, -0.75)

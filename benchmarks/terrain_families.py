@@ -1,7 +1,7 @@
 """Which shape families move on which terrain: scripted constant-action gaits, every terrain.
 
 Each family runs one constant action (a gait: every family has a phase) from 3 reset seeds for
-200 steps (20 s) on ``SnakeForward-v3`` with each terrain; the table gives the forward
+200 steps (20 s) on ``SnakeForward-v4`` with each terrain; the table gives the forward
 velocity (along the body axis at reset: uphill on the slopes, up the stairs) and the
 horizontal speed (any direction: sidewinding moves sideways), averaged from the 3rd second on.
 The gaits were set on flat ground (serpenoid: the committed ``make train`` reference, tuned on
@@ -26,7 +26,7 @@ from physics_convergence import GAITS, ROOT, run_meta  # a sibling script
 
 import snake_env  # noqa: F401
 
-ENV_ID = "snake_env:SnakeForward-v3"
+ENV_ID = "snake_env:SnakeForward-v4"
 STEPS, SKIP = 200, 20
 SCRIPTED = ROOT / "results" / "scripted" / "forward_serpenoid.json"
 

@@ -1,8 +1,8 @@
-# PPO on SnakeForward-v3 with the serpenoid gait family: the `make train` config.
+# PPO on SnakeForward-v4 with the serpenoid gait family: the `make train` config.
 # Sized so `make train` (train + evaluate + baseline) fits in 10 minutes on 2 CPU cores.
 # This file is also embedded in agents/config.py (DEFAULT_CONFIG): `snake train` without a
 # config uses it, and tests/test_configs.py checks the two are identical.
-env_id: snake_env:SnakeForward-v3
+env_id: snake_env:SnakeForward-v4
 env_kwargs:
   shape: serpenoid
   n_segments: 8
@@ -44,4 +44,4 @@ baseline:                 # `snake baseline`: CMA-ES over a constant action (scr
 # benchmarks/results/scripted/forward_serpenoid.json, the gait make train compares with), so
 # training learns what a constant gait cannot -- steering back to the target heading -- instead
 # of searching the gait from a standing start. null: stable-baselines3's own initialisation.
-init_action: [-0.3969182, -0.21329108, -0.022032434, 0.8455281]
+init_action: [-0.3082203, -0.21449637, -0.0028660425, 0.81897503]

@@ -1,9 +1,9 @@
-# PPO on SnakePath-v3 (follow a seeded path: lines, arcs, S-bends) with the serpenoid gait family.
+# PPO on SnakePath-v4 (follow a seeded path: lines, arcs, S-bends) with the serpenoid gait family.
 # Evaluation reports success_rate, lateral error (mean, max) and completion time.
 # Started at the scripted forward gait (init_action) with make train's PPO settings and a lateral
 # weight of 0.25 per m (the task's default 1.0 made every run slow down or stand still): seeds 0
 # and 1 reached the end in 80 % and 100 % of episodes (README, "SnakePath").
-env_id: snake_env:SnakePath-v3
+env_id: snake_env:SnakePath-v4
 env_kwargs:
   shape: serpenoid
   n_segments: 8
@@ -41,4 +41,4 @@ baseline:
   episodes_per_candidate: 2
   eval_episodes: 5
   n_workers: 2
-init_action: [-0.3969182, -0.21329108, -0.022032434, 0.8455281]  # the scripted forward gait
+init_action: [-0.3082203, -0.21449637, -0.0028660425, 0.81897503]  # the scripted forward gait

@@ -1,7 +1,7 @@
 """snake_env: Gymnasium snake-robot environments driven by curve-shape primitives.
 
 ``import snake_env`` registers the environments; use them as
-``gym.make("snake_env:SnakeForward-v3", shape="sidewinding")`` (the ``module:`` prefix imports
+``gym.make("snake_env:SnakeForward-v4", shape="sidewinding")`` (the ``module:`` prefix imports
 the package first, which also works inside ``SubprocVecEnv`` workers).
 
 Plugins, from your own package: a shape family is a :class:`~snake_env.shapes.ShapeFamily`
@@ -29,12 +29,12 @@ from snake_env.tasks import (
 
 __version__ = "0.1.0"
 
-register_task(ForwardTask, id="SnakeForward-v3", max_episode_steps=200)
-register_task(GoalTask, id="SnakeGoal-v3", max_episode_steps=400)
-register_task(PathTask, id="SnakePath-v3", max_episode_steps=400)
+register_task(ForwardTask, id="SnakeForward-v4", max_episode_steps=200)
+register_task(GoalTask, id="SnakeGoal-v4", max_episode_steps=400)
+register_task(PathTask, id="SnakePath-v4", max_episode_steps=400)
 register_task(
     ClimbTask,
-    id="SnakePole-v3",
+    id="SnakePole-v4",
     max_episode_steps=300,
     kwargs={"shape": "helix", "terrain": "pole", "n_segments": 12},
 )

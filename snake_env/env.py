@@ -3,8 +3,8 @@
 ``SnakeEnv`` composes a :class:`~snake_env.robot.SnakeRobot` (physics), a
 :class:`~snake_env.control.Controller` (action -> joint targets) and a
 :class:`~snake_env.tasks.Task` (reward). Registered ids (``snake_env.ENV_IDS``):
-``SnakeForward-v3`` (task ``"forward"``), ``SnakeGoal-v3`` (``"goal"``), ``SnakePath-v3``
-(``"path"``), ``SnakePole-v3`` (``"climb"`` with ``shape="helix"``, ``terrain="pole"``, 12
+``SnakeForward-v4`` (task ``"forward"``), ``SnakeGoal-v4`` (``"goal"``), ``SnakePath-v4``
+(``"path"``), ``SnakePole-v4`` (``"climb"`` with ``shape="helix"``, ``terrain="pole"``, 12
 segments), and any id a plugin registers with :func:`snake_env.register_task`. The env names
 no task: the task object gives the observation part, the reward terms, its ``info`` entries
 and the termination.
@@ -89,8 +89,9 @@ class SnakeEnv(gym.Env, EzPickle):
     snakes of other lengths.
 
     ## Rewards (every term is also in ``info``)
-    - forward: ``reward_forward = forward_weight * v`` (COM velocity along the heading, the
-      horizontal direction from the COM to the head tip at reset, m/s) and ``reward_energy =
+    - forward: ``reward_forward = forward_weight * v`` (the COM's travel over the control step
+      along the heading / dt, m/s; the heading is the horizontal direction from the COM to the
+      head tip at reset) and ``reward_energy =
       -energy_weight * power`` (``power = sum |tau * omega|``, W, averaged over the substeps).
     - goal: ``reward_progress = progress_weight * (d_prev - d) / dt``, ``reward_success =
       success_bonus`` when the head is within ``success_radius`` of the goal, and
@@ -98,10 +99,10 @@ class SnakeEnv(gym.Env, EzPickle):
 
     ``info`` also has ``forward_velocity`` (m/s), ``body_lengths_per_s``, ``power`` (W),
     ``cost_of_transport`` (``power / (m g |v|)``, ``inf`` when the snake does not move),
-    ``horizontal_speed`` (horizontal COM speed, m/s), ``slip_ratio`` (``horizontal_speed /
-    wave_speed``, with ``wave_speed`` the body-wave speed in m/s; both only for the families
-    with a travelling wave, i.e. all but rolling, joint and the static forms: the keys are
-    absent for the others
+    ``horizontal_speed`` (the COM's horizontal travel over the step / dt, m/s),
+    ``slip_ratio`` (``horizontal_speed / wave_speed``, with ``wave_speed`` the body-wave speed
+    in m/s; both only for the families with a travelling wave, i.e. all but rolling, joint
+    and the static forms: the keys are absent for the others
     rather than NaN, because Gymnasium's checker compares infos with ``==`` and NaN never
     equals itself; tools report them as NaN/null). The per-step ratio is large when the
     commanded wave nearly stops, so over an episode prefer ``mean(horizontal_speed) /
@@ -188,6 +189,16 @@ class SnakeEnv(gym.Env, EzPickle):
     5 m/s, truncates the episode with ``info["physics_blowup"] = True``.
 
     ## Version history
+    - v4 (2026-12-17): speeds are the centre of mass's travel over the control step / dt
+      (``forward_velocity``, the forward reward, ``horizontal_speed``, ``slip_ratio``), not
+      the instantaneous COM velocity after the step's last substep: the solver's velocities
+      alternate from substep to substep (rolling: 0.160 / 0.176 m/s) and include motion the
+      contacts undo, so over 20 s the sample read +1.3 % above the distance travelled per
+      second for the tuned serpenoid and +14 % for the scripted rolling gait (3 reset seeds;
+      the same at 10, 20 and 40 Hz control). The observation keeps the instantaneous
+      velocity. ``rolling``'s roll frequency is bounded by +-1.5 Hz (v3: +-1 Hz, below its
+      fastest constant gaits, ``benchmarks/rolling_limit.py``). v3 policies load and run on
+      v4 unchanged (same spaces; rolling's actions mean 1.5x the frequency).
     - v3 (2026-12-16): ground friction is the env's anisotropic Coulomb law (``friction=
       "coulomb"``; see "Physics"), the same in every direction, instead of PyBullet's, whose
       friction depended on the heading relative to the world axes (one reset seed of the
@@ -397,11 +408,18 @@ class SnakeEnv(gym.Env, EzPickle):
         return self.robot.body_length
 
     # -- observation ----------------------------------------------------------------------------
-    def _measure(self, power: float, joints: tuple[ArrayF, ArrayF] | None) -> SnakeState:
+    def _measure(
+        self,
+        power: float,
+        joints: tuple[ArrayF, ArrayF] | None,
+        previous: SnakeState | None = None,
+    ) -> SnakeState:
+        """The state after a step; ``previous`` (the state before it) gives the step velocity."""
         base = self.robot.base_pose()
         com, vel = self.robot.com_state(base, joints)
         head, rot = self.robot.head_pose(base)
-        return SnakeState(com, vel, head, rot, power, self.dt, self.robot.body_length)
+        travelled = (com - previous.com) / self.dt if previous is not None else np.zeros(3)
+        return SnakeState(com, vel, head, rot, power, self.dt, self.robot.body_length, travelled)
 
     def _resample(self, values: ArrayF) -> ArrayF:
         """Resample a per-joint profile (pitch, yaw interleaved) to the observation's length."""
@@ -510,7 +528,7 @@ class SnakeEnv(gym.Env, EzPickle):
         robot = self.robot
         power, q, dq = robot.run(*self.interp.plan(targets, self.controller.target_rate))
         self._prev_action = a
-        state = self._measure(power, (q, dq))
+        state = self._measure(power, (q, dq), self._state)
         com, vel = state.com, state.com_velocity
         # the sums are NaN or inf if any entry is (finite physical values cannot overflow)
         blown = not (
@@ -521,7 +539,7 @@ class SnakeEnv(gym.Env, EzPickle):
         self._state = state
         reward, terms = self.task.reward(state)
         v = self.task.forward_velocity(state)
-        speed = math.hypot(vel[0], vel[1])
+        speed = math.hypot(state.step_velocity[0], state.step_velocity[1])
         wave = self.controller.wave_speed()
         info: dict[str, Any] = {
             **terms,

@@ -29,7 +29,8 @@ sidewinding     horizontal amplitude [0.1, 1.0] rad, vertical amplitude [0.0, 0.
                 per body [0.5, 2.0], vertical phase offset [-pi, pi] rad, frequency
                 [-1.5, 1.5] Hz
 rolling         arc bend (total turning angle of the C) [0.5, 3.0] rad, roll frequency
-                [-1.0, 1.0] Hz
+                [-1.5, 1.5] Hz (v4; v3: [-1, 1], below the fastest roll, see
+                ``benchmarks/rolling_limit.py``)
 bezier          ``degree`` control points P_1..P_n relative to the head, each offset from the
                 straight rest position (i / n * 1.2 L, 0, 0) by [-0.25, 0.25] L in x,
                 [-0.4, 0.4] L in y, [-0.15, 0.15] L in z; travelling (default): frequency
@@ -309,7 +310,7 @@ class Rolling(ShapeFamily):
         """Parameters of the family, with bounds (see the module table)."""
         return (
             Param("bend", 0.5, 3.0, "rad", "total turning angle of the arc over the body"),
-            Param("frequency", -1.0, 1.0, "Hz", "roll frequency (theta_x0 rate / 2 pi)"),
+            Param("frequency", -1.5, 1.5, "Hz", "roll frequency (theta_x0 rate / 2 pi)"),
         )
 
     def build_curve(self, p: ArrayF, phase: ArrayF) -> Curve:

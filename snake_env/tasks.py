@@ -9,7 +9,7 @@ registering.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -32,6 +32,11 @@ class SnakeState:
     power: float  # mechanical power sum |tau * omega|, W (mean over the substeps)
     dt: float  # control period, s
     body_length: float = float("nan")  # m (constant; tasks scale their geometry by it)
+    #: COM displacement over the control step / dt (m/s; zeros at reset). Unlike the
+    #: instantaneous ``com_velocity`` it is what the body travelled: the solver's velocities
+    #: chatter from substep to substep and include motion the contacts undo (v3's
+    #: end-of-step sample read +1.4 % for serpenoid and +14 % for rolling over 20 s).
+    step_velocity: ArrayF = field(default_factory=lambda: np.zeros(3))
 
 
 def body_axis(state: SnakeState) -> ArrayF:
@@ -102,8 +107,12 @@ class Task:
         return np.zeros(0)
 
     def forward_velocity(self, state: SnakeState) -> float:
-        """Centre-of-mass velocity along the episode's heading, the initial body axis (m/s)."""
-        return float(state.com_velocity @ self.heading)
+        """Centre-of-mass travel along the episode's heading (the initial body axis) per second.
+
+        The COM displacement over the control step along the heading / dt (m/s), so an
+        episode's mean is its distance over its duration.
+        """
+        return float(state.step_velocity @ self.heading)
 
     def reward(self, state: SnakeState) -> tuple[float, dict]:
         """Reward and its terms (each term is also reported in ``info``)."""

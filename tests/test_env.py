@@ -16,12 +16,12 @@ from snake_env.env import RESET_CLEARANCE
 IDS = [f"snake_env:{i}" for i in snake_env.ENV_IDS]
 
 
-def make(env_id="snake_env:SnakeForward-v3", **kw):
+def make(env_id="snake_env:SnakeForward-v4", **kw):
     return gym.make(env_id, **kw)
 
 
 def test_ids_and_shapes_are_exported():
-    assert snake_env.ENV_IDS == ("SnakeForward-v3", "SnakeGoal-v3", "SnakePath-v3", "SnakePole-v3")
+    assert snake_env.ENV_IDS == ("SnakeForward-v4", "SnakeGoal-v4", "SnakePath-v4", "SnakePole-v4")
     assert snake_env.SHAPES == (
         "serpenoid", "sidewinding", "rolling", "bezier", "modes", "helix", "joint"
     )  # fmt: skip
@@ -34,7 +34,7 @@ ID_SHAPES = [
     (env_id, shape)
     for env_id in IDS
     for shape in snake_env.SHAPES
-    if env_id != "snake_env:SnakePole-v3" or shape == "helix"
+    if env_id != "snake_env:SnakePole-v4" or shape == "helix"
 ]
 
 
@@ -203,7 +203,7 @@ def test_unfittable_curve_keeps_the_last_targets():
 
 
 def test_goal_task_terminates_on_success():
-    env = make("snake_env:SnakeGoal-v3")
+    env = make("snake_env:SnakeGoal-v4")
     obs, info = env.reset(seed=4)
     assert info == {"is_success": False}
     task = env.unwrapped.task
@@ -274,7 +274,7 @@ def test_subproc_vec_env_children_make_the_prefixed_id():
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     venv = make_vec_env(
-        "snake_env:SnakeForward-v3",
+        "snake_env:SnakeForward-v4",
         n_envs=2,
         seed=0,
         vec_env_cls=SubprocVecEnv,
@@ -292,7 +292,7 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
     # no part of the body starts inside the ground, which would launch it (before this test:
     # up to 6 m/s upwards at 8 segments, 77 m/s at 32): the lowest point sits at the
     # clearance and the first steps only let the body settle (fall), never throw it up
-    env = gym.make("snake_env:SnakeForward-v3", shape=shape, n_segments=n_segments)
+    env = gym.make("snake_env:SnakeForward-v4", shape=shape, n_segments=n_segments)
     for seed in range(3):
         env.reset(seed=seed)
         u = env.unwrapped
@@ -310,7 +310,7 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
 
 def test_rolling_starts_with_its_arc_flat_on_the_ground():
     # the rolling phase is the head's roll: the arc lies on the ground whatever the phase
-    env = gym.make("snake_env:SnakeForward-v3", shape="rolling")
+    env = gym.make("snake_env:SnakeForward-v4", shape="rolling")
     heights = []
     for phase in (0.0, np.pi / 2, np.pi, 4.0):
         env.reset(seed=0, options={"phase": phase, "joint_noise": 0.0})
@@ -341,7 +341,7 @@ def test_default_physics_is_converged_against_8x_the_rate():
 @pytest.mark.parametrize("shape", ["bezier", "modes"])
 def test_a_frozen_centre_family_moves_from_its_starting_gait(shape):
     # the centre of the box is a straight body: the starting gait is where a search begins
-    env = gym.make("snake_env:SnakeForward-v3", shape=shape)
+    env = gym.make("snake_env:SnakeForward-v4", shape=shape)
     gait = env.unwrapped.controller.family.starting_gait().astype(np.float32)
     travelled = {}
     for label, action in (("centre", np.zeros_like(gait)), ("gait", gait)):
@@ -351,3 +351,26 @@ def test_a_frozen_centre_family_moves_from_its_starting_gait(shape):
     env.close()
     assert abs(travelled["centre"]) < 0.01
     assert travelled["gait"] > 0.1
+
+
+@pytest.mark.parametrize("shape", ["serpenoid", "rolling"])
+def test_speeds_are_the_distance_travelled_per_second(shape):
+    # v4: an episode's mean forward velocity is its displacement along the heading over its
+    # duration (v3's end-of-step velocity sample read +14 % for rolling)
+    env = gym.make("snake_env:SnakeForward-v4", shape=shape)
+    snake = env.unwrapped
+    env.reset(seed=3)
+    robot = snake.robot
+    start = np.asarray(robot.com_state(robot.base_pose(), None)[0])
+    action = np.full(env.action_space.shape, 0.5, np.float32)
+    infos = [env.step(action)[4] for _ in range(30)]
+    moved = np.asarray(robot.com_state(robot.base_pose(), None)[0]) - start
+    duration = 30 * snake.dt
+    forward = sum(i["forward_velocity"] for i in infos) * snake.dt
+    assert forward == pytest.approx(float(moved @ snake.task.heading), abs=1e-9)
+    assert abs(forward) > 0.02  # it moved, so the identity is not 0 = 0
+    # each step's horizontal speed bounds its forward velocity and adds up to the path length
+    assert all(i["horizontal_speed"] >= abs(i["forward_velocity"]) - 1e-12 for i in infos)
+    assert sum(i["horizontal_speed"] for i in infos) * snake.dt >= np.hypot(*moved[:2]) - 1e-9
+    assert duration == pytest.approx(3.0)
+    env.close()

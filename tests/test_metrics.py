@@ -49,7 +49,7 @@ def test_episode_slip_and_cost_of_transport_are_ratios_of_episode_means():
 
 
 def test_rollout_is_the_step_means_of_info_and_calls_its_hooks():
-    env = gym.make("snake_env:SnakeForward-v3", n_segments=4, max_episode_steps=12)
+    env = gym.make("snake_env:SnakeForward-v4", n_segments=4, max_episode_steps=12)
     action = np.full(env.action_space.shape, 0.3, dtype=np.float32)
     seen = []
     rec = rollout(

@@ -7,7 +7,7 @@ import pytest
 from snake_env.metrics import rollout
 from snake_env.paths import PlanarPath, random_path
 
-ID = "snake_env:SnakePath-v3"
+ID = "snake_env:SnakePath-v4"
 #: The make-train scripted serpenoid (amplitude 0.37 rad, 1.09 waves, 1.27 Hz), turn 0.
 GAIT = np.array([-0.407, -0.213, 0.0, 0.847])
 

@@ -10,7 +10,7 @@ from snake_env import render as look
 SERPENOID = np.array([0.0, -0.3, 0.0, 0.6], np.float32)
 
 
-def _env(env_id="SnakeForward-v3", **kwargs):
+def _env(env_id="SnakeForward-v4", **kwargs):
     return gym.make(f"snake_env:{env_id}", **kwargs)
 
 
@@ -61,7 +61,7 @@ def test_frame_shows_the_grid_the_head_and_the_trail():
 
 
 def test_goal_marker_is_drawn_where_the_goal_is():
-    env = _env("SnakeGoal-v3", render_mode="rgb_array", camera="top")
+    env = _env("SnakeGoal-v4", render_mode="rgb_array", camera="top")
     env.reset(seed=0)
     goal = env.unwrapped.task.goal
     view, proj = _view(env)
@@ -73,7 +73,7 @@ def test_goal_marker_is_drawn_where_the_goal_is():
     assert red > green + 60 and red > blue + 60, patch.mean(axis=0)
 
 
-@pytest.mark.parametrize("env_id", ["SnakeForward-v3", "SnakeGoal-v3"])
+@pytest.mark.parametrize("env_id", ["SnakeForward-v4", "SnakeGoal-v4"])
 def test_rendering_does_not_change_the_rollout(env_id):
     obs = []
     for mode in (None, "rgb_array"):
@@ -106,7 +106,7 @@ import gymnasium as gym
 import numpy as np
 import snake_env  # noqa: F401
 
-env = gym.make("snake_env:SnakeGoal-v3", render_mode="human")
+env = gym.make("snake_env:SnakeGoal-v4", render_mode="human")
 obs, _ = env.reset(seed=0)
 for _ in range(5):
     obs, reward, term, trunc, info = env.step(env.action_space.sample())

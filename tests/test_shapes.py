@@ -116,7 +116,7 @@ def test_bounds_are_documented_values():
     roll = make_family("rolling", 8, 1.0)
     assert {p.name: (p.low, p.high) for p in roll.params} == {
         "bend": (0.5, 3.0),
-        "frequency": (-1.0, 1.0),
+        "frequency": (-1.5, 1.5),
     }
 
 

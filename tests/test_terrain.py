@@ -7,8 +7,8 @@ from checkers import assert_both_checkers_pass
 
 from snake_env.terrain import TERRAINS, make_terrain
 
-ID = "snake_env:SnakeForward-v3"
-POLE_ID = "snake_env:SnakePole-v3"  # the pole needs a coiled body: SnakePole's helix family
+ID = "snake_env:SnakeForward-v4"
+POLE_ID = "snake_env:SnakePole-v4"  # the pole needs a coiled body: SnakePole's helix family
 GAIT = np.array([-0.407, -0.213, 0.0, 0.847])  # the tuned scripted serpenoid, turn 0
 COIL = np.array([-0.9, -0.7, 0.2])  # a tight helix rolling slowly
 

@@ -138,7 +138,7 @@ def section(
         )
     out += [
         "- **Physics.** Anisotropic Coulomb ground friction, 0.3 across the body and 0.03 "
-        "along it at any heading (SnakeForward-v3's default, `friction_ratio` 10: like passive "
+        "along it at any heading (SnakeForward-v4's default, `friction_ratio` 10: like passive "
         "wheels, which makes undulation efficient); absolute speeds depend on it and are not "
         "those of a real snake on real ground.",
         "",
