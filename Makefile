@@ -59,8 +59,8 @@ tune-gait: $(STAMP)
 # e.g. `--address auto` (a Ray cluster) or `--max-concurrent 1`.
 SWEEPS ?= runs/sweeps
 results: $(STAMP)
-	for s in scripted families goal terrain; do $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --check > /dev/null || exit 1; done
-	for s in scripted families goal terrain; do \
+	for s in scripted default_seeds families goal terrain; do $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --check > /dev/null || exit 1; done
+	for s in scripted default_seeds families goal terrain; do \
 	    $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --storage $(SWEEPS) $(SNAKE_SWEEP_ARGS) || exit 1; done
 	$(PY) -m benchmarks.report all --storage $(SWEEPS)
 

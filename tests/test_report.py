@@ -30,7 +30,7 @@ def committed(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("report")
     baseline = {"budget": 4, "popsize": 2, "episode_steps": 16, "episodes_per_candidate": 1,
                 "eval_episodes": 1}  # fmt: skip
-    goal = tiny_config(env_id="snake_env:SnakeGoal-v3")
+    goal = tiny_config(env_id="snake_env:SnakeGoal-v4")
     files = {
         "families": _sweep_file(
             tmp, "families", TINY, grid={"seed": [0], "env_kwargs.shape": ["serpenoid", "joint"]},
@@ -41,6 +41,7 @@ def committed(tmp_path_factory):
             grid={"env_kwargs.shape": ["serpenoid", "rolling"]},
         ),
         "goal": _sweep_file(tmp, "goal", goal, grid={"seed": [0, 1]}),
+        "default_seeds": _sweep_file(tmp, "default_seeds", TINY, grid={"seed": [0, 1]}),
         "terrain": _sweep_file(
             tmp, "terrain", TINY, grid={"env_kwargs.terrain": ["rough"],
                                         "env_kwargs.shape": ["serpenoid"]},
@@ -50,13 +51,17 @@ def committed(tmp_path_factory):
     for name, path in files.items():
         sweep = load_sweep(path)
         # the last scripted and goal trials stay unrun: the report must say so
-        todo = sweep.trials if name in ("families", "terrain") else sweep.trials[:1]
+        todo = (
+            sweep.trials if name in ("families", "terrain", "default_seeds") else sweep.trials[:1]
+        )
         for t in todo:
             run_trial(t.config, str(sweep.run_dir(storage, t)), sweep.episodes,
                       run_kind=sweep.run, transfer=sweep.transfer)  # fmt: skip
     dest = tmp / "committed"
     written = collect(storage, dest, files=files)
-    assert [p.parent.name for p in written] == ["families", "scripted", "goal", "terrain"]
+    assert [p.parent.name for p in written] == [
+        "families", "scripted", "goal", "default_seeds", "terrain"
+    ]  # fmt: skip
     return storage, dest, files
 
 
@@ -116,7 +121,29 @@ def test_the_report_shows_every_finished_trial_and_lists_the_rest(committed, tmp
     sec8 = text.split("## 8.")[1].split("## 9.")[0].splitlines()
     line = next(x for x in sec8 if x.startswith("| serpenoid | ") and "1 seed" in x)
     assert f"{fmt(rough)} (1 seed)" in line
-    assert "`snake_env:SnakeForward-v3`" in text and "`snake_env:SnakeGoal-v3`" in text
+    assert "`snake_env:SnakeForward-v4`" in text and "`snake_env:SnakeGoal-v4`" in text
+
+
+def test_section_0_is_the_default_seeds_sweep_against_the_scripted_gait(committed, tmp_path):
+    from benchmarks.report.default_seeds import from_sweep, section
+
+    _, dest, _ = committed
+    gait_file = load("scripted", dest).done()[0].folder / "baseline.json"
+    data = from_sweep(dest, gait_file)
+    gait = json.loads(gait_file.read_text())
+    trials = load("default_seeds", dest).done()
+    assert [r["seed"] for r in data["runs"]] == [0, 1]
+    for run, t in zip(data["runs"], trials, strict=True):
+        per = [e["metrics"]["forward_velocity"] for e in t.eval["per_episode"]]
+        assert run["per_episode"] == per and run["forward_velocity"] == t.eval["forward_velocity"]
+        assert run["mean_ratio"] == pytest.approx(
+            t.eval["forward_velocity"] / gait["forward_velocity"]
+        )
+    assert data["scripted"]["forward_velocity"] == gait["forward_velocity"]
+    # without the sweep, the section reads the seed file it is given
+    lines = section(tmp_path / "absent.json", source=tmp_path)
+    assert any("is not there" in x for x in lines)
+    assert from_sweep(tmp_path, gait_file) is None
 
 
 def test_one_gif_per_family_shows_its_fastest_seed(committed, tmp_path):

@@ -17,6 +17,7 @@ from benchmarks.report.common import ROOT, SWEEP_RESULTS, read_json, rel
 #: The sweeps of ``make results``, by name: the report's sections read these.
 SWEEP_FILES = {
     "scripted": ROOT / "configs" / "sweeps" / "scripted.yaml",
+    "default_seeds": ROOT / "configs" / "sweeps" / "default_seeds.yaml",
     "families": ROOT / "configs" / "sweeps" / "families.yaml",
     "goal": ROOT / "configs" / "sweeps" / "goal.yaml",
     "terrain": ROOT / "configs" / "sweeps" / "terrain.yaml",

@@ -59,7 +59,7 @@ def build(source: Path = SWEEP_RESULTS, fig_dir: Path = FIGURES) -> str:
     fam, scr, gol = loaded["families"], loaded["scripted"], loaded["goal"]
     lines = [
         *_header(sweeps, source),
-        *default_seeds.section(),
+        *default_seeds.section(source=source),
         *paper.section(),
         *env_cost.section(fam),
         *learning.section(fam, fig_dir),
