@@ -8,12 +8,21 @@ into mappings: ``env_kwargs.shape``, ``algo_kwargs.learning_rate``)::
     grid:
       seed: [0, 1, 2]
       env_kwargs.shape: [serpenoid, bezier, joint]
+      # a "case" axis: each entry sets several keys together (its first value names the trial)
+      # start:
+      #   - {init_action: null, algo_kwargs.learning_rate: 0.001}
+      #   - {init_action: gaits/serpenoid.json, algo_kwargs.learning_rate: 0.0003}
     overrides:
       total_timesteps: 100000
     episodes: 10                        # final evaluation episodes (default: 10)
     transfer:                           # optional: the same episodes on other snake lengths
       n_segments: [5, 12, 16]
     run: train                          # or baseline: tune a scripted gait (snake baseline)
+
+A grid key whose values are mappings is a **case axis**: each case sets several config keys
+together (for instance each shape family with its own ``init_action``), and its first value
+names the trial. An ``init_action`` file (a ``snake baseline`` JSON) is read when the sweep is
+loaded: each trial's config holds the action itself.
 
 Every grid point is one trial: the same training code as ``snake train`` (:func:`agents.train.
 train`) into its own run folder ``<storage>/<name>/trials/<trial>/`` (so ``snake evaluate``,
@@ -192,7 +201,8 @@ def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
     overrides = raw.get("overrides") or {}
     if not isinstance(overrides, Mapping) or not all(isinstance(k, str) for k in overrides):
         raise ConfigError(f"{src}: 'overrides' must map config keys to values")
-    both = sorted(set(grid) & set(overrides))
+    set_by = _keys_set_by_grid(grid, src)
+    both = sorted(set(set_by) & set(overrides))
     if both:
         raise ConfigError(f"{src}: {both[0]!r} is both in 'grid' and in 'overrides'")
     episodes = raw.get("episodes", 10)
@@ -209,8 +219,14 @@ def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
     trials = []
     keys = list(grid)
     for index, combo in enumerate(itertools.product(*(grid[k] for k in keys))):
-        values = dict(zip(keys, combo, strict=True))
-        tname = trial_name(index, values)
+        labels = {
+            k: _case_label(v) if isinstance(v, Mapping) else v
+            for k, v in zip(keys, combo, strict=True)
+        }
+        values: dict[str, Any] = {}
+        for key, value in zip(keys, combo, strict=True):
+            values.update(dict(value) if isinstance(value, Mapping) else {key: value})
+        tname = trial_name(index, labels)
         cfg = copy.deepcopy(base_cfg)
         for key, value in {**overrides, **values}.items():
             set_dotted(cfg, key, value, f"{src}, trial {tname}")
@@ -227,11 +243,47 @@ def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
                     spaces[env] = check_env(t.config["env_id"], t.config["env_kwargs"])[1]
                     if run == "baseline":  # the gait depends on the env alone
                         _check_scriptable(t.config)
-                resolve_init_action(t.config, spaces[env])
+                action = resolve_init_action(t.config, spaces[env])
+                if isinstance(t.config.get("init_action"), str) and action is not None:
+                    # the trial's config holds the action itself: a trial runs in a Ray worker
+                    # whose folder is not this one, and its config.yaml says what it started at
+                    t.config["init_action"] = [float(a) for a in action.ravel()]
             except (ConfigError, SnakeCLIError) as exc:
                 raise ConfigError(f"{src}, trial {t.name}: {exc}") from None
     return Sweep(name, path, base or "(embedded default)", dict(grid), dict(overrides),
                  episodes, trials, run, transfer)  # fmt: skip
+
+
+def _keys_set_by_grid(grid: Mapping[str, list[Any]], src: str) -> dict[str, str]:
+    """Config key -> grid axis setting it; a case axis (a list of mappings) sets several.
+
+    Raises:
+        ConfigError: An axis mixes mappings and plain values, a case is empty or has a key
+            that is not a string, or two axes set the same key.
+    """
+    out: dict[str, str] = {}
+    for axis, values in grid.items():
+        cases = [isinstance(v, Mapping) for v in values]
+        if any(cases) and not all(cases):
+            raise ConfigError(f"{src}: grid key {axis!r} mixes mappings (cases) and values")
+        keys = {axis}
+        if all(cases):
+            for case in values:
+                if not case or not all(isinstance(k, str) and k for k in case):
+                    raise ConfigError(
+                        f"{src}: grid key {axis!r}: every case must map config keys to values"
+                    )
+            keys = {k for case in values for k in case}
+        for key in sorted(keys):
+            if key in out:
+                raise ConfigError(f"{src}: {key!r} is set by grid keys {out[key]!r} and {axis!r}")
+            out[key] = axis
+    return out
+
+
+def _case_label(case: Mapping[str, Any]) -> Any:
+    """A case's part of the trial name: its first value (``shape=bezier``)."""
+    return next(iter(case.values()))
 
 
 def _positive_int(value: Any) -> bool:

@@ -49,6 +49,33 @@ def test_a_grid_becomes_one_validated_config_per_point(tmp_path):
     assert sweep.trials[0].config["env_kwargs"]["shape"] == "serpenoid"  # no shared state
 
 
+def test_a_case_axis_sets_several_keys_together(tmp_path):
+    # each family starts at its own gait: a case sets the shape and the init_action together
+    gait = tmp_path / "gait.json"
+    gait.write_text(json.dumps({"tuned_action": [0.1, 0.2, 0.3, 0.4, 0.5]}), encoding="utf-8")
+    cases = [
+        {"env_kwargs.shape": "serpenoid", "init_action": [0.0, 0.0, 0.0, 0.5]},
+        {"env_kwargs.shape": "sidewinding", "init_action": str(gait)},
+    ]
+    sweep = load_sweep(write_sweep(tmp_path, grid={"seed": [0, 1], "family": cases}))
+    assert [t.name for t in sweep.trials] == [
+        "000_seed=0_family=serpenoid",
+        "001_seed=0_family=sidewinding",
+        "002_seed=1_family=serpenoid",
+        "003_seed=1_family=sidewinding",
+    ]
+    side = sweep.trials[3]
+    assert side.values == {"seed": 1, "env_kwargs.shape": "sidewinding", "init_action": str(gait)}
+    assert side.config["env_kwargs"]["shape"] == "sidewinding" and side.config["seed"] == 1
+    # a gait file is read once, here: the trial's config holds the action (float32 values)
+    assert side.config["init_action"] == pytest.approx([0.1, 0.2, 0.3, 0.4, 0.5])
+    assert sweep.trials[0].config["init_action"] == [0.0, 0.0, 0.0, 0.5]
+    # rows carry every key a case set, and the manifest the cases as written
+    rows = trial_rows(sweep, tmp_path / "storage")
+    assert rows[1]["env_kwargs.shape"] == "sidewinding" and rows[1]["init_action"] == str(gait)
+    assert sweep.grid["family"] == cases
+
+
 @pytest.mark.parametrize(
     ("fields", "message"),
     [
@@ -71,6 +98,13 @@ def test_a_grid_becomes_one_validated_config_per_point(tmp_path):
         ({"grid": {"env_kwargs.shape": ["nope"]}}, "trial 000_shape=nope"),
         ({"grid": {"algo_kwargs.n_stepz": [8]}}, "n_stepz"),
         ({"episodes": 0}, "'episodes' must be an integer >= 1"),
+        ({"grid": {"start": [{"seed": 0}, 5]}}, "grid key 'start' mixes mappings (cases)"),
+        ({"grid": {"start": [{}]}}, "every case must map config keys to values"),
+        ({"grid": {"seed": [0], "start": [{"seed": 1}]}}, "'seed' is set by grid keys"),
+        (
+            {"grid": {"start": [{"seed": 1}]}, "overrides": {"seed": 2}},
+            "'seed' is both in 'grid' and in 'overrides'",
+        ),
         (  # a serpenoid warm start does not fit sidewinding's five parameters
             {
                 "grid": {"env_kwargs.shape": ["serpenoid", "sidewinding"]},
