@@ -192,13 +192,13 @@ class SnakeEnv(gym.Env, EzPickle):
     - v4 (2026-12-17): speeds are the centre of mass's travel over the control step / dt
       (``forward_velocity``, the forward reward, ``horizontal_speed``, ``slip_ratio``), not
       the instantaneous COM velocity after the step's last substep: the solver's velocities
-      alternate from substep to substep (rolling: 0.160 / 0.176 m/s) and include motion the
-      contacts undo, so over 20 s the sample read +1.3 % above the distance travelled per
-      second for the tuned serpenoid and +14 % for the scripted rolling gait (3 reset seeds;
+      alternate from substep to substep (rolling: 0.16 / 0.18 m/s) and include motion the
+      contacts undo, so over 20 s the sample read +1.6 % above the distance travelled per
+      second for the tuned serpenoid and +12-14 % for the scripted rolling gait (3 reset seeds;
       the same at 10, 20 and 40 Hz control). The observation keeps the instantaneous
       velocity. ``rolling``'s roll frequency is bounded by +-1.5 Hz (v3: +-1 Hz, below its
-      fastest constant gaits, ``benchmarks/rolling_limit.py``). v3 policies load and run on
-      v4 unchanged (same spaces; rolling's actions mean 1.5x the frequency).
+      fastest constant gaits, ``benchmarks/rolling_limit.py``). Spaces are unchanged (a
+      rolling action now means 1.5x the frequency); v3 ids are no longer registered.
     - v3 (2026-12-16): ground friction is the env's anisotropic Coulomb law (``friction=
       "coulomb"``; see "Physics"), the same in every direction, instead of PyBullet's, whose
       friction depended on the heading relative to the world axes (one reset seed of the

@@ -35,7 +35,7 @@ class SnakeState:
     #: COM displacement over the control step / dt (m/s; zeros at reset). Unlike the
     #: instantaneous ``com_velocity`` it is what the body travelled: the solver's velocities
     #: chatter from substep to substep and include motion the contacts undo (v3's
-    #: end-of-step sample read +1.4 % for serpenoid and +14 % for rolling over 20 s).
+    #: end-of-step sample read +1.6 % for serpenoid and +12-14 % for rolling over 20 s).
     step_velocity: ArrayF = field(default_factory=lambda: np.zeros(3))
 
 
