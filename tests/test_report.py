@@ -36,6 +36,13 @@ def committed(tmp_path_factory):
             tmp, "families", TINY, grid={"seed": [0], "env_kwargs.shape": ["serpenoid", "joint"]},
             transfer={"n_segments": [3]},
         ),
+        "families_warm": _sweep_file(
+            tmp, "families_warm", TINY, transfer={"n_segments": [3]},
+            grid={"seed": [0], "family": [
+                {"env_kwargs.shape": "serpenoid", "init_action": [0.0, 0.0, 0.0, 0.5]},
+                {"env_kwargs.shape": "joint", "init_action": None},
+            ]},
+        ),
         "scripted": _sweep_file(
             tmp, "scripted", {**TINY, "baseline": baseline}, run="baseline",
             grid={"env_kwargs.shape": ["serpenoid", "rolling"]},
@@ -51,16 +58,15 @@ def committed(tmp_path_factory):
     for name, path in files.items():
         sweep = load_sweep(path)
         # the last scripted and goal trials stay unrun: the report must say so
-        todo = (
-            sweep.trials if name in ("families", "terrain", "default_seeds") else sweep.trials[:1]
-        )
+        full = ("families", "families_warm", "terrain", "default_seeds")
+        todo = sweep.trials if name in full else sweep.trials[:1]
         for t in todo:
             run_trial(t.config, str(sweep.run_dir(storage, t)), sweep.episodes,
                       run_kind=sweep.run, transfer=sweep.transfer)  # fmt: skip
     dest = tmp / "committed"
     written = collect(storage, dest, files=files)
     assert [p.parent.name for p in written] == [
-        "families", "scripted", "goal", "default_seeds", "terrain"
+        "families", "families_warm", "scripted", "goal", "default_seeds", "terrain"
     ]  # fmt: skip
     return storage, dest, files
 
@@ -86,8 +92,14 @@ def test_collect_keeps_the_policy_and_results_but_not_checkpoints(committed):
 def test_the_report_shows_every_finished_trial_and_lists_the_rest(committed, tmp_path):
     _, dest, _ = committed
     text = writer.build(dest, tmp_path / "figs")
-    fam, scr, goal = (load(n, dest) for n in ("families", "scripted", "goal"))
+    fam, scr, goal = (load(n, dest) for n in ("families_warm", "scripted", "goal"))
     serp, joint = fam.done()
+    # the report is built on the warm-started sweep; SB3's start follows as section 3b
+    assert "## 3. Learning: every action space from each family's scripted gait" in text
+    sb3 = load("families", dest).done()[0]
+    part_3b = text.split("### 3b. The same action spaces from SB3's start")[1].split("## 4.")[0]
+    assert f"| {sb3.name} | {fmt(sb3.eval['mean_return'])} |" in part_3b
+    assert serp.config["init_action"] == [0.0, 0.0, 0.0, 0.5] and sb3.config["init_action"] is None
     # section 3: the per-seed row carries the trial's own evaluation
     row = next(line for line in text.splitlines() if line.startswith(f"| {serp.name} | "))
     assert f"| {fmt(serp.eval['body_lengths_per_s'])} |" in row
@@ -151,7 +163,7 @@ def test_one_gif_per_family_shows_its_fastest_seed(committed, tmp_path):
 
     _, dest, _ = committed
     index = make_gifs(dest, tmp_path)
-    fam = load("families", dest)
+    fam = load("families_warm", dest)  # the sweep the report is built on
     assert set(index) == {"serpenoid", "joint"}
     for family, trials in fam.by_family().items():
         best = max(trials, key=lambda t: t.eval["body_lengths_per_s"])

@@ -19,6 +19,7 @@ SWEEP_FILES = {
     "scripted": ROOT / "configs" / "sweeps" / "scripted.yaml",
     "default_seeds": ROOT / "configs" / "sweeps" / "default_seeds.yaml",
     "families": ROOT / "configs" / "sweeps" / "families.yaml",
+    "families_warm": ROOT / "configs" / "sweeps" / "families_warm.yaml",
     "goal": ROOT / "configs" / "sweeps" / "goal.yaml",
     "terrain": ROOT / "configs" / "sweeps" / "terrain.yaml",
 }

@@ -24,7 +24,7 @@ INDEX = "learned_gifs.json"
 
 def make_gifs(source: Path = SWEEP_RESULTS, fig_dir: Path = FIGURES) -> dict[str, dict]:
     """Write the GIFs and their index; return the index (family -> what the GIF shows)."""
-    families = load("families", source)
+    families = load("families_warm", source) or load("families", source)
     index: dict[str, dict] = {}
     for family, trials in (families.by_family() if families else {}).items():
         best = max(trials, key=lambda t: t.result["body_lengths_per_s"])

@@ -1,4 +1,9 @@
-"""Section 3: every action space learning SnakeForward from SB3's start (the families sweep)."""
+"""Section 3: every action space learning SnakeForward (the families sweeps).
+
+The main table is the learning sweep the report is built on (``families_warm``: each family
+from its scripted gait, when collected; else ``families``); ``families`` (SB3's start) then
+follows as a second table with the same columns.
+"""
 
 from __future__ import annotations
 
@@ -24,10 +29,25 @@ SEEDS_NEEDED = 4
 
 
 def planned(sweep: SweepResult) -> tuple[list[str], list[int]]:
-    """The action spaces and seeds the sweep file lists."""
+    """The action spaces and seeds the sweep file lists (a case axis may set the shape)."""
     grid = sweep.sweep.get("grid") or {}
-    families = grid.get("env_kwargs.shape") or sorted({t.family for t in sweep.trials})
+    families = list(grid.get("env_kwargs.shape") or [])
+    for values in grid.values():
+        families += [v["env_kwargs.shape"] for v in values if isinstance(v, dict) and
+                     "env_kwargs.shape" in v]  # fmt: skip
+    families = families or sorted({t.family for t in sweep.trials})
     return [f for f in FAMILIES if f in families], list(grid.get("seed") or [])
+
+
+def start_label(sweep: SweepResult) -> str:
+    """Where the sweep's policies start: SB3's initialisation or the family's scripted gait."""
+    grid = sweep.sweep.get("grid") or {}
+    cases = [v for values in grid.values() for v in values if isinstance(v, dict)]
+    warm = any(c.get("init_action") is not None for c in cases)
+    warm = warm or (sweep.sweep.get("overrides") or {}).get("init_action") is not None
+    if warm or any((t.config or {}).get("init_action") is not None for t in sweep.done()):
+        return "from each family's scripted gait where it has one"
+    return "from SB3's start"
 
 
 def speed(t: TrialResult) -> float | None:
@@ -83,18 +103,25 @@ def setup_line(sweep: SweepResult) -> str:
     )
 
 
-def section(families: SweepResult | None, fig_dir: Path) -> list[str]:
-    """Section 3 of the report."""
-    out = ["## 3. Learning: every action space from SB3's start (issue 11, item 3)", ""]
+def section(
+    families: SweepResult | None,
+    fig_dir: Path,
+    heading: str | None = None,
+    fig_name: str = "results_learning_curves.png",
+) -> list[str]:
+    """Section 3 of the report (``heading`` for a second learning sweep's table)."""
     if families is None:
+        out = ["## 3. Learning: every action space (issue 11, item 3)", ""]
         return [*out, "The families sweep has not been collected yet (`make results`).", ""]
+    start = start_label(families)
+    out = [heading or f"## 3. Learning: every action space {start} (issue 11, item 3)", ""]
     names, seeds = planned(families)
     by_family = families.by_family()
     out += [setup_line(families), ""]
-    fig = fig_dir / "results_learning_curves.png"
+    fig = fig_dir / fig_name
     title = (
-        "PPO on SnakeForward, one config for every action space: mean over seeds, band min-max "
-        f"(dashed: {LEARN_BAR} BL/s)"
+        f"PPO on SnakeForward, one config for every action space, {start}: mean over seeds, "
+        f"band min-max (dashed: {LEARN_BAR} BL/s)"
     )
     if figures.learning_curves(by_family, fig, title, LEARN_BAR):
         out += [f"![learning curves](figures/{fig.name})", ""]

@@ -56,13 +56,27 @@ def build(source: Path = SWEEP_RESULTS, fig_dir: Path = FIGURES) -> str:
     """The text of ``docs/RESULTS.md`` from the sweeps in ``source`` (figures into ``fig_dir``)."""
     loaded = {name: load(name, source) for name in SWEEP_FILES}
     sweeps = [s for s in loaded.values() if s is not None]
-    fam, scr, gol = loaded["families"], loaded["scripted"], loaded["goal"]
+    scr, gol = loaded["scripted"], loaded["goal"]
+    # the learning sweep the sections are built on: each family from its scripted gait when
+    # that sweep is there; SB3's start (families) follows it as a second table
+    fam = loaded["families_warm"] or loaded["families"]
+    second = loaded["families"] if loaded["families_warm"] is not None else None
     lines = [
         *_header(sweeps, source),
         *default_seeds.section(source=source),
         *paper.section(),
         *env_cost.section(fam),
         *learning.section(fam, fig_dir),
+        *(
+            learning.section(
+                second,
+                fig_dir,
+                heading=f"### 3b. The same action spaces {learning.start_label(second)}",
+                fig_name="results_learning_curves_sb3.png",
+            )
+            if second is not None
+            else []
+        ),
         *scripted.section(scr, fam),
         *transfer.section(fam, fig_dir),
         *goal.section(gol),

@@ -1,17 +1,17 @@
-# Issue 11, item 3: every action space with the same PPO settings, 5 seeds, 200k steps.
-# One trial is one CPU; 30 trials take ~11 h on 2 cores -- run it on a cluster with --address.
-# Seed-major (trials run in grid order): every family's seed 0 comes first, so a partial sweep
-# already shows each family.
+# Issue 11, item 3, for comparison with families_warm.yaml: the shape families learning from
+# SB3's initialisation (mean action 0: the centre of each family's box, a standing or straight
+# snake) instead of from their scripted gait, seed 0, 200k steps (item 3's most). Joint space
+# starts there in families_warm too. Each policy is also evaluated on 5, 12 and 16 segments.
 name: families
 base: configs/forward_ppo.yaml
 grid:
-  seed: [0, 1, 2, 3, 4]
-  env_kwargs.shape: [serpenoid, sidewinding, rolling, bezier, modes, joint]
+  seed: [0]
+  env_kwargs.shape: [serpenoid, sidewinding, rolling, bezier, modes]
 overrides:
   total_timesteps: 200000
   init_action: null   # from SB3's initialisation: the base's warm start is serpenoid's gait
   eval_freq: 16384
   checkpoint_freq: 16384
 episodes: 10
-transfer:             # each policy also on other snake lengths (joint space cannot: its size changes)
+transfer:             # each policy also on other snake lengths
   n_segments: [5, 12, 16]
