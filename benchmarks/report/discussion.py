@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
-from benchmarks.report.common import LABEL, LEARN_BAR, X, fmt, stats
+from benchmarks.report.common import LABEL, LEARN_BAR, RESULTS, X, fmt, read_json, rel, stats
 from benchmarks.report.data import SweepResult
 from benchmarks.report.learning import SEEDS_NEEDED, planned, speed
 from benchmarks.report.scripted import scripted_by_family
 from benchmarks.report.transfer import kept
+
+#: The rolling-speed benchmark (``benchmarks/rolling_limit.py``).
+ROLLING_LIMIT = RESULTS / "rolling_limit.json"
 
 
 def _learning(families: SweepResult) -> list[str]:
@@ -35,6 +38,17 @@ def _learning(families: SweepResult) -> list[str]:
         + (f"**Not met: {', '.join(failed)}.** " if failed else "")
         + (f"Still open (seeds to run): {', '.join(open_)}." if open_ else "")
     )
+    limit = read_json(ROLLING_LIMIT)
+    if "rolling" in names and limit and limit.get("best"):
+        best = limit["best"]
+        reach = "below" if best["body_lengths_per_s"] < LEARN_BAR else "above"
+        out.append(
+            f"- **Rolling's ceiling.** The fastest constant rolling gait with the frequency bound "
+            f"lifted to {limit.get('wide_bound'):g} Hz makes {fmt(best['body_lengths_per_s'])} "
+            f"BL/s (bend {best['bend']:g} rad at {best['frequency']:g} Hz; "
+            f"`{rel(ROLLING_LIMIT)}`), {reach} the bar: a rolling body moves at most at its "
+            "modules' surface speed, and past 1.5 Hz the joints stop following the arc."
+        )
     speeds = {f: stats([speed(t) for t in by[f]]) for f in names if f in by}
     if "joint" in speeds and len(speeds) > 1:
         j = speeds["joint"]
