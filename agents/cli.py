@@ -95,6 +95,12 @@ def _build_parser() -> argparse.ArgumentParser:
         "--n-envs", type=_positive_int, metavar="K", help="parallel environments (overrides n_envs)"
     )
     train.add_argument(
+        "--init-action",
+        metavar="GAIT",
+        help="start the policy at the tuned_action of this snake baseline JSON, or 'none' for "
+        "stable-baselines3's initialisation (overrides init_action)",
+    )
+    train.add_argument(
         "--overwrite",
         action="store_true",
         help="delete the artifacts of a previous run in RUN_DIR and start over",
@@ -358,6 +364,7 @@ def _cmd_train(args: argparse.Namespace, command: Sequence[str]) -> int:
             ("--run-dir", args.run_dir),
             ("--seed", args.seed),
             ("--n-envs", args.n_envs),
+            ("--init-action", args.init_action),
             ("--overwrite", args.overwrite or None),
         ):
             if value is not None:
@@ -369,6 +376,11 @@ def _cmd_train(args: argparse.Namespace, command: Sequence[str]) -> int:
         )
     cfg, name = _load_cfg(args.config)
     cfg = _apply_overrides(cfg, total_timesteps=args.timesteps, seed=args.seed, n_envs=args.n_envs)
+    if args.init_action is not None:
+        from agents.config import validate_config
+
+        start = None if args.init_action.strip().lower() == "none" else args.init_action
+        cfg = validate_config({**cfg, "init_action": start}, source="command line")
     run_dir = args.run_dir if args.run_dir is not None else Path("runs") / name
     return train.train(
         cfg, run_dir, command, overwrite=args.overwrite, progress=progress, verbose=verbose

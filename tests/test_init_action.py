@@ -105,3 +105,29 @@ def test_a_bad_init_action_is_a_one_line_error_before_training(tmp_path, value, 
 def test_the_config_check_rejects_init_actions_outside_the_box_or_of_wrong_type(value):
     with pytest.raises(ConfigError, match="init_action"):
         validate_config(tiny_config(init_action=value))
+
+
+def test_snake_train_init_action_flag_sets_or_clears_the_start(tmp_path, capsys):
+    import yaml
+
+    from agents.cli import main
+
+    gait = tmp_path / "gait.json"
+    gait.write_text(json.dumps({"tuned_action": START}))
+    config = tmp_path / "c.yaml"
+    config.write_text(yaml.safe_dump(tiny_config(init_action=[0.0, 0.0, 0.0, 0.5])))
+    common = ["train", str(config), "--timesteps", "64", "--no-progress", "--overwrite"]
+    for flag, expected in ((str(gait), str(gait)), ("none", None)):
+        run = tmp_path / "run"
+        assert main([*common, "--run-dir", str(run), "--init-action", flag]) == 0
+        saved = yaml.safe_load((run / "config.yaml").read_text())
+        assert saved["init_action"] == expected
+    # a gait of the wrong size is one line before training; --resume keeps its saved start
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({"tuned_action": [0.1, 0.2]}))
+    capsys.readouterr()
+    assert main([*common, "--run-dir", str(tmp_path / "b"), "--init-action", str(bad)]) != 0
+    err = capsys.readouterr().err.strip()
+    assert "init_action" in err and "\n" not in err
+    assert main(["train", "--resume", str(tmp_path / "run"), "--init-action", "none"]) != 0
+    assert "--init-action cannot be given" in capsys.readouterr().err
