@@ -36,17 +36,18 @@ SEARCH_SEED_OFFSET = 20_000
 _worker_env: gym.Env | None = None
 
 
-def _episode_returns(env: gym.Env, action: np.ndarray, seeds: Sequence[int]) -> float:
-    """Mean return of a constant action over one episode per seed."""
-    total = 0.0
+def _episode_returns(env: gym.Env, action: np.ndarray, seeds: Sequence[int]) -> tuple[float, int]:
+    """Mean return of a constant action over one episode per seed, and the env steps taken."""
+    total, steps = 0.0, 0
     for seed in seeds:
         env.reset(seed=int(seed))
         while True:
             _, reward, terminated, truncated, _ = env.step(action)
             total += float(reward)
+            steps += 1
             if terminated or truncated:
                 break
-    return total / len(seeds)
+    return total / len(seeds), steps
 
 
 def _init_worker(env_id: str, env_kwargs: dict[str, Any], max_steps: int | None) -> None:
@@ -55,7 +56,7 @@ def _init_worker(env_id: str, env_kwargs: dict[str, Any], max_steps: int | None)
     _worker_env = make_env(env_id, env_kwargs, max_steps)
 
 
-def _worker_objective(args: tuple[np.ndarray, list[int]]) -> float:
+def _worker_objective(args: tuple[np.ndarray, list[int]]) -> tuple[float, int]:
     assert _worker_env is not None
     action, seeds = args
     return _episode_returns(_worker_env, action, seeds)
@@ -201,7 +202,7 @@ def run_baseline(
     t0 = time.monotonic()
     history: list[dict[str, Any]] = []
     best_x, best_f = x0.copy(), -math.inf
-    evaluations = 0
+    evaluations = env_steps = 0
     steps_cap = opts["episode_steps"]
     pool = None
     search_env = None
@@ -219,10 +220,12 @@ def run_baseline(
             xs = es.ask()
             actions = [to_action(x) for x in xs]
             if pool is not None:
-                returns = pool.map(_worker_objective, [(a, search_seeds) for a in actions])
+                scored = pool.map(_worker_objective, [(a, search_seeds) for a in actions])
             else:
                 assert search_env is not None
-                returns = [_episode_returns(search_env, a, search_seeds) for a in actions]
+                scored = [_episode_returns(search_env, a, search_seeds) for a in actions]
+            returns = [r for r, _ in scored]
+            env_steps += sum(n for _, n in scored)
             evaluations += len(xs)
             es.tell(xs, [-r for r in returns])
             i_best = int(np.argmax(returns))
@@ -286,6 +289,7 @@ def run_baseline(
             "budget": {
                 "max_evaluations": int(opts["budget"]),
                 "evaluations_used": evaluations,
+                "env_steps": env_steps,  # of the search; the evaluation adds its episodes
                 "generations": len(history),
                 "episode_steps": episode_steps,
                 "episodes_per_candidate": int(opts["episodes_per_candidate"]),

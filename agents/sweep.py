@@ -492,7 +492,10 @@ def trial_rows(sweep: Sweep, storage: Path, errors: Mapping[str, str] | None = N
         if sweep.run == "baseline":
             status = "completed" if metrics else "pending"
             baseline = json.loads(run.baseline_json.read_text("utf-8")) if metrics else {}
-            state = {"wall_time_s": baseline.get("search_time_s")}
+            state = {
+                "wall_time_s": baseline.get("search_time_s"),
+                "num_timesteps": (baseline.get("budget") or {}).get("env_steps"),
+            }
         if errors and t.name in errors:
             status = "error"
         row = {"trial": t.name, **t.values, "status": status}

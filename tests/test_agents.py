@@ -527,6 +527,9 @@ def test_baseline_tunes_a_constant_action_and_reports_like_evaluate(tmp_path, ca
     assert data["budget"]["max_evaluations"] == 8
     assert data["budget"]["evaluations_used"] <= 8
     assert data["budget"]["episode_steps"] == 20
+    # the search's env steps: every evaluation ran its full episodes (the task never ends early)
+    per_evaluation = data["budget"]["episodes_per_candidate"] * 20
+    assert data["budget"]["env_steps"] == data["budget"]["evaluations_used"] * per_evaluation
     assert data["time_s"] > 0
     assert data["episodes"] == 2
     assert data["best_search_return"] == max(h["best_return"] for h in data["search_history"])
