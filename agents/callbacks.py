@@ -175,6 +175,42 @@ def make_callbacks(
                             old.unlink()
             return result
 
+    class CriticWarmupCallback(cb.BaseCallback):
+        """For the first ``steps`` env steps only the value function learns (PPO, A2C).
+
+        A policy warm-started at a tuned gait is otherwise moved by advantages from a critic
+        that has not seen a return yet. The actor's parameters (its own layers, the action
+        mean and ``log_std``) stop requiring gradients, so the optimizer leaves them as they
+        are, until the first rollout that ends past ``steps``.
+        """
+
+        def __init__(self, steps: int) -> None:
+            super().__init__()
+            self.steps = int(steps)
+
+        def _actor(self) -> list[Any]:
+            policy = self.model.policy
+            params = [*policy.mlp_extractor.policy_net.parameters()]
+            params += [*policy.action_net.parameters()]
+            return [*params, policy.log_std] if hasattr(policy, "log_std") else params
+
+        def _update(self) -> None:
+            train_actor = self.model.num_timesteps > self.steps  # this rollout ends past it
+            for param in self._actor():
+                param.requires_grad_(train_actor)
+
+        def _on_training_start(self) -> None:
+            self._update()
+
+        def _on_rollout_end(self) -> None:
+            self._update()  # before this rollout's update
+
+        def _on_step(self) -> bool:
+            return True
+
+    if cfg.get("critic_warmup"):
+        callbacks.append(CriticWarmupCallback(cfg["critic_warmup"]))
+
     class HistoryEvalCallback(cb.EvalCallback):
         """SB3's EvalCallback that keeps the history across resumes and mirrors it to CSV.
 

@@ -12,9 +12,11 @@ of the algorithm, checked against its signature; ``policy_kwargs`` as plain YAML
 ``total_timesteps``, ``seed``, ``eval_freq``,
 ``eval_episodes``, ``checkpoint_freq`` (both in total env steps; 0 disables), ``normalize``
 (bool or VecNormalize options), ``device``, ``torch_threads``, ``baseline`` (the CMA-ES
-search of ``snake baseline``) and ``init_action`` (the policy's deterministic action at the start
+search of ``snake baseline``), ``init_action`` (the policy's deterministic action at the start
 of training: a list, or a ``snake baseline`` JSON whose ``tuned_action`` is used; see
-:func:`agents.train.apply_init_action`).
+:func:`agents.train.apply_init_action`) and ``critic_warmup`` (PPO, A2C: for the first this many
+env steps only the value function learns, so a warm-started policy is not moved by the
+advantages of an untrained critic; default 0).
 """
 
 from __future__ import annotations
@@ -180,6 +182,7 @@ _FIELDS: dict[str, _Field] = {
     ),
     "total_timesteps": _Field("an integer >= 1", lambda v: _is_int(v) and v >= 1),
     "seed": _Field("an integer >= 0 or null", lambda v: v is None or (_is_int(v) and v >= 0), 0),
+    "critic_warmup": _Field("an integer >= 0 (env steps)", lambda v: _is_int(v) and v >= 0, 0),
     "eval_freq": _Field("an integer >= 0 (0 disables)", lambda v: _is_int(v) and v >= 0, 10000),
     "eval_episodes": _Field("an integer >= 1", lambda v: _is_int(v) and v >= 1, 5),
     "checkpoint_freq": _Field(
@@ -445,6 +448,11 @@ def validate_config(raw: Any, source: str = "config") -> dict[str, Any]:
         raise _bad(source, "policy", f"one of {', '.join(cls.policy_aliases)}", cfg["policy"])
     _check_algo_kwargs(source, cfg["algo_kwargs"], cls, cfg["policy"])
     cfg["algo_kwargs"] = _plain(cfg["algo_kwargs"])
+    if cfg["critic_warmup"] and cfg["algo"] not in ("PPO", "A2C"):
+        raise ConfigError(
+            f"{source}: key 'critic_warmup' needs an actor-critic algorithm (PPO, A2C), "
+            f"not {cfg['algo']}"
+        )
 
     normalize = cfg["normalize"]
     if isinstance(normalize, Mapping):

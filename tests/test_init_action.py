@@ -131,3 +131,32 @@ def test_snake_train_init_action_flag_sets_or_clears_the_start(tmp_path, capsys)
     assert "init_action" in err and "\n" not in err
     assert main(["train", "--resume", str(tmp_path / "run"), "--init-action", "none"]) != 0
     assert "--init-action cannot be given" in capsys.readouterr().err
+
+
+def test_critic_warmup_trains_only_the_value_function_first(tmp_path):
+    import torch
+
+    from agents.evaluate import load_model
+    from agents.run import RunDir
+    from agents.train import train
+
+    def params(cfg, steps, warmup):
+        cfg = validate_config(tiny_config(init_action=START, critic_warmup=warmup,
+                                          total_timesteps=steps))  # fmt: skip
+        run = tmp_path / f"s{steps}w{warmup}"
+        assert train(cfg, run, ["test"], progress=False) == 0
+        p = load_model(RunDir(run), cfg).policy
+        actor = [*p.mlp_extractor.policy_net.parameters(), *p.action_net.parameters(), p.log_std]
+        critic = [*p.mlp_extractor.value_net.parameters(), *p.value_net.parameters()]
+        return [a.detach() for a in actor], [c.detach() for c in critic]
+
+    short, long, plain = params(None, 128, 256), params(None, 256, 256), params(None, 256, 0)
+
+    def same(a, b):
+        return all(torch.equal(x, y) for x, y in zip(a, b, strict=True))
+
+    # the same initial weights (same seed): while warming up the actor stays as it started
+    assert same(short[0], long[0]) and not same(short[1], long[1])  # the critic learned on
+    assert not same(long[0], plain[0])  # without the warm-up the actor moves
+    with pytest.raises(ConfigError, match="critic_warmup"):
+        validate_config(tiny_config(algo="SAC", algo_kwargs={}, critic_warmup=64))
