@@ -64,7 +64,8 @@ def committed(tmp_path_factory):
             run_trial(t.config, str(sweep.run_dir(storage, t)), sweep.episodes,
                       run_kind=sweep.run, transfer=sweep.transfer)  # fmt: skip
     dest = tmp / "committed"
-    written = collect(storage, dest, files=files)
+    # a sweep named in the report but without its file yet is skipped, not an error
+    written = collect(storage, dest, files={**files, "absent": tmp / "absent.yaml"})
     assert [p.parent.name for p in written] == [
         "families", "families_warm", "scripted", "goal", "default_seeds", "terrain"
     ]  # fmt: skip

@@ -117,6 +117,9 @@ def collect(
     """
     written = []
     for name in names or list(files):
+        if not Path(files[name]).is_file():
+            print(f"collect: {name}: no sweep file {rel(Path(files[name]))}")
+            continue
         with contextlib.chdir(ROOT):  # a sweep file's base is relative to the repository
             sweep = load_sweep(files[name], check_envs=False)
         if not (Path(storage) / sweep.name / "trials").is_dir():
