@@ -46,8 +46,10 @@ def _header(sweeps: list[SweepResult], source: Path) -> list[str]:
         "",
         "Metrics are those of `snake evaluate` (definitions in `snake_env/metrics.py`): each "
         "per-step `info` value averaged over an episode, then over episodes; speed = forward "
-        "velocity along the heading at reset, in m/s and body lengths/s; power = mean Σ|τ ω| (W); "
-        "cost of transport = mean power / (m g mean forward velocity).",
+        "velocity along the heading at reset, in m/s and body lengths/s (v4: the centre of "
+        "mass's travel per step / dt, so an episode's mean is its distance over its time; v3 "
+        "sampled the instantaneous velocity, +1.6 % for serpenoid, +12\u201314 % for rolling); "
+        "power = mean Σ|τ ω| (W); cost of transport = mean power / (m g mean forward velocity).",
         "",
     ]
 
