@@ -60,7 +60,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
         "policy_kwargs": {
             "net_arch": {"pi": [64, 64], "vf": [64, 64]},
             "activation_fn": "tanh",
-            "log_std_init": -1.6,
+            "log_std_init": -2.0,
         },
     },
     "n_envs": 2,

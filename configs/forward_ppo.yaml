@@ -20,7 +20,7 @@ algo_kwargs:
   policy_kwargs:
     net_arch: {pi: [64, 64], vf: [64, 64]}
     activation_fn: tanh
-    log_std_init: -1.6    # exploration std 0.2 around the starting gait (init_action)
+    log_std_init: -2.0    # exploration std 0.135 around the starting gait (init_action)
 n_envs: 2
 vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
 total_timesteps: 49152

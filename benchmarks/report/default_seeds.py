@@ -23,7 +23,7 @@ from benchmarks.report.common import RESULTS, SWEEP_RESULTS, X, read_json, rel
 #: Issue 11 item 2: a training seed counts when its mean reaches this fraction of the scripted mean.
 SEED_BAR = 0.9
 #: The seed file the report shows when the sweep has not been collected.
-SEEDS_FILE = RESULTS / "make_train_seeds_v3_warmstart.json"
+SEEDS_FILE = RESULTS / "make_train_seeds_v4.json"
 #: The scripted gait the default config starts at and is compared with.
 SCRIPTED_FILE = RESULTS / "scripted" / "forward_serpenoid.json"
 

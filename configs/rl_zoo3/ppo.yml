@@ -22,7 +22,7 @@ SnakeForward-v4:
   ent_coef: 0.0
   policy_kwargs:
     net_arch: {pi: [64, 64], vf: [64, 64]}
-    log_std_init: -1.6
+    log_std_init: -2.0
   # forward_ppo.yaml's init_action (warm start at the scripted gait) has no zoo equivalent:
   # the zoo's policy starts at SB3's initialisation (mean action ~0, a standing snake)
 
