@@ -85,6 +85,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
     },
     # the tuned scripted gait, benchmarks/results/scripted/forward_serpenoid.json (tuned_action)
     "init_action": [-0.3082203, -0.21449637, -0.0028660425, 0.81897503],
+    "critic_warmup": 0,
 }
 
 _REQUIRED = object()

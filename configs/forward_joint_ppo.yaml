@@ -31,3 +31,4 @@ normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
 device: cpu
 torch_threads: 1
 init_action: null          # the policy starts at stable-baselines3's initialisation (see forward_ppo.yaml)
+critic_warmup: 0          # env steps in which only the value function learns (PPO, A2C)

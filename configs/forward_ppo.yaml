@@ -45,3 +45,4 @@ baseline:                 # `snake baseline`: CMA-ES over a constant action (scr
 # training learns what a constant gait cannot -- steering back to the target heading -- instead
 # of searching the gait from a standing start. null: stable-baselines3's own initialisation.
 init_action: [-0.3082203, -0.21449637, -0.0028660425, 0.81897503]
+critic_warmup: 0          # env steps in which only the value function learns (PPO, A2C; see README)

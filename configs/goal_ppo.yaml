@@ -38,3 +38,4 @@ baseline:
   eval_episodes: 5
   n_workers: 2
 init_action: null          # the policy starts at stable-baselines3's initialisation (see forward_ppo.yaml)
+critic_warmup: 0          # env steps in which only the value function learns (PPO, A2C)

@@ -42,3 +42,4 @@ baseline:
   eval_episodes: 5
   n_workers: 2
 init_action: [-0.3082203, -0.21449637, -0.0028660425, 0.81897503]  # the scripted forward gait
+critic_warmup: 0          # env steps in which only the value function learns (PPO, A2C)

@@ -41,3 +41,4 @@ baseline:
   eval_episodes: 5
   n_workers: 2
 init_action: null
+critic_warmup: 0          # env steps in which only the value function learns (PPO, A2C)
