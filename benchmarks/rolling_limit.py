@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import sys
 from pathlib import Path
 
@@ -28,6 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from physics_convergence import ROOT, run_meta  # a sibling script
 
 import snake_env
+from agents.formatting import write_json
 from snake_env.robot import SEA_SNAKE
 from snake_env.shapes import Param, Rolling
 
@@ -50,12 +50,6 @@ class WideRolling(Rolling):
         return (bend, Param(freq.name, -WIDE, WIDE, freq.unit, freq.doc))
 
 
-def com_xy(snake: gym.Env) -> np.ndarray:
-    """The horizontal position of the snake's centre of mass (m)."""
-    robot = snake.robot
-    return np.asarray(robot.com_state(robot.base_pose(), None)[0])[:2]
-
-
 def run(bend: float, frequency: float, seeds: list[int]) -> dict[str, object]:
     """Mean speeds (m/s, BL/s) and power of one constant rolling gait over ``seeds``."""
     env = gym.make(ENV_ID, shape=WideRolling.name)
@@ -66,7 +60,7 @@ def run(bend: float, frequency: float, seeds: list[int]) -> dict[str, object]:
         forward, net, power, blowups = [], [], [], 0
         for seed in seeds:
             env.reset(seed=seed)
-            start = com_xy(snake)
+            start = snake.robot.com_state()[0][:2]
             taken = 0
             for _ in range(STEPS):
                 _, _, terminated, truncated, info = env.step(action)
@@ -76,7 +70,8 @@ def run(bend: float, frequency: float, seeds: list[int]) -> dict[str, object]:
                 if terminated or truncated:
                     break
             blowups += int(info["physics_blowup"])
-            net.append(float(np.linalg.norm(com_xy(snake) - start)) / (taken * snake.dt))
+            moved = snake.robot.com_state()[0][:2] - start
+            net.append(float(np.linalg.norm(moved)) / (taken * snake.dt))
     finally:
         env.close()
     v = float(np.mean(forward))
@@ -126,8 +121,7 @@ def main() -> None:
         "rows": rows,
         "best": best,
     }
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
+    write_json(out, args.out)
     print(
         f"fastest: bend {best['bend']} rad at {best['frequency']} Hz, "
         f"{best['body_lengths_per_s']:.3f} BL/s; wrote {args.out}"

@@ -31,19 +31,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from physics_convergence import ROOT, run_meta  # a sibling script
 
 import snake_env.robot as robot_module
+from agents.formatting import write_json
 
 ENV_ID = "snake_env:SnakeForward-v4"
 SECONDS = 20.0
 SERPENOID = ROOT / "results" / "scripted" / "forward_serpenoid.json"
 #: v3's tuned rolling gait (physical: bend rad, frequency Hz).
 ROLLING = (1.08, -0.998)
-
-
-def com(snake: Any) -> tuple[np.ndarray, np.ndarray]:
-    """COM position and instantaneous velocity, read fresh from the simulator."""
-    robot = snake.robot
-    pos, vel = robot.com_state(robot.base_pose(), None)
-    return np.asarray(pos), np.asarray(vel)
 
 
 def run(shape: str, action: np.ndarray, seeds: list[int], control_hz: float) -> dict[str, Any]:
@@ -55,13 +49,13 @@ def run(shape: str, action: np.ndarray, seeds: list[int], control_hz: float) -> 
     try:
         for seed in seeds:
             env.reset(seed=seed)
-            start, _ = com(snake)
+            start, _ = snake.robot.com_state()
             heading = snake.task.heading.copy()
             for _ in range(steps):
                 info = env.step(action)[4]
                 travel.append(info["forward_velocity"])
-                sample.append(float(com(snake)[1] @ heading))
-            distance.append(float((com(snake)[0] - start) @ heading))
+                sample.append(float(snake.robot.com_state()[1] @ heading))
+            distance.append(float((snake.robot.com_state()[0] - start) @ heading))
     finally:
         env.close()
     return {
@@ -83,7 +77,7 @@ def substep_profile(action: np.ndarray, seed: int) -> list[float]:
 
     def stepped(*args: Any, **kwargs: Any) -> Any:
         out = real(*args, **kwargs)
-        after.append(float(com(snake)[1] @ snake.task.heading))
+        after.append(float(snake.robot.com_state()[1] @ snake.task.heading))
         return out
 
     rows = []
@@ -128,8 +122,7 @@ def main() -> None:
         "rows": rows,
         "rolling_substep_profile": profile,
     }
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
+    write_json(out, args.out)
     print(f"wrote {args.out}")
 
 

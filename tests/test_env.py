@@ -361,10 +361,10 @@ def test_speeds_are_the_distance_travelled_per_second(shape):
     snake = env.unwrapped
     env.reset(seed=3)
     robot = snake.robot
-    start = np.asarray(robot.com_state(robot.base_pose(), None)[0])
+    start = robot.com_state()[0]
     action = np.full(env.action_space.shape, 0.5, np.float32)
     infos = [env.step(action)[4] for _ in range(30)]
-    moved = np.asarray(robot.com_state(robot.base_pose(), None)[0]) - start
+    moved = robot.com_state()[0] - start
     duration = 30 * snake.dt
     forward = sum(i["forward_velocity"] for i in infos) * snake.dt
     assert forward == pytest.approx(float(moved @ snake.task.heading), abs=1e-9)
