@@ -31,7 +31,7 @@ def _header(sweeps: list[SweepResult], source: Path) -> list[str]:
         f"The {len(results)} finished trials were evaluated from {dates[0][:16]} to "
         f"{dates[-1][:16]} UTC at commit(s) {', '.join(commits)}."
         if dates
-        else "No trial has finished yet."
+        else "No sweep trial has finished yet."
     )
     return [
         "# Results: do shape primitives learn better gaits?",
@@ -41,8 +41,9 @@ def _header(sweeps: list[SweepResult], source: Path) -> list[str]:
         f"`{rel(source)}/` ({', '.join(f'`{s.name}`' for s in sweeps) or 'none yet'}) "
         "and the benchmark files in `benchmarks/results/`. " + made,
         "",
-        "**Env ids of these results:** " + (", ".join(f"`{i}`" for i in ids) or "none") + " "
-        "(another version means other dynamics; see the env's version history).",
+        "**Env ids of the sweep results:** " + (", ".join(f"`{i}`" for i in ids) or "none") + " "
+        "(another version means other dynamics; see the env's version history). Sections read "
+        "from benchmark files name the env id each file was made with.",
         "",
         "Metrics are those of `snake evaluate` (definitions in `snake_env/metrics.py`): each "
         "per-step `info` value averaged over an episode, then over episodes; speed = forward "
