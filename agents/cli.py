@@ -101,6 +101,15 @@ def _build_parser() -> argparse.ArgumentParser:
         "stable-baselines3's initialisation (overrides init_action)",
     )
     train.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        dest="settings",
+        metavar="KEY=VALUE",
+        help="set a config key (dotted, e.g. algo_kwargs.learning_rate=3e-4 or "
+        "env_kwargs.shape=bezier; the value is YAML); repeatable, applied after CONFIG",
+    )
+    train.add_argument(
         "--overwrite",
         action="store_true",
         help="delete the artifacts of a previous run in RUN_DIR and start over",
@@ -325,6 +334,15 @@ def _build_parser() -> argparse.ArgumentParser:
         help="Optuna storage: sqlite:///FILE, postgresql://..., mysql://... "
         "(default: sqlite:///RUN_DIR/study.db)",
     )
+    tune.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        dest="settings",
+        metavar="KEY=VALUE",
+        help="set a key of the base config (dotted, the value is YAML; e.g. "
+        "env_kwargs.shape=bezier init_action=GAIT.json); repeatable",
+    )
     tune.add_argument("--study-name", metavar="S", help="study name (default: RUN_DIR's name)")
     tune.add_argument("--timesteps", type=_positive_int, metavar="T", help="timesteps per trial")
     tune.add_argument("--run-dir", type=Path, help="default: runs/tune/<config file stem>")
@@ -334,12 +352,14 @@ def _build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _load_cfg(path: Path | None) -> tuple[dict, str]:
-    from agents.config import DEFAULT_CONFIG_NAME, default_config, load_config
+def _load_cfg(path: Path | None, settings: Sequence[str] = ()) -> tuple[dict, str]:
+    from agents.config import DEFAULT_CONFIG_NAME, apply_settings, default_config, load_config
 
     if path is None:
-        return default_config(), DEFAULT_CONFIG_NAME
-    return load_config(path), path.stem
+        cfg, name = default_config(), DEFAULT_CONFIG_NAME
+    else:
+        cfg, name = load_config(path), path.stem
+    return (apply_settings(cfg, list(settings)) if settings else cfg), name
 
 
 def _apply_overrides(cfg: dict, **overrides: object) -> dict:
@@ -365,6 +385,7 @@ def _cmd_train(args: argparse.Namespace, command: Sequence[str]) -> int:
             ("--seed", args.seed),
             ("--n-envs", args.n_envs),
             ("--init-action", args.init_action),
+            ("--set", args.settings or None),
             ("--overwrite", args.overwrite or None),
         ):
             if value is not None:
@@ -374,7 +395,7 @@ def _cmd_train(args: argparse.Namespace, command: Sequence[str]) -> int:
         return train.resume(
             args.resume, command, timesteps=args.timesteps, progress=progress, verbose=verbose
         )
-    cfg, name = _load_cfg(args.config)
+    cfg, name = _load_cfg(args.config, args.settings)
     cfg = _apply_overrides(cfg, total_timesteps=args.timesteps, seed=args.seed, n_envs=args.n_envs)
     if args.init_action is not None:
         from agents.config import validate_config
@@ -532,7 +553,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 def _cmd_tune(args: argparse.Namespace) -> int:
     from agents.tune import format_summary, tune
 
-    cfg, name = _load_cfg(args.config)
+    cfg, name = _load_cfg(args.config, args.settings)
     cfg = _apply_overrides(cfg, total_timesteps=args.timesteps)
     run_dir = args.run_dir if args.run_dir is not None else Path("runs") / "tune" / name
     summary = tune(

@@ -25,6 +25,7 @@ import copy
 import inspect
 import json
 import math
+import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -263,6 +264,11 @@ def algo_class(name: str) -> type:
     if upper not in ALGO_NAMES:
         raise ConfigError(f"unknown algo '{name}' (choose from {', '.join(ALGO_NAMES)})")
     return getattr(sb3, upper)
+
+
+def algo_defaults(name: str) -> dict[str, Any]:
+    """The keyword defaults of the stable-baselines3 algorithm ``name`` (e.g. PPO's ``gamma``)."""
+    return {k: v for k, v in _init_defaults(algo_class(name)).items() if v is not _REQUIRED}
 
 
 def _init_defaults(cls: type, skip: tuple[str, ...] = ()) -> dict[str, Any]:
@@ -509,6 +515,64 @@ def load_config(path: str | Path) -> dict[str, Any]:
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise ConfigError(f"{path}: invalid YAML{where}: {problem}") from None
     return validate_config(raw, source=str(path))
+
+
+def set_dotted(cfg: dict[str, Any], key: str, value: Any, source: str) -> None:
+    """Set ``cfg[a][b]... = value`` for ``key = "a.b..."``, creating missing mappings.
+
+    Raises:
+        ConfigError: When a part of the path holds something other than a mapping.
+    """
+    parts = key.split(".")
+    if not all(parts):
+        raise ConfigError(f"{source}: {key!r} is not a config key (empty part)")
+    node = cfg
+    for i, part in enumerate(parts[:-1]):
+        child = node.setdefault(part, {})
+        if not isinstance(child, dict):
+            where = ".".join(parts[: i + 1])
+            raise ConfigError(f"{source}: {key!r}: {where!r} is not a mapping")
+        node = child
+    node[parts[-1]] = copy.deepcopy(value)
+
+
+_FLOAT_TEXT = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)[eE][+-]?\d+$")
+
+
+def parse_setting(text: str) -> tuple[str, Any]:
+    """Split a command line's ``KEY=VALUE`` into a dotted config key and a YAML value.
+
+    ``algo_kwargs.learning_rate=3e-4`` gives ``("algo_kwargs.learning_rate", 0.0003)``,
+    ``init_action=null`` gives ``("init_action", None)``, ``env_kwargs.shape=bezier`` a string;
+    ``3e-4`` is a float (YAML 1.1 would read it as a string).
+
+    Raises:
+        ConfigError: The text has no ``=``, an empty key, or a value that is not YAML.
+    """
+    key, sep, raw = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise ConfigError(f"--set {text!r}: expected KEY=VALUE (a dotted config key)")
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else None
+    except yaml.YAMLError:
+        raise ConfigError(f"--set {key}: the value {raw!r} is not YAML") from None
+    if isinstance(value, str) and _FLOAT_TEXT.match(value.strip()):
+        value = float(value)  # YAML 1.1 reads 3e-4 (no dot) as a string
+    return key, value
+
+
+def apply_settings(cfg: Mapping[str, Any], settings: list[str] | tuple[str, ...]) -> dict[str, Any]:
+    """The config ``cfg`` with each ``KEY=VALUE`` of ``settings`` set (in order), validated.
+
+    Raises:
+        ConfigError: A setting is malformed or the resulting config is not valid.
+    """
+    out = copy.deepcopy(dict(cfg))
+    for text in settings:
+        key, value = parse_setting(text)
+        set_dotted(out, key, value, "--set")
+    return validate_config(out, source="--set")
 
 
 def dump_config(cfg: Mapping[str, Any]) -> str:

@@ -70,6 +70,7 @@ from agents.config import (
     dump_config,
     load_config,
     resolve_init_action,
+    set_dotted,
     validate_config,
 )
 from agents.envs import check_env, make_env
@@ -123,25 +124,6 @@ class Sweep:
     def run_dir(self, storage: Path, trial: Trial) -> Path:
         """The run folder of ``trial`` under ``storage``."""
         return self.folder(storage) / "trials" / trial.name
-
-
-def set_dotted(cfg: dict[str, Any], key: str, value: Any, source: str) -> None:
-    """Set ``cfg[a][b]... = value`` for ``key = "a.b..."``, creating missing mappings.
-
-    Raises:
-        ConfigError: When a part of the path holds something other than a mapping.
-    """
-    parts = key.split(".")
-    if not all(parts):
-        raise ConfigError(f"{source}: {key!r} is not a config key (empty part)")
-    node = cfg
-    for i, part in enumerate(parts[:-1]):
-        child = node.setdefault(part, {})
-        if not isinstance(child, dict):
-            where = ".".join(parts[: i + 1])
-            raise ConfigError(f"{source}: {key!r}: {where!r} is not a mapping")
-        node = child
-    node[parts[-1]] = copy.deepcopy(value)
 
 
 def _slug(value: Any) -> str:

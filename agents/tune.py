@@ -23,9 +23,15 @@ Search space (:data:`SEARCH_SPACE`; PPO only):
 | ``batch_size`` | 64, 128, 256 |
 | ``gamma`` | 0.95, 0.98, 0.99, 0.995 |
 | ``gae_lambda`` | uniform 0.8 .. 0.99 |
-| ``ent_coef`` | log-uniform 1e-6 .. 1e-2 |
+| ``ent_coef`` | log-uniform 1e-8 .. 1e-2 |
 | network width (``net_arch`` pi and vf, 2 layers) | 32, 64, 128 |
 | ``log_std_init`` | uniform -2 .. 0 |
+
+The first trial of a new study is the base config itself (:func:`base_point`: its values,
+each brought into the space -- a float clamped to its range, so ``ent_coef: 0`` is tried as
+1e-8, a choice rounded to the nearest one), so the best config is never worse than the base
+on the study's own score. The TPE sampler draws its first :data:`TPE_STARTUP_TRIALS` points at
+random, then models the finished trials.
 """
 
 from __future__ import annotations
@@ -57,10 +63,12 @@ SEARCH_SPACE: dict[str, tuple[str, tuple[Any, ...]]] = {
     "batch_size": ("cat", (64, 128, 256)),
     "gamma": ("cat", (0.95, 0.98, 0.99, 0.995)),
     "gae_lambda": ("float", (0.8, 0.99)),
-    "ent_coef": ("log", (1e-6, 1e-2)),
+    "ent_coef": ("log", (1e-8, 1e-2)),
     "net_width": ("cat", (32, 64, 128)),
     "log_std_init": ("float", (-2.0, 0.0)),
 }
+#: Random trials (the base config's included) before TPE models the finished ones.
+TPE_STARTUP_TRIALS = 4
 #: Median pruning starts once this many trials have finished.
 PRUNER_STARTUP_TRIALS = 4
 #: Tries to create or join a study on a database other processes may be creating.
@@ -78,6 +86,36 @@ def sample(trial: Any) -> dict[str, Any]:
         else:
             out[name] = trial.suggest_categorical(name, list(args))
     return out
+
+
+def base_point(cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """The point of :data:`SEARCH_SPACE` nearest to the config ``cfg``'s own settings.
+
+    A key the config leaves out takes the algorithm's default (``net_width`` 64 as SB3's
+    ``MlpPolicy``, ``log_std_init`` 0); floats are clamped to their range, choices rounded to
+    the nearest one (the network width from the first policy layer).
+    """
+    from agents.config import algo_defaults
+
+    kwargs = dict(cfg.get("algo_kwargs") or {})
+    defaults = algo_defaults(cfg["algo"])
+    policy = dict(kwargs.get("policy_kwargs") or {})
+    arch = policy.get("net_arch")
+    layers = arch.get("pi") if isinstance(arch, Mapping) else arch
+    own = {
+        "net_width": layers[0] if isinstance(layers, list | tuple) and layers else 64,
+        "log_std_init": policy.get("log_std_init", 0.0),
+    }
+    point = {}
+    for name, (kind, args) in SEARCH_SPACE.items():
+        value = own[name] if name in own else kwargs.get(name, defaults.get(name))
+        if isinstance(value, str) and value.startswith("lin_"):  # a schedule: its start
+            value = value[4:]
+        if kind == "cat":
+            point[name] = min(args, key=lambda c, v=float(value): abs(float(c) - v))
+        else:
+            point[name] = min(max(float(value), args[0]), args[1])
+    return point
 
 
 def apply(cfg: Mapping[str, Any], params: Mapping[str, Any]) -> dict[str, Any]:
@@ -148,7 +186,9 @@ def open_study(storage: str, study_name: str, *, seed: int) -> Any:
                     study_name=study_name,
                     storage=storage,
                     direction="maximize",
-                    sampler=optuna.samplers.TPESampler(seed=seed),
+                    sampler=optuna.samplers.TPESampler(
+                        seed=seed, n_startup_trials=TPE_STARTUP_TRIALS
+                    ),
                     pruner=optuna.pruners.MedianPruner(n_startup_trials=PRUNER_STARTUP_TRIALS),
                     load_if_exists=True,
                 )
@@ -209,6 +249,7 @@ def study_summary(study: Any) -> dict[str, Any]:
             "value": t.value,
             "params": t.params,
             "host": t.user_attrs.get("host"),
+            "base": bool(t.user_attrs.get("base", False)),
             "run_dir": t.user_attrs.get("run_dir"),
         }
         for t in study.trials
@@ -267,6 +308,9 @@ def tune(
         seed = (cfg["seed"] or 0) + os.getpid()
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = open_study(storage, study_name, seed=seed)
+    with _sqlite_lock(storage):  # one process enqueues the base, the others see it
+        if not study.trials:
+            study.enqueue_trial(base_point(cfg), user_attrs={"base": True}, skip_if_exists=True)
     study.optimize(
         lambda t: _objective(t, cfg, run_dir),
         n_trials=trials,

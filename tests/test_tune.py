@@ -9,11 +9,11 @@ import yaml
 from tiny import TINY
 
 from agents.cli import main
-from agents.config import validate_config
+from agents.config import apply_settings, default_config, validate_config
 from agents.errors import ConfigError
 from agents.run import RunDir
 from agents.train import train
-from agents.tune import SEARCH_SPACE, apply, sample, tune
+from agents.tune import SEARCH_SPACE, apply, base_point, sample, tune
 
 
 def test_a_sampled_point_lands_in_the_algo_kwargs_and_validates():
@@ -46,6 +46,53 @@ def test_random_points_stay_inside_the_documented_space():
                 assert point[name] in args
             else:
                 assert args[0] <= point[name] <= args[1]
+
+
+def test_the_base_point_is_the_configs_own_values_brought_into_the_space():
+    cfg = default_config()
+    kw = cfg["algo_kwargs"]
+    point = base_point(cfg)
+    assert point["learning_rate"] == kw["learning_rate"] and point["n_steps"] == kw["n_steps"]
+    assert point["gamma"] == kw["gamma"] and point["gae_lambda"] == kw["gae_lambda"]
+    assert point["net_width"] == 64 and point["log_std_init"] == -2.0
+    assert point["ent_coef"] == SEARCH_SPACE["ent_coef"][1][0]  # 0 is tried as the lowest
+    # off-grid and missing values: nearest choice, clamped float, the algorithm's default
+    odd = validate_config(
+        {**TINY, "algo_kwargs": {"n_steps": 700, "learning_rate": "lin_0.01", "batch_size": 32}}
+    )
+    point = base_point(odd)
+    assert point["n_steps"] == 512 and point["batch_size"] == 64
+    assert point["learning_rate"] == SEARCH_SPACE["learning_rate"][1][1]
+    assert point["gamma"] == 0.99 and point["net_width"] == 64 and point["log_std_init"] == 0.0
+    assert sample(optuna.trial.FixedTrial(point)) == point  # a point of the space
+
+
+def test_settings_set_dotted_keys_with_yaml_values():
+    cfg = apply_settings(
+        validate_config(TINY),
+        ["env_kwargs.shape=bezier", "algo_kwargs.learning_rate=3e-4", "init_action=null"],
+    )
+    assert cfg["env_kwargs"]["shape"] == "bezier" and cfg["init_action"] is None
+    assert cfg["algo_kwargs"]["learning_rate"] == 3e-4
+    assert cfg["env_kwargs"]["n_segments"] == TINY["env_kwargs"]["n_segments"]
+    for bad, message in (
+        ("learning_rate", "expected KEY=VALUE"),
+        ("=3", "expected KEY=VALUE"),
+        ("algo_kwargs.gamma=[1", "is not YAML"),
+        ("no_such_key=1", "no_such_key"),
+    ):
+        with pytest.raises(ConfigError, match=message):
+            apply_settings(validate_config(TINY), [bad])
+
+
+def test_a_bad_set_is_a_one_line_error_of_train_and_tune(tmp_path, capsys):
+    base = tmp_path / "tiny.yaml"
+    base.write_text(yaml.safe_dump(TINY), encoding="utf-8")
+    for command in (["train", "--run-dir", str(tmp_path / "r")], ["tune", "--trials", "1"]):
+        code = main([command[0], str(base), *command[1:], "--set", "algo_kwargs.gamma=[1"])
+        err = capsys.readouterr().err.strip()
+        assert code == 2 and "is not YAML" in err and len(err.splitlines()) == 1
+    assert not (tmp_path / "r").exists()
 
 
 def test_tune_refuses_what_it_cannot_search(tmp_path, capsys):
@@ -92,6 +139,11 @@ def test_two_processes_share_one_sqlite_study(tmp_path):
     assert len(trials) == 2 and all(t.state.name == "COMPLETE" for t in trials)
     assert len({t.user_attrs["host"] for t in trials}) == 2  # one trial from each process
     assert sorted(t.number for t in trials) == [0, 1]
+    # the study's first trial is the base config itself, run by one of the processes
+    (first,) = [t for t in trials if t.user_attrs.get("base")]
+    assert first.number == 0
+    tiny = validate_config({**TINY, "eval_freq": 0, "total_timesteps": 64})
+    assert first.params == pytest.approx(base_point(tiny))
     for i in range(2):  # each process wrote the best of the study so far as a config
         best = yaml.safe_load((tmp_path / f"p{i}" / "best.yaml").read_text())
         assert validate_config(best)["algo"] == "PPO"
