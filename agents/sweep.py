@@ -21,8 +21,10 @@ into mappings: ``env_kwargs.shape``, ``algo_kwargs.learning_rate``)::
 
 A grid key whose values are mappings is a **case axis**: each case sets several config keys
 together (for instance each shape family with its own ``init_action``), and its first value
-names the trial. An ``init_action`` file (a ``snake baseline`` JSON) is read when the sweep is
-loaded: each trial's config holds the action itself.
+names the trial. A case (or a grid axis) may set ``base``, the trial's own base config (each
+family's tuned config, say); its other keys and the overrides apply on top. An
+``init_action`` file (a ``snake baseline`` JSON) is read when the sweep is loaded: each
+trial's config holds the action itself.
 
 Every grid point is one trial: the same training code as ``snake train`` (:func:`agents.train.
 train`) into its own run folder ``<storage>/<name>/trials/<trial>/`` (so ``snake evaluate``,
@@ -197,7 +199,17 @@ def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
     if transfer and run != "train":
         raise ConfigError(f"{src}: 'transfer' evaluates trained policies; run {run!r} has none")
 
-    base_cfg = load_config(base) if base is not None else copy.deepcopy(DEFAULT_CONFIG)
+    bases: dict[str | None, dict[str, Any]] = {}
+
+    def base_config(file: Any, tname: str) -> dict[str, Any]:
+        if file is not None and not isinstance(file, str):
+            raise ConfigError(f"{src}, trial {tname}: 'base' must be the path of a config file")
+        if file not in bases:
+            bases[file] = load_config(file) if file is not None else copy.deepcopy(DEFAULT_CONFIG)
+        return copy.deepcopy(bases[file])
+
+    if overrides.get("base") is not None:
+        raise ConfigError(f"{src}: 'base' is the sweep's own key, not an override")
     trials = []
     keys = list(grid)
     for index, combo in enumerate(itertools.product(*(grid[k] for k in keys))):
@@ -209,9 +221,11 @@ def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
         for key, value in zip(keys, combo, strict=True):
             values.update(dict(value) if isinstance(value, Mapping) else {key: value})
         tname = trial_name(index, labels)
-        cfg = copy.deepcopy(base_cfg)
+        # a grid axis or a case may name the trial's own base config (a tuned config)
+        cfg = base_config(values.get("base", base), tname)
         for key, value in {**overrides, **values}.items():
-            set_dotted(cfg, key, value, f"{src}, trial {tname}")
+            if key != "base":
+                set_dotted(cfg, key, value, f"{src}, trial {tname}")
         cfg = validate_config(cfg, source=f"{src}, trial {tname}")
         # one process and one CPU per trial: envs step in the trial, torch on one thread
         cfg["vec_env"], cfg["torch_threads"] = "dummy", 1

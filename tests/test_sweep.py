@@ -76,6 +76,31 @@ def test_a_case_axis_sets_several_keys_together(tmp_path):
     assert sweep.grid["family"] == cases
 
 
+def test_a_case_may_name_its_own_base_config(tmp_path):
+    # each family from its tuned config: the case's base, then its keys and the overrides
+    tuned = tmp_path / "tuned.yaml"
+    tuned_cfg = {**TINY, "algo_kwargs": {**TINY["algo_kwargs"], "learning_rate": 0.0007}}
+    tuned.write_text(yaml.safe_dump(tuned_cfg), encoding="utf-8")
+    cases = [
+        {"env_kwargs.shape": "serpenoid"},
+        {"env_kwargs.shape": "rolling", "base": str(tuned)},
+    ]
+    sweep = load_sweep(
+        write_sweep(tmp_path, grid={"family": cases}, overrides={"total_timesteps": 512})
+    )
+    plain, own = (t.config for t in sweep.trials)
+    assert [t.name for t in sweep.trials] == ["000_family=serpenoid", "001_family=rolling"]
+    assert own["algo_kwargs"]["learning_rate"] == 0.0007 and own["total_timesteps"] == 512
+    assert own["env_kwargs"]["shape"] == "rolling"
+    assert "learning_rate" not in plain["algo_kwargs"] and plain["total_timesteps"] == 512
+    assert sweep.trials[1].values["base"] == str(tuned)  # the row says which config it was
+    missing = write_sweep(tmp_path, grid={"family": [{"base": str(tmp_path / "no.yaml")}]})
+    with pytest.raises(ConfigError, match="config file not found"):
+        load_sweep(missing)
+    with pytest.raises(ConfigError, match="'base' is the sweep's own key"):
+        load_sweep(write_sweep(tmp_path, overrides={"base": str(tuned)}))
+
+
 @pytest.mark.parametrize(
     ("fields", "message"),
     [
