@@ -24,6 +24,15 @@ def _sweep_file(tmp: Path, name: str, base: dict, **fields) -> Path:
     return path
 
 
+def _tuned_base(tmp: Path) -> Path:
+    """A tuned config of the tiny sweeps: other PPO settings, a warm start."""
+    path = tmp / "tuned_serpenoid.yaml"
+    kwargs = {**TINY["algo_kwargs"], "learning_rate": 0.0007}
+    cfg = {**TINY, "algo_kwargs": kwargs, "init_action": [0.0, 0.0, 0.0, 0.4]}
+    path.write_text(yaml.safe_dump(cfg), encoding="utf-8")
+    return path
+
+
 @pytest.fixture(scope="module")
 def committed(tmp_path_factory):
     """Three tiny sweeps run trial by trial (no Ray), then collected: (storage, dest, files)."""
@@ -43,6 +52,13 @@ def committed(tmp_path_factory):
                 {"env_kwargs.shape": "joint", "init_action": None},
             ]},
         ),
+        "families_tuned": _sweep_file(
+            tmp, "families_tuned", TINY, transfer={"n_segments": [3]},
+            grid={"seed": [0], "family": [
+                {"env_kwargs.shape": "serpenoid", "base": str(_tuned_base(tmp))},
+                {"env_kwargs.shape": "joint", "init_action": None},
+            ]},
+        ),
         "scripted": _sweep_file(
             tmp, "scripted", {**TINY, "baseline": baseline}, run="baseline",
             grid={"env_kwargs.shape": ["serpenoid", "rolling"]},
@@ -58,7 +74,7 @@ def committed(tmp_path_factory):
     for name, path in files.items():
         sweep = load_sweep(path)
         # the last scripted and goal trials stay unrun: the report must say so
-        full = ("families", "families_warm", "terrain", "default_seeds")
+        full = ("families", "families_warm", "families_tuned", "terrain", "default_seeds")
         todo = sweep.trials if name in full else sweep.trials[:1]
         for t in todo:
             run_trial(t.config, str(sweep.run_dir(storage, t)), sweep.episodes,
@@ -67,7 +83,8 @@ def committed(tmp_path_factory):
     # a sweep named in the report but without its file yet is skipped, not an error
     written = collect(storage, dest, files={**files, "absent": tmp / "absent.yaml"})
     assert [p.parent.name for p in written] == [
-        "families", "families_warm", "scripted", "goal", "default_seeds", "terrain"
+        "families", "families_warm", "families_tuned", "scripted", "goal", "default_seeds",
+        "terrain",
     ]  # fmt: skip
     return storage, dest, files
 
@@ -93,14 +110,14 @@ def test_collect_keeps_the_policy_and_results_but_not_checkpoints(committed):
 def test_the_report_shows_every_finished_trial_and_lists_the_rest(committed, tmp_path):
     _, dest, _ = committed
     text = writer.build(dest, tmp_path / "figs")
-    fam, scr, goal = (load(n, dest) for n in ("families_warm", "scripted", "goal"))
+    fam, scr, goal = (load(n, dest) for n in ("families_tuned", "scripted", "goal"))
     serp, joint = fam.done()
-    # the report is built on the warm-started sweep; SB3's start follows as section 3b
+    # the report is built on the tuned sweep; SB3's start follows as section 3c
     assert "## 3. Learning: every action space from each family's scripted gait" in text
     sb3 = load("families", dest).done()[0]
-    part_3b = text.split("### 3b. The same action spaces from SB3's start")[1].split("## 4.")[0]
-    assert f"| {sb3.name} | {fmt(sb3.eval['mean_return'])} |" in part_3b
-    assert serp.config["init_action"] == [0.0, 0.0, 0.0, 0.5] and sb3.config["init_action"] is None
+    part_3c = text.split("### 3c. The same action spaces from SB3's start")[1].split("## 4.")[0]
+    assert f"| {sb3.name} | {fmt(sb3.eval['mean_return'])} |" in part_3c
+    assert serp.config["init_action"] == [0.0, 0.0, 0.0, 0.4] and sb3.config["init_action"] is None
     # section 3: the per-seed row carries the trial's own evaluation
     row = next(line for line in text.splitlines() if line.startswith(f"| {serp.name} | "))
     assert f"| {fmt(serp.eval['body_lengths_per_s'])} |" in row
@@ -137,6 +154,27 @@ def test_the_report_shows_every_finished_trial_and_lists_the_rest(committed, tmp
     assert "`snake_env:SnakeForward-v4`" in text and "`snake_env:SnakeGoal-v4`" in text
 
 
+def test_the_tuned_sweep_leads_and_the_others_follow_as_comparisons(committed, tmp_path):
+    _, dest, _ = committed
+    text = writer.build(dest, tmp_path / "figs")
+    tuned = load("families_tuned", dest).done()[0]
+    assert tuned.config["algo_kwargs"]["learning_rate"] == 0.0007  # its own base config
+    main = text.split("## 3. Learning: every action space")[1].split("### 3b.")[0]
+    assert main.startswith(
+        " from each family's scripted gait where it has one, each with its tuned config"
+    )
+    assert f"| {tuned.name} | {fmt(tuned.eval['mean_return'])} |" in main
+    warm = load("families_warm", dest).done()[0]
+    part_3b = text.split("### 3b. The same action spaces from each family's scripted gait")[1]
+    assert part_3b.startswith(" where it has one, one config for every action space")
+    assert f"| {warm.name} | {fmt(warm.eval['mean_return'])} |" in part_3b.split("### 3c.")[0]
+    assert (tmp_path / "figs" / "results_learning_curves_families_warm.png").is_file()
+    sb3 = load("families", dest).done()[0]
+    part_3c = text.split("### 3c. The same action spaces from SB3's start")[1].split("## 4.")[0]
+    assert f"| {sb3.name} | {fmt(sb3.eval['mean_return'])} |" in part_3c
+    assert make_gifs(dest, tmp_path)["serpenoid"]["trial"] == tuned.name
+
+
 def test_section_0_is_the_default_seeds_sweep_against_the_scripted_gait(committed, tmp_path):
     from benchmarks.report.default_seeds import from_sweep, section
 
@@ -164,7 +202,7 @@ def test_one_gif_per_family_shows_its_fastest_seed(committed, tmp_path):
 
     _, dest, _ = committed
     index = make_gifs(dest, tmp_path)
-    fam = load("families_warm", dest)  # the sweep the report is built on
+    fam = load("families_tuned", dest)  # the sweep the report is built on
     assert set(index) == {"serpenoid", "joint"}
     for family, trials in fam.by_family().items():
         best = max(trials, key=lambda t: t.eval["body_lengths_per_s"])

@@ -20,9 +20,16 @@ SWEEP_FILES = {
     "default_seeds": ROOT / "configs" / "sweeps" / "default_seeds.yaml",
     "families": ROOT / "configs" / "sweeps" / "families.yaml",
     "families_warm": ROOT / "configs" / "sweeps" / "families_warm.yaml",
+    "families_tuned": ROOT / "configs" / "sweeps" / "families_tuned.yaml",
     "goal": ROOT / "configs" / "sweeps" / "goal.yaml",
     "terrain": ROOT / "configs" / "sweeps" / "terrain.yaml",
 }
+
+
+#: The learning sweeps of issue 11 item 3, the one the report is built on first: each family
+#: with its tuned config, then with the default config from its scripted gait, then from SB3's
+#: start. The others follow as comparison tables.
+LEARNING_SWEEPS = ("families_tuned", "families_warm", "families")
 
 
 def kept_files(run: RunDir) -> tuple[Path, ...]:

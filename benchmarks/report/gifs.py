@@ -14,7 +14,7 @@ from pathlib import Path
 from agents.evaluate import evaluate_run
 from agents.formatting import write_json
 from benchmarks.report.common import FIGURES, SWEEP_RESULTS, rel
-from benchmarks.report.data import load
+from benchmarks.report.data import LEARNING_SWEEPS, load
 
 SIZE = (240, 180)
 STRIDE = 2
@@ -24,7 +24,7 @@ INDEX = "learned_gifs.json"
 
 def make_gifs(source: Path = SWEEP_RESULTS, fig_dir: Path = FIGURES) -> dict[str, dict]:
     """Write the GIFs and their index; return the index (family -> what the GIF shows)."""
-    families = load("families_warm", source) or load("families", source)
+    families = next(filter(None, (load(name, source) for name in LEARNING_SWEEPS)), None)
     index: dict[str, dict] = {}
     for family, trials in (families.by_family() if families else {}).items():
         best = max(trials, key=lambda t: t.result["body_lengths_per_s"])

@@ -1,8 +1,9 @@
 """Section 3: every action space learning SnakeForward (the families sweeps).
 
-The main table is the learning sweep the report is built on (``families_warm``: each family
-from its scripted gait, when collected; else ``families``); ``families`` (SB3's start) then
-follows as a second table with the same columns.
+The main table is the learning sweep the report is built on, the first collected of
+:data:`~benchmarks.report.data.LEARNING_SWEEPS` (``families_tuned``: each family with its tuned
+config from its scripted gait; ``families_warm``: the default config from the scripted gait;
+``families``: SB3's start); the other collected ones follow as tables with the same columns.
 """
 
 from __future__ import annotations
@@ -48,6 +49,15 @@ def start_label(sweep: SweepResult) -> str:
     if warm or any((t.config or {}).get("init_action") is not None for t in sweep.done()):
         return "from each family's scripted gait where it has one"
     return "from SB3's start"
+
+
+def config_label(sweep: SweepResult) -> str:
+    """Which PPO settings the sweep's trials use: one config, or each action space's own."""
+    grid = sweep.sweep.get("grid") or {}
+    cases = [v for values in grid.values() for v in values if isinstance(v, dict)]
+    if any(c.get("base") for c in cases):
+        return "each with its tuned config (configs/tuned/)"
+    return "one config for every action space"
 
 
 def speed(t: TrialResult) -> float | None:
@@ -114,13 +124,17 @@ def section(
         out = ["## 3. Learning: every action space (issue 11, item 3)", ""]
         return [*out, "The families sweep has not been collected yet (`make results`).", ""]
     start = start_label(families)
-    out = [heading or f"## 3. Learning: every action space {start} (issue 11, item 3)", ""]
+    settings = config_label(families)
+    out = [
+        heading or f"## 3. Learning: every action space {start}, {settings} (issue 11, item 3)",
+        "",
+    ]
     names, seeds = planned(families)
     by_family = families.by_family()
     out += [setup_line(families), ""]
     fig = fig_dir / fig_name
     title = (
-        f"PPO on SnakeForward, one config for every action space, {start}: mean over seeds, "
+        f"PPO on SnakeForward, {settings}, {start}: mean over seeds, "
         f"band min-max (dashed: {LEARN_BAR} BL/s)"
     )
     if figures.learning_curves(by_family, fig, title, LEARN_BAR):

@@ -18,7 +18,7 @@ from benchmarks.report import (
     transfer,
 )
 from benchmarks.report.common import FIGURES, RESULTS_MD, SWEEP_RESULTS, rel
-from benchmarks.report.data import SWEEP_FILES, SweepResult, load
+from benchmarks.report.data import LEARNING_SWEEPS, SWEEP_FILES, SweepResult, load
 
 
 def _header(sweeps: list[SweepResult], source: Path) -> list[str]:
@@ -60,10 +60,10 @@ def build(source: Path = SWEEP_RESULTS, fig_dir: Path = FIGURES) -> str:
     loaded = {name: load(name, source) for name in SWEEP_FILES}
     sweeps = [s for s in loaded.values() if s is not None]
     scr, gol = loaded["scripted"], loaded["goal"]
-    # the learning sweep the sections are built on: each family from its scripted gait when
-    # that sweep is there; SB3's start (families) follows it as a second table
-    fam = loaded["families_warm"] or loaded["families"]
-    second = loaded["families"] if loaded["families_warm"] is not None else None
+    # the learning sweep the sections are built on (the first of LEARNING_SWEEPS collected);
+    # the other collected ones follow it as tables 3b, 3c
+    learned = [loaded[name] for name in LEARNING_SWEEPS if loaded[name] is not None]
+    fam, others = (learned[0], learned[1:]) if learned else (None, [])
     lines = [
         *_header(sweeps, source),
         *default_seeds.section(source=source),
@@ -71,14 +71,15 @@ def build(source: Path = SWEEP_RESULTS, fig_dir: Path = FIGURES) -> str:
         *env_cost.section(fam),
         *learning.section(fam, fig_dir),
         *(
-            learning.section(
-                second,
+            line
+            for letter, other in zip("bcd", others, strict=False)
+            for line in learning.section(
+                other,
                 fig_dir,
-                heading=f"### 3b. The same action spaces {learning.start_label(second)}",
-                fig_name="results_learning_curves_sb3.png",
+                heading=f"### 3{letter}. The same action spaces {learning.start_label(other)}, "
+                f"{learning.config_label(other)}",
+                fig_name=f"results_learning_curves_{other.name}.png",
             )
-            if second is not None
-            else []
         ),
         *scripted.section(scr, fam),
         *transfer.section(fam, fig_dir),
