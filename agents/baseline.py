@@ -201,7 +201,7 @@ def run_baseline(
 
     t0 = time.monotonic()
     history: list[dict[str, Any]] = []
-    best_x, best_f = x0.copy(), -math.inf
+    best_x, best_f, x0_return = x0.copy(), -math.inf, math.nan
     evaluations = env_steps = 0
     steps_cap = opts["episode_steps"]
     pool = None
@@ -214,16 +214,23 @@ def run_baseline(
             pool = ctx.Pool(opts["n_workers"], _init_worker, (env_id, env_kwargs, steps_cap))
         else:
             search_env = make_env(env_id, env_kwargs, steps_cap)
+
+        def score(actions: list[np.ndarray]) -> list[tuple[float, int]]:
+            if pool is not None:
+                return pool.map(_worker_objective, [(a, search_seeds) for a in actions])
+            assert search_env is not None
+            return [_episode_returns(search_env, a, search_seeds) for a in actions]
+
+        # the start is a candidate too: CMA-ES's first samples lie sigma0 away from it, and a
+        # search whose samples all score lower keeps the start (modes' one-wave gait: 0.63
+        # BL/s, against 0.12 for the best sample of 128 when the start was not scored)
+        ((x0_return, n),) = score([to_action(x0)])
+        best_f, env_steps, evaluations = float(x0_return), n, 1
         for generation in range(generations):
             if es.stop():
                 break
             xs = es.ask()
-            actions = [to_action(x) for x in xs]
-            if pool is not None:
-                scored = pool.map(_worker_objective, [(a, search_seeds) for a in actions])
-            else:
-                assert search_env is not None
-                scored = [_episode_returns(search_env, a, search_seeds) for a in actions]
+            scored = score([to_action(x) for x in xs])
             returns = [r for r, _ in scored]
             env_steps += sum(n for _, n in scored)
             evaluations += len(xs)
@@ -280,6 +287,7 @@ def run_baseline(
                 "package": f"cma {cma.__version__}",
                 "x0": [float(v) for v in x0],
                 "x0_source": x0_source,
+                "x0_return": float(x0_return),  # its search return (the start is scored)
                 "sigma0": float(opts["sigma0"]),
                 "bounds": [-1.0, 1.0],
                 "popsize": popsize,
@@ -287,7 +295,7 @@ def run_baseline(
                 "stop": {k: str(v) for k, v in es.stop().items()},
             },
             "budget": {
-                "max_evaluations": int(opts["budget"]),
+                "max_evaluations": int(opts["budget"]) + 1,  # CMA-ES's, and the start
                 "evaluations_used": evaluations,
                 "env_steps": env_steps,  # of the search; the evaluation adds its episodes
                 "generations": len(history),

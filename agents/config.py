@@ -147,9 +147,7 @@ class _Field:
 
 
 _BASELINE_FIELDS: dict[str, _Field] = {
-    "budget": _Field(
-        "an integer >= 2 (objective evaluations)", lambda v: _is_int(v) and v >= 2, 96
-    ),
+    "budget": _Field("an integer >= 2 (CMA-ES evaluations)", lambda v: _is_int(v) and v >= 2, 96),
     "popsize": _Field("an integer >= 2 or null", lambda v: v is None or (_is_int(v) and v >= 2), 8),
     "sigma0": _Field("a number > 0", lambda v: _is_number(v) and v > 0, 0.5),
     "episode_steps": _Field(

@@ -32,7 +32,7 @@ normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
 device: cpu
 torch_threads: 1
 baseline:                 # `snake baseline`: CMA-ES over a constant action (scripted gait)
-  budget: 128             # objective evaluations (one = episodes_per_candidate episodes)
+  budget: 128             # CMA-ES evaluations (one = episodes_per_candidate episodes), + the start
   popsize: 8
   sigma0: 0.5
   episode_steps: 200       # full-length episodes: a gait that slowly turns is not favoured

@@ -524,8 +524,8 @@ def test_baseline_tunes_a_constant_action_and_reports_like_evaluate(tmp_path, ca
     assert len(physical) == dim
     assert all(isinstance(item["value"], float) for item in physical.values())
     assert data["optimizer"]["name"] == "CMA-ES"
-    assert data["budget"]["max_evaluations"] == 8
-    assert data["budget"]["evaluations_used"] <= 8
+    assert data["budget"]["max_evaluations"] == 9  # 8 of CMA-ES's and the start
+    assert data["budget"]["evaluations_used"] <= 9
     assert data["budget"]["episode_steps"] == 20
     # the search's env steps: every evaluation ran its full episodes (the task never ends early)
     per_evaluation = data["budget"]["episodes_per_candidate"] * 20
@@ -533,6 +533,7 @@ def test_baseline_tunes_a_constant_action_and_reports_like_evaluate(tmp_path, ca
     assert data["time_s"] > 0
     assert data["episodes"] == 2
     assert data["best_search_return"] == max(h["best_return"] for h in data["search_history"])
+    assert data["best_search_return"] >= data["optimizer"]["x0_return"]  # the start is scored
     # The reported return is that of the tuned constant action on the evaluation seeds.
     action = np.asarray(data["tuned_action"], dtype=np.float32)
     env.reset(seed=data["first_seed"])
@@ -732,6 +733,11 @@ def test_baseline_starts_at_the_familys_starting_gait_or_the_configs(tmp_path, c
     cfg["baseline"]["x0"] = "centre"
     result = run_baseline(cfg, budget=2, episodes=1, n_workers=1, verbose=False)
     assert result["optimizer"]["x0"] == [0.0] * family.dim
+    # a start no sample beats is kept: sigma0 1 throws the samples far from a good gait
+    cfg["baseline"].update(x0=list(family.starting_gait()), sigma0=1.0)
+    result = run_baseline(cfg, budget=2, episodes=1, n_workers=1, verbose=False)
+    assert result["best_search_return"] == result["optimizer"]["x0_return"]
+    assert result["tuned_parameters"] == pytest.approx(list(family.starting_gait()))
     # a start of the wrong size is one line before any episode runs
     bad = tiny_config(env_kwargs=kwargs, baseline={"episode_steps": 20, "x0": [0.5, 0.5]})
     config = write_config(tmp_path / "c.yaml", bad)

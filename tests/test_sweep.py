@@ -284,7 +284,7 @@ def test_a_baseline_sweep_tunes_a_scripted_gait_per_trial(tmp_path):
     t = sweep.trials[0]
     final = run_trial(t.config, str(sweep.run_dir(storage, t)), 2, run_kind="baseline")
     result = json.loads((sweep.run_dir(storage, t) / "baseline.json").read_text())
-    assert result["episodes"] == 2 and result["budget"]["evaluations_used"] <= 4
+    assert result["episodes"] == 2 and result["budget"]["evaluations_used"] <= 5
     assert final["mean_return"] == result["mean_return"]
     rows = trial_rows(sweep, storage)
     assert [r["status"] for r in rows] == ["completed", "pending"]
