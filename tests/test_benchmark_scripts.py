@@ -1,6 +1,7 @@
 """Every benchmark script imports (a moved name broke ``make results`` once, unnoticed)."""
 
 import importlib.util
+import json
 import sys
 from pathlib import Path
 
@@ -27,3 +28,43 @@ def test_the_report_package_runs_as_a_command(tmp_path):
     assert main(["write", "--out", str(out), "--figures", str(tmp_path)]) == 0
     text = out.read_text(encoding="utf-8")
     assert text.startswith("# Results") and "## 9. Runs" in text and "### SnakePath" in text
+
+
+def test_a_tuned_config_is_the_base_with_the_best_trials_settings(tmp_path, monkeypatch):
+    """``benchmarks/tune_families.py`` writes configs/tuned/ from each family's Optuna study."""
+    monkeypatch.syspath_prepend(str(BENCHMARKS))
+    import tune_families
+
+    from agents.config import load_config
+    from agents.tune import SEARCH_SPACE
+
+    best = {"learning_rate": 5e-4, "n_steps": 256, "batch_size": 64, "gamma": 0.98,
+            "gae_lambda": 0.9, "ent_coef": 1e-5, "net_width": 32, "log_std_init": -1.5}  # fmt: skip
+    assert set(best) == set(SEARCH_SPACE)
+    study = {  # what agents.tune.study_summary writes
+        "study_name": "joint",
+        "best": {"number": 1, "value": 2.5, "params": best},
+        "trials": [
+            {"number": 0, "state": "COMPLETE", "value": 1.0, "params": {}, "base": True,
+             "run_dir": "/elsewhere/0"},
+            {"number": 1, "state": "COMPLETE", "value": 2.5, "params": best, "base": False},
+            {"number": 2, "state": "PRUNED", "value": None, "params": {}, "base": False},
+        ],
+    }  # fmt: skip
+    (tmp_path / "study.json").write_text(json.dumps(study), encoding="utf-8")
+    record = tune_families.write_tuned("joint", tmp_path, 32768, out_root=tmp_path)
+    tuned = load_config(tmp_path / "configs" / "tuned" / "joint.yaml")  # a valid config
+    base = load_config(BENCHMARKS.parent / "configs" / "forward_joint_ppo.yaml")
+    kw = tuned["algo_kwargs"]
+    assert kw["learning_rate"] == 5e-4 and kw["n_steps"] == 256 and kw["gamma"] == 0.98
+    assert kw["policy_kwargs"]["net_arch"] == {"pi": [32, 32], "vf": [32, 32]}
+    assert kw["policy_kwargs"]["log_std_init"] == -1.5
+    assert kw["n_epochs"] == base["algo_kwargs"]["n_epochs"]  # the rest is the base's
+    assert tuned["env_kwargs"]["shape"] == "joint" and tuned["init_action"] is None
+    assert tuned["total_timesteps"] == base["total_timesteps"]
+    text = (tmp_path / "configs" / "tuned" / "joint.yaml").read_text(encoding="utf-8")
+    assert "Best: trial 1, 2.5; the base config scored 1." in text and "1 pruned" in text
+    saved = json.loads((tmp_path / "benchmarks/results/tuned/joint.json").read_text("utf-8"))
+    assert saved["base_score"] == 1.0 and record["best"]["value"] == 2.5
+    assert all("run_dir" not in t for t in saved["trials"])  # no paths of the tuning machine
+    assert tune_families.write_tuned("joint", tmp_path / "none", 32768, tmp_path) is None

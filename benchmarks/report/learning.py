@@ -105,8 +105,13 @@ def setup_line(sweep: SweepResult) -> str:
     """What the sweep ran: base config, overrides, evaluation episodes."""
     s = sweep.sweep
     over = ", ".join(f"`{k}: {json.dumps(v)}`" for k, v in (s.get("overrides") or {}).items())
+    cases = [v for values in (s.get("grid") or {}).values() for v in values if isinstance(v, dict)]
+    own = sorted({c["base"] for c in cases if c.get("base")})
+    if own and not all(c.get("base") for c in cases):
+        own.append(str(s.get("base")))  # the cases without their own
+    bases = f"bases {', '.join(f'`{b}`' for b in own)}" if own else f"base `{s.get('base')}`"
     return (
-        f"Sweep `{sweep.name}` (`configs/sweeps/{sweep.name}.yaml`): base `{s.get('base')}`, "
+        f"Sweep `{sweep.name}` (`configs/sweeps/{sweep.name}.yaml`): {bases}, "
         f"grid {', '.join(f'`{k}`' for k in s.get('grid') or {})}, overrides {over or 'none'}; "
         f"each finished policy evaluated on {s.get('episodes')} deterministic episodes from "
         "reset seed 10000 + training seed."

@@ -1,0 +1,176 @@
+"""Tune PPO for every action space with the same budget, and write ``configs/tuned/``.
+
+Issue 12 item 2. For each action space one Optuna study (``snake tune``, TPE after 4 random
+trials of which the first is the base config, median pruning): ``--processes`` processes share
+it on one SQLite file and run ``--trials`` trials in all, each ``--timesteps`` env steps with an
+evaluation every 8 192 steps for the pruner, training seed 0. The base is
+``configs/forward_ppo.yaml`` with the family's shape, its policy starting at the family's
+scripted gait (the committed scripted sweep, ``make results``); joint space, which has no
+scripted gait, starts from ``configs/forward_joint_ppo.yaml`` at SB3's initialisation. Every
+action space gets the same search space, trials and steps.
+
+The best trial of each study becomes ``configs/tuned/<family>.yaml`` (the base config with the
+trial's settings, a header saying how it was found) and ``benchmarks/results/tuned/<family>.json``
+records the whole study (every trial's settings, state and score). A study that already exists
+in ``--storage-dir`` is joined, so an interrupted run continues; ``--write-only`` only writes
+the configs from the studies there.
+
+    .venv/bin/python benchmarks/tune_families.py          # about 2 h on 2 cores
+    .venv/bin/python benchmarks/tune_families.py --families bezier modes --write-only
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from physics_convergence import run_meta  # a sibling script
+
+from agents.config import apply_settings, dump_config, load_config
+from agents.formatting import write_json
+from agents.tune import PRUNER_STARTUP_TRIALS, TPE_STARTUP_TRIALS, apply
+
+REPO = Path(__file__).resolve().parents[1]
+FAMILIES = ("serpenoid", "sidewinding", "rolling", "bezier", "modes", "joint")
+SCRIPTED = REPO / "benchmarks" / "results" / "sweeps" / "scripted" / "trials"
+EVAL_FREQ = 8192
+
+
+def base_of(family: str) -> tuple[str, list[str]]:
+    """The base config file of ``family``'s study and the ``--set`` settings on top of it."""
+    if family == "joint":
+        return "configs/forward_joint_ppo.yaml", ["env_kwargs.shape=joint", "init_action=null"]
+    (gait,) = SCRIPTED.glob(f"*_shape={family}/baseline.json")
+    action = json.loads(gait.read_text(encoding="utf-8"))["tuned_action"]
+    return "configs/forward_ppo.yaml", [f"env_kwargs.shape={family}", f"init_action={action}"]
+
+
+def finished_trials(folder: Path, family: str) -> int:
+    """Trials of the study in ``folder`` that ended (completed or pruned); 0 without one."""
+    db = folder / "study.db"
+    if not db.is_file():
+        return 0
+    import optuna
+
+    try:
+        study = optuna.load_study(study_name=family, storage=f"sqlite:///{db}")
+    except KeyError:  # the file has no such study
+        return 0
+    return sum(t.state.name in ("COMPLETE", "PRUNED") for t in study.trials)
+
+
+def run_study(family: str, folder: Path, trials: int, timesteps: int, processes: int) -> None:
+    """``processes`` ``snake tune`` processes on one study, ``trials`` trials between them
+    (those the study still lacks, when it exists)."""
+    base, settings = base_of(family)
+    settings += ["vec_env=dummy", "torch_threads=1", f"eval_freq={EVAL_FREQ}"]
+    trials -= finished_trials(folder, family)
+    share = [
+        max(trials, 0) // processes + (i < max(trials, 0) % processes) for i in range(processes)
+    ]
+    procs = []
+    for i, n in enumerate(share):
+        if n == 0:
+            continue
+        cmd = [sys.executable, "-m", "agents", "tune", base, "--trials", str(n)]
+        cmd += ["--timesteps", str(timesteps), "--storage", f"sqlite:///{folder / 'study.db'}"]
+        cmd += ["--study-name", family, "--run-dir", str(folder), "--seed", str(i)]
+        for s in settings:
+            cmd += ["--set", s]
+        log = open(folder / f"tune_{i}.log", "w", encoding="utf-8")
+        procs.append((subprocess.Popen(cmd, cwd=REPO, stdout=log, stderr=log), log))
+    for proc, log in procs:
+        code = proc.wait()
+        log.close()
+        if code != 0:
+            raise SystemExit(f"{family}: snake tune exited with {code} (see {log.name})")
+
+
+def write_tuned(
+    family: str, folder: Path, timesteps: int, out_root: Path = REPO
+) -> dict[str, object] | None:
+    """``configs/tuned/<family>.yaml`` and ``benchmarks/results/tuned/<family>.json`` under
+    ``out_root`` from the study in ``folder`` (``None`` when it has no finished trial)."""
+    study_file = folder / "study.json"
+    if not study_file.is_file():
+        return None
+    study = json.loads(study_file.read_text(encoding="utf-8"))
+    if study["best"] is None:
+        return None
+    base_file, settings = base_of(family)
+    base = apply_settings(load_config(REPO / base_file), settings)
+    tuned = apply(base, study["best"]["params"])
+    first = next((t for t in study["trials"] if t.get("base")), None)
+    states: dict[str, int] = {}
+    for t in study["trials"]:
+        states[t["state"].lower()] = states.get(t["state"].lower(), 0) + 1
+        t.pop("run_dir", None)  # a path on the machine that ran it
+    start = (
+        "SB3's initialisation (joint space has no scripted gait)"
+        if family == "joint"
+        else "the family's scripted gait (benchmarks/results/sweeps/scripted)"
+    )
+    base_score = "n/a" if first is None or first["value"] is None else f"{first['value']:.4g}"
+    header = [
+        f"# {family}: {base_file} with shape {family}, its PPO settings tuned by `snake tune`",
+        f"# (benchmarks/tune_families.py, issue 12): {len(study['trials'])} Optuna trials of "
+        f"{timesteps} env steps on {base['env_id']},",
+        f"# TPE after {TPE_STARTUP_TRIALS} random trials (the first is the base config), median "
+        f"pruning after {PRUNER_STARTUP_TRIALS} trials at",
+        f"# every {EVAL_FREQ}-step evaluation, training seed 0; "
+        + ", ".join(f"{v} {k}" for k, v in sorted(states.items()))
+        + ". Score: mean return of",
+        f"# {base['eval_episodes']} deterministic episodes. Best: trial {study['best']['number']}, "
+        f"{study['best']['value']:.4g}; the base config scored {base_score}.",
+        f"# The policy starts at {start}.",
+        f"# Record of the study: benchmarks/results/tuned/{family}.json.",
+    ]
+    out = out_root / "configs" / "tuned" / f"{family}.yaml"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(header) + "\n" + dump_config(tuned), encoding="utf-8")
+    record = run_meta(
+        env_id=base["env_id"],
+        family=family,
+        base_config=base_file,
+        settings=settings,
+        timesteps_per_trial=timesteps,
+        eval_freq=EVAL_FREQ,
+        base_trial=None if first is None else first["number"],
+        base_score=None if first is None else first["value"],
+        **study,
+    )
+    write_json(record, out_root / "benchmarks" / "results" / "tuned" / f"{family}.json")
+    return record
+
+
+def main() -> None:
+    """Run (or join) the studies, then write the tuned configs."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--families", nargs="+", choices=FAMILIES, default=list(FAMILIES))
+    ap.add_argument("--trials", type=int, default=6, help="trials per study (default 6)")
+    ap.add_argument("--timesteps", type=int, default=32768, help="env steps per trial")
+    ap.add_argument("--processes", type=int, default=2, help="processes per study (CPUs)")
+    ap.add_argument("--storage-dir", type=Path, default=REPO / "runs" / "tune_families")
+    ap.add_argument("--write-only", action="store_true", help="write configs from the studies")
+    args = ap.parse_args()
+    for family in args.families:
+        folder = args.storage_dir / family
+        folder.mkdir(parents=True, exist_ok=True)
+        if not args.write_only:
+            run_study(family, folder, args.trials, args.timesteps, args.processes)
+        record = write_tuned(family, folder, args.timesteps)
+        if record is None:
+            print(f"{family}: no finished trial in {folder}")
+            continue
+        print(
+            f"{family}: best {record['best']['value']:.4g} (trial {record['best']['number']}), "
+            f"base {record['base_score']}"
+        )
+
+
+if __name__ == "__main__":
+    main()
