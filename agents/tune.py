@@ -69,6 +69,8 @@ SEARCH_SPACE: dict[str, tuple[str, tuple[Any, ...]]] = {
 }
 #: Random trials (the base config's included) before TPE models the finished ones.
 TPE_STARTUP_TRIALS = 4
+#: A process joining a study with N trials seeds its sampler with seed + N * this.
+JOIN_SEED_STRIDE = 7919
 #: Median pruning starts once this many trials have finished.
 PRUNER_STARTUP_TRIALS = 4
 #: Tries to create or join a study on a database other processes may be creating.
@@ -182,16 +184,20 @@ def open_study(storage: str, study_name: str, *, seed: int) -> Any:
     for attempt in range(STORAGE_ATTEMPTS):
         try:
             with _sqlite_lock(storage):
-                return optuna.create_study(
+                study = optuna.create_study(
                     study_name=study_name,
                     storage=storage,
                     direction="maximize",
-                    sampler=optuna.samplers.TPESampler(
-                        seed=seed, n_startup_trials=TPE_STARTUP_TRIALS
-                    ),
+                    sampler=_sampler(seed),
                     pruner=optuna.pruners.MedianPruner(n_startup_trials=PRUNER_STARTUP_TRIALS),
                     load_if_exists=True,
                 )
+                joined = len(study.get_trials(deepcopy=False))
+                if joined:
+                    # a process that joins later with the same seed (a resumed run) must not
+                    # draw the points that seed drew before: mix in the trials already there
+                    study.sampler = _sampler(seed + JOIN_SEED_STRIDE * joined)
+                return study
         except Exception as exc:
             if attempt + 1 < STORAGE_ATTEMPTS and _is_creation_race(exc):
                 time.sleep(0.2 * (attempt + 1))
@@ -199,6 +205,12 @@ def open_study(storage: str, study_name: str, *, seed: int) -> Any:
             first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
             raise SnakeCLIError(f"--storage {storage}: {first}") from None
     raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _sampler(seed: int) -> Any:
+    import optuna
+
+    return optuna.samplers.TPESampler(seed=seed, n_startup_trials=TPE_STARTUP_TRIALS)
 
 
 def _is_creation_race(exc: BaseException) -> bool:

@@ -149,6 +149,19 @@ def test_two_processes_share_one_sqlite_study(tmp_path):
         assert validate_config(best)["algo"] == "PPO"
 
 
+def test_a_process_joining_later_with_the_same_seed_draws_other_points(tmp_path):
+    # a resumed tuning run passes the same --seed: its random trials must not repeat the first
+    from agents.tune import open_study
+
+    url = f"sqlite:///{tmp_path / 'resume.db'}"
+    first = open_study(url, "resume", seed=0)
+    drawn = [sample(first.ask()) for _ in range(2)]
+    again = open_study(url, "resume", seed=0)
+    assert sample(again.ask()) not in drawn
+    fresh = open_study(f"sqlite:///{tmp_path / 'fresh.db'}", "fresh", seed=0)
+    assert sample(fresh.ask()) == drawn[0]  # a new study with the seed is reproducible
+
+
 def test_processes_starting_together_on_a_fresh_database_all_join_one_study(tmp_path):
     # the race CI hit: the loser of the table creation got IntegrityError on alembic_version
     url = f"sqlite:///{tmp_path / 'fresh.db'}"
