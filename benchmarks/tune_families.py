@@ -109,6 +109,12 @@ def write_tuned(
     for t in study["trials"]:
         states[t["state"].lower()] = states.get(t["state"].lower(), 0) + 1
         t.pop("run_dir", None)  # a path on the machine that ran it
+        final = folder / "trials" / f"{t['number']:04d}" / "eval.json"
+        if t["state"] == "COMPLETE" and final.is_file():  # the scored evaluation's metrics
+            result = json.loads(final.read_text(encoding="utf-8"))
+            t["metrics"] = {
+                k: result.get(k) for k in ("body_lengths_per_s", "forward_velocity", "power")
+            }
     start = (
         "SB3's initialisation (joint space has no scripted gait)"
         if family == "joint"

@@ -52,6 +52,9 @@ def test_a_tuned_config_is_the_base_with_the_best_trials_settings(tmp_path, monk
         ],
     }  # fmt: skip
     (tmp_path / "study.json").write_text(json.dumps(study), encoding="utf-8")
+    speed = {"body_lengths_per_s": 0.5, "forward_velocity": 0.51, "power": 4.0, "mean_return": 2.5}
+    (tmp_path / "trials" / "0001").mkdir(parents=True)
+    (tmp_path / "trials" / "0001" / "eval.json").write_text(json.dumps(speed), encoding="utf-8")
     record = tune_families.write_tuned("joint", tmp_path, 32768, out_root=tmp_path)
     tuned = load_config(tmp_path / "configs" / "tuned" / "joint.yaml")  # a valid config
     base = load_config(BENCHMARKS.parent / "configs" / "forward_joint_ppo.yaml")
@@ -67,4 +70,6 @@ def test_a_tuned_config_is_the_base_with_the_best_trials_settings(tmp_path, monk
     saved = json.loads((tmp_path / "benchmarks/results/tuned/joint.json").read_text("utf-8"))
     assert saved["base_score"] == 1.0 and record["best"]["value"] == 2.5
     assert all("run_dir" not in t for t in saved["trials"])  # no paths of the tuning machine
+    assert saved["trials"][1]["metrics"]["body_lengths_per_s"] == 0.5  # the trial's eval.json
+    assert "metrics" not in saved["trials"][0]
     assert tune_families.write_tuned("joint", tmp_path / "none", 32768, tmp_path) is None
