@@ -9,7 +9,7 @@ TORCH  := torch==2.13.0
 # The scripted gait make train compares with: tuned once by CMA-ES (make tune-gait), committed.
 GAIT   := benchmarks/results/scripted/forward_serpenoid.json
 
-.PHONY: venv install test lint format train tune-gait results clean fig2 fig-shapes bench
+.PHONY: venv install test lint format train tune-gait tune-configs results clean fig2 fig-shapes bench
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -53,14 +53,25 @@ train: $(STAMP)
 tune-gait: $(STAMP)
 	$(VENV)/bin/snake baseline configs/forward_ppo.yaml --json $(GAIT)
 
+# Tune PPO for every action space with the same budget (one Optuna study each: 6 trials x
+# 32 768 steps, from the scripted gaits of the collected scripted sweep; about 2.5 h on 2
+# cores) and write configs/tuned/. Resumable: a study is joined, and runs what it lacks.
+tune-configs: $(STAMP)
+	$(PY) benchmarks/tune_families.py
+
 # The experiment suite as sweep files (about two days of CPU on 2 cores; not part of CI), then
 # docs/RESULTS.md from their results. Resumable: running it again skips finished trials and
 # resumes interrupted ones. SWEEPS=DIR puts the run folders elsewhere; SNAKE_SWEEP_ARGS adds
 # e.g. `--address auto` (a Ray cluster) or `--max-concurrent 1`.
 SWEEPS ?= runs/sweeps
+# The scripted gaits are collected before the learning sweeps: families_warm starts each family
+# at the gait committed under benchmarks/results/sweeps/scripted/.
+LEARNING := default_seeds families_warm families goal terrain
 results: $(STAMP)
-	for s in scripted default_seeds families goal terrain; do $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --check > /dev/null || exit 1; done
-	for s in scripted default_seeds families goal terrain; do \
+	for s in scripted $(LEARNING); do $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --check > /dev/null || exit 1; done
+	$(VENV)/bin/snake sweep configs/sweeps/scripted.yaml --storage $(SWEEPS) $(SNAKE_SWEEP_ARGS)
+	$(PY) -m benchmarks.report collect --storage $(SWEEPS)
+	for s in $(LEARNING); do \
 	    $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --storage $(SWEEPS) $(SNAKE_SWEEP_ARGS) || exit 1; done
 	$(PY) -m benchmarks.report all --storage $(SWEEPS)
 

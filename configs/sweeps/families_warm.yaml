@@ -1,0 +1,30 @@
+# Issue 11, item 3: every action space learns SnakeForward the way make train does -- PPO with
+# the default config's settings, the policy starting at the family's scripted gait (tuned by
+# configs/sweeps/scripted.yaml, committed under benchmarks/results/sweeps/scripted/) -- 5 seeds,
+# 65 536 steps as in families_tuned.yaml (item 3 allows 200k). Joint space has no scripted
+# gait: it starts at SB3's initialisation with the same seeds and budget. Each policy is also
+# evaluated on 5, 12 and 16 segments. families.yaml runs the shape families from SB3's start.
+name: families_warm
+base: configs/forward_ppo.yaml
+grid:
+  seed: [0, 1, 2, 3, 4]
+  family:
+    - env_kwargs.shape: serpenoid
+      init_action: benchmarks/results/sweeps/scripted/trials/000_shape=serpenoid/baseline.json
+    - env_kwargs.shape: sidewinding
+      init_action: benchmarks/results/sweeps/scripted/trials/001_shape=sidewinding/baseline.json
+    - env_kwargs.shape: rolling
+      init_action: benchmarks/results/sweeps/scripted/trials/002_shape=rolling/baseline.json
+    - env_kwargs.shape: bezier
+      init_action: benchmarks/results/sweeps/scripted/trials/003_shape=bezier/baseline.json
+    - env_kwargs.shape: modes
+      init_action: benchmarks/results/sweeps/scripted/trials/004_shape=modes/baseline.json
+    - env_kwargs.shape: joint
+      init_action: null
+overrides:
+  total_timesteps: 65536
+  eval_freq: 16384
+  checkpoint_freq: 16384
+episodes: 10
+transfer:
+  n_segments: [5, 12, 16]
