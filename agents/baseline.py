@@ -225,7 +225,8 @@ def run_baseline(
         # search whose samples all score lower keeps the start (modes' one-wave gait: 0.63
         # BL/s, against 0.12 for the best sample of 128 when the start was not scored)
         ((x0_return, n),) = score([to_action(x0)])
-        best_f, env_steps, evaluations = float(x0_return), n, 1
+        env_steps, evaluations = n, 1
+        best_f = float(x0_return) if math.isfinite(x0_return) else -math.inf
         for generation in range(generations):
             if es.stop():
                 break

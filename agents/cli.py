@@ -234,7 +234,8 @@ def _build_parser() -> argparse.ArgumentParser:
         "--budget",
         type=_positive_int,
         metavar="N",
-        help="maximum objective evaluations (overrides baseline.budget)",
+        help="CMA-ES objective evaluations (overrides baseline.budget; the start is scored "
+        "once besides)",
     )
     baseline.add_argument(
         "--episodes",

@@ -534,7 +534,18 @@ def set_dotted(cfg: dict[str, Any], key: str, value: Any, source: str) -> None:
     node[parts[-1]] = copy.deepcopy(value)
 
 
-_FLOAT_TEXT = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)[eE][+-]?\d+$")
+class _SettingLoader(yaml.SafeLoader):
+    """YAML for ``--set`` values that reads ``3e-4`` and ``1e-05`` (no dot) as floats.
+
+    YAML 1.1 reads them as strings, and Python prints small floats so; this holds inside lists.
+    """
+
+
+_SettingLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)[eE][+-]?\d+$"),
+    list("+-0123456789."),
+)
 
 
 def parse_setting(text: str) -> tuple[str, Any]:
@@ -552,11 +563,9 @@ def parse_setting(text: str) -> tuple[str, Any]:
     if not sep or not key:
         raise ConfigError(f"--set {text!r}: expected KEY=VALUE (a dotted config key)")
     try:
-        value = yaml.safe_load(raw) if raw.strip() else None
+        value = yaml.load(raw, Loader=_SettingLoader) if raw.strip() else None
     except yaml.YAMLError:
         raise ConfigError(f"--set {key}: the value {raw!r} is not YAML") from None
-    if isinstance(value, str) and _FLOAT_TEXT.match(value.strip()):
-        value = float(value)  # YAML 1.1 reads 3e-4 (no dot) as a string
     return key, value
 
 

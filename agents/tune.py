@@ -27,11 +27,14 @@ Search space (:data:`SEARCH_SPACE`; PPO only):
 | network width (``net_arch`` pi and vf, 2 layers) | 32, 64, 128 |
 | ``log_std_init`` | uniform -2 .. 0 |
 
-The first trial of a new study is the base config itself (:func:`base_point`: its values,
-each brought into the space -- a float clamped to its range, so ``ent_coef: 0`` is tried as
-1e-8, a choice rounded to the nearest one), so the best config is never worse than the base
-on the study's own score. The TPE sampler draws its first :data:`TPE_STARTUP_TRIALS` points at
-random, then models the finished trials.
+The first trial of a new study (and of one whose base trial failed) is the base config's
+own point (:func:`base_point`: its values, each brought into the space -- a float clamped to
+its range, so ``ent_coef: 0`` is tried as 1e-8, a choice rounded to the nearest one, a
+``lin_`` schedule as its start), so the best config scores at least as well as that point on
+the study's own score; it is the base config itself when the base lies in the space. On a
+shared server database (not SQLite) two processes starting together may both queue it. The
+TPE sampler draws its first :data:`TPE_STARTUP_TRIALS` points at random, then models the
+finished trials.
 """
 
 from __future__ import annotations
@@ -196,7 +199,7 @@ def open_study(storage: str, study_name: str, *, seed: int) -> Any:
                 if joined:
                     # a process that joins later with the same seed (a resumed run) must not
                     # draw the points that seed drew before: mix in the trials already there
-                    study.sampler = _sampler(seed + JOIN_SEED_STRIDE * joined)
+                    study.sampler = _sampler((seed + JOIN_SEED_STRIDE * joined) % 2**32)
                 return study
         except Exception as exc:
             if attempt + 1 < STORAGE_ATTEMPTS and _is_creation_race(exc):
@@ -321,8 +324,10 @@ def tune(
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = open_study(storage, study_name, seed=seed)
     with _sqlite_lock(storage):  # one process enqueues the base, the others see it
-        if not study.trials:
-            study.enqueue_trial(base_point(cfg), user_attrs={"base": True}, skip_if_exists=True)
+        bases = [t for t in study.trials if t.user_attrs.get("base")]
+        if not any(t.state.name in ("COMPLETE", "WAITING", "RUNNING") for t in bases):
+            # a new study, or one whose base trial failed: (re)queue it
+            study.enqueue_trial(base_point(cfg), user_attrs={"base": True})
     study.optimize(
         lambda t: _objective(t, cfg, run_dir),
         n_trials=trials,

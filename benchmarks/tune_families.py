@@ -26,48 +26,75 @@ import json
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from physics_convergence import run_meta  # a sibling script
 
 from agents.config import apply_settings, dump_config, load_config
-from agents.formatting import write_json
-from agents.tune import PRUNER_STARTUP_TRIALS, TPE_STARTUP_TRIALS, apply
+from agents.formatting import json_ready, write_json
+from agents.tune import PRUNER_STARTUP_TRIALS, TPE_STARTUP_TRIALS, apply, study_summary
 
 REPO = Path(__file__).resolve().parents[1]
 FAMILIES = ("serpenoid", "sidewinding", "rolling", "bezier", "modes", "joint")
 SCRIPTED = REPO / "benchmarks" / "results" / "sweeps" / "scripted" / "trials"
 EVAL_FREQ = 8192
+#: What a study was run with (base, settings, budget), beside its database.
+SETUP = "setup.json"
 
 
 def base_of(family: str) -> tuple[str, list[str]]:
     """The base config file of ``family``'s study and the ``--set`` settings on top of it."""
     if family == "joint":
         return "configs/forward_joint_ppo.yaml", ["env_kwargs.shape=joint", "init_action=null"]
-    (gait,) = SCRIPTED.glob(f"*_shape={family}/baseline.json")
-    action = json.loads(gait.read_text(encoding="utf-8"))["tuned_action"]
+    gaits = sorted(SCRIPTED.glob(f"*_shape={family}/baseline.json"))
+    if len(gaits) != 1:
+        raise SystemExit(
+            f"{family}: expected one scripted gait under {SCRIPTED}, found {len(gaits)} "
+            "(collect the scripted sweep first: make results)"
+        )
+    action = json.loads(gaits[0].read_text(encoding="utf-8"))["tuned_action"]
     return "configs/forward_ppo.yaml", [f"env_kwargs.shape={family}", f"init_action={action}"]
+
+
+def _study(folder: Path, family: str) -> Any:
+    """The Optuna study of ``family`` in ``folder``, or ``None``."""
+    db = folder / "study.db"
+    if not db.is_file():
+        return None
+    import optuna
+
+    try:
+        return optuna.load_study(study_name=family, storage=f"sqlite:///{db}")
+    except KeyError:  # the file has no such study
+        return None
 
 
 def finished_trials(folder: Path, family: str) -> int:
     """Trials of the study in ``folder`` that ended (completed or pruned); 0 without one."""
-    db = folder / "study.db"
-    if not db.is_file():
-        return 0
-    import optuna
+    study = _study(folder, family)
+    return 0 if study is None else sum(t.state.name in ("COMPLETE", "PRUNED") for t in study.trials)
 
-    try:
-        study = optuna.load_study(study_name=family, storage=f"sqlite:///{db}")
-    except KeyError:  # the file has no such study
-        return 0
-    return sum(t.state.name in ("COMPLETE", "PRUNED") for t in study.trials)
+
+def _setup(family: str, timesteps: int) -> dict[str, Any]:
+    base, settings = base_of(family)
+    return {"base_config": base, "settings": settings, "timesteps_per_trial": timesteps,
+            "eval_freq": EVAL_FREQ}  # fmt: skip
 
 
 def run_study(family: str, folder: Path, trials: int, timesteps: int, processes: int) -> None:
     """``processes`` ``snake tune`` processes on one study, ``trials`` trials between them
     (those the study still lacks, when it exists)."""
-    base, settings = base_of(family)
-    settings += ["vec_env=dummy", "torch_threads=1", f"eval_freq={EVAL_FREQ}"]
+    setup = _setup(family, timesteps)
+    saved = folder / SETUP
+    if saved.is_file() and json.loads(saved.read_text(encoding="utf-8")) != setup:
+        raise SystemExit(
+            f"{family}: the study in {folder} was run with another base or budget ({saved}); "
+            "give another --storage-dir"
+        )
+    write_json(setup, saved)
+    base = setup["base_config"]
+    settings = [*setup["settings"], "vec_env=dummy", "torch_threads=1", f"eval_freq={EVAL_FREQ}"]
     trials -= finished_trials(folder, family)
     share = [
         max(trials, 0) // processes + (i < max(trials, 0) % processes) for i in range(processes)
@@ -83,11 +110,13 @@ def run_study(family: str, folder: Path, trials: int, timesteps: int, processes:
             cmd += ["--set", s]
         log = open(folder / f"tune_{i}.log", "w", encoding="utf-8")
         procs.append((subprocess.Popen(cmd, cwd=REPO, stdout=log, stderr=log), log))
-    for proc, log in procs:
-        code = proc.wait()
+    codes = []
+    for proc, log in procs:  # every process ends before anything is reported
+        codes.append((proc.wait(), log.name))
         log.close()
+    for code, name in codes:
         if code != 0:
-            raise SystemExit(f"{family}: snake tune exited with {code} (see {log.name})")
+            raise SystemExit(f"{family}: snake tune exited with {code} (see {name})")
 
 
 def write_tuned(
@@ -95,13 +124,18 @@ def write_tuned(
 ) -> dict[str, object] | None:
     """``configs/tuned/<family>.yaml`` and ``benchmarks/results/tuned/<family>.json`` under
     ``out_root`` from the study in ``folder`` (``None`` when it has no finished trial)."""
-    study_file = folder / "study.json"
-    if not study_file.is_file():
+    live = _study(folder, family)
+    if live is None:
         return None
-    study = json.loads(study_file.read_text(encoding="utf-8"))
+    study = json_ready(study_summary(live))  # from the database: study.json may be older
     if study["best"] is None:
         return None
-    base_file, settings = base_of(family)
+    saved = folder / SETUP
+    setup = json.loads(saved.read_text(encoding="utf-8")) if saved.is_file() else None
+    setup = setup or _setup(family, timesteps)  # a study made before the setup was saved
+    base_file, settings, timesteps = (
+        setup["base_config"], setup["settings"], setup["timesteps_per_trial"]
+    )  # fmt: skip
     base = apply_settings(load_config(REPO / base_file), settings)
     tuned = apply(base, study["best"]["params"])
     first = next((t for t in study["trials"] if t.get("base")), None)
@@ -164,7 +198,7 @@ def main() -> None:
     ap.add_argument("--write-only", action="store_true", help="write configs from the studies")
     args = ap.parse_args()
     for family in args.families:
-        folder = args.storage_dir / family
+        folder = args.storage_dir.resolve() / family  # the processes run in the repository
         folder.mkdir(parents=True, exist_ok=True)
         if not args.write_only:
             run_study(family, folder, args.trials, args.timesteps, args.processes)

@@ -533,7 +533,10 @@ def test_baseline_tunes_a_constant_action_and_reports_like_evaluate(tmp_path, ca
     assert data["time_s"] > 0
     assert data["episodes"] == 2
     assert data["best_search_return"] == max(h["best_return"] for h in data["search_history"])
-    assert data["best_search_return"] >= data["optimizer"]["x0_return"]  # the start is scored
+    # the start is scored once besides CMA-ES's samples: its episodes are in the env steps
+    assert math.isfinite(data["optimizer"]["x0_return"])
+    cma_samples = data["budget"]["generations"] * data["optimizer"]["popsize"]
+    assert data["budget"]["evaluations_used"] == 1 + cma_samples
     # The reported return is that of the tuned constant action on the evaluation seeds.
     action = np.asarray(data["tuned_action"], dtype=np.float32)
     env.reset(seed=data["first_seed"])

@@ -41,17 +41,29 @@ def test_a_tuned_config_is_the_base_with_the_best_trials_settings(tmp_path, monk
     best = {"learning_rate": 5e-4, "n_steps": 256, "batch_size": 64, "gamma": 0.98,
             "gae_lambda": 0.9, "ent_coef": 1e-5, "net_width": 32, "log_std_init": -1.5}  # fmt: skip
     assert set(best) == set(SEARCH_SPACE)
-    study = {  # what agents.tune.study_summary writes
-        "study_name": "joint",
-        "best": {"number": 1, "value": 2.5, "params": best},
-        "trials": [
-            {"number": 0, "state": "COMPLETE", "value": 1.0, "params": {}, "base": True,
-             "run_dir": "/elsewhere/0"},
-            {"number": 1, "state": "COMPLETE", "value": 2.5, "params": best, "base": False},
-            {"number": 2, "state": "PRUNED", "value": None, "params": {}, "base": False},
-        ],
-    }  # fmt: skip
-    (tmp_path / "study.json").write_text(json.dumps(study), encoding="utf-8")
+    import optuna
+
+    from agents.tune import open_study
+
+    dists = {
+        name: optuna.distributions.CategoricalDistribution(list(args))
+        if kind == "cat"
+        else optuna.distributions.FloatDistribution(*args, log=kind == "log")
+        for name, (kind, args) in SEARCH_SPACE.items()
+    }
+    base_point = {**best, "learning_rate": 3e-4}
+    study = open_study(f"sqlite:///{tmp_path / 'study.db'}", "joint", seed=0)
+    for value, params, state, attrs in (
+        (1.0, base_point, "COMPLETE", {"base": True, "run_dir": "/elsewhere/0"}),
+        (2.5, best, "COMPLETE", {}),
+        (None, base_point, "PRUNED", {}),
+    ):
+        study.add_trial(
+            optuna.trial.create_trial(
+                params=params, distributions=dists, value=value, user_attrs=attrs,
+                state=getattr(optuna.trial.TrialState, state),
+            )
+        )  # fmt: skip
     speed = {"body_lengths_per_s": 0.5, "forward_velocity": 0.51, "power": 4.0, "mean_return": 2.5}
     (tmp_path / "trials" / "0001").mkdir(parents=True)
     (tmp_path / "trials" / "0001" / "eval.json").write_text(json.dumps(speed), encoding="utf-8")
@@ -73,3 +85,21 @@ def test_a_tuned_config_is_the_base_with_the_best_trials_settings(tmp_path, monk
     assert saved["trials"][1]["metrics"]["body_lengths_per_s"] == 0.5  # the trial's eval.json
     assert "metrics" not in saved["trials"][0]
     assert tune_families.write_tuned("joint", tmp_path / "none", 32768, tmp_path) is None
+
+
+def test_a_familys_study_starts_at_its_scripted_gait(tmp_path, monkeypatch):
+    monkeypatch.syspath_prepend(str(BENCHMARKS))
+    import tune_families
+
+    from agents.config import apply_settings, load_config
+
+    gait = tmp_path / "003_shape=bezier" / "baseline.json"
+    gait.parent.mkdir()
+    action = [0.5, 1e-05, -0.25, 0.0, 0.3, -1.0, 0.2, 0.1, 0.0, 0.4, -2.5e-06, 0.6, 0.9]
+    gait.write_text(json.dumps({"tuned_action": action}), encoding="utf-8")
+    monkeypatch.setattr(tune_families, "SCRIPTED", tmp_path)
+    base, settings = tune_families.base_of("bezier")
+    cfg = apply_settings(load_config(BENCHMARKS.parent / base), settings)
+    assert cfg["init_action"] == action and cfg["env_kwargs"]["shape"] == "bezier"
+    with pytest.raises(SystemExit, match="expected one scripted gait"):
+        tune_families.base_of("modes")  # not collected

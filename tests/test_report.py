@@ -161,7 +161,7 @@ def test_the_tuned_sweep_leads_and_the_others_follow_as_comparisons(committed, t
     assert tuned.config["algo_kwargs"]["learning_rate"] == 0.0007  # its own base config
     main = text.split("## 3. Learning: every action space")[1].split("### 3b.")[0]
     assert main.startswith(
-        " from each family's scripted gait where it has one, each with its tuned config"
+        " from each family's scripted gait where it has one, some with their own base config"
     )
     assert f"| {tuned.name} | {fmt(tuned.eval['mean_return'])} |" in main
     warm = load("families_warm", dest).done()[0]

@@ -53,11 +53,23 @@ def start_label(sweep: SweepResult) -> str:
 
 def config_label(sweep: SweepResult) -> str:
     """Which PPO settings the sweep's trials use: one config, or each action space's own."""
-    grid = sweep.sweep.get("grid") or {}
+    bases = _own_bases(sweep.sweep)
+    if bases is None:
+        return "one config for every action space"
+    if all(b is not None for b in bases):
+        return "each with its own tuned config"
+    return "some with their own base config"
+
+
+def _own_bases(spec: dict) -> list[str | None] | None:
+    """The ``base`` of every case (``None``: the sweep's), all of a plain ``base`` axis, or
+    ``None`` when no trial names its own base."""
+    grid = spec.get("grid") or {}
+    if isinstance(grid.get("base"), list):
+        return [str(b) for b in grid["base"]]
     cases = [v for values in grid.values() for v in values if isinstance(v, dict)]
-    if any(c.get("base") for c in cases):
-        return "each with its tuned config (configs/tuned/)"
-    return "one config for every action space"
+    own = [c.get("base") for c in cases]
+    return own if any(b is not None for b in own) else None
 
 
 def speed(t: TrialResult) -> float | None:
@@ -105,11 +117,9 @@ def setup_line(sweep: SweepResult) -> str:
     """What the sweep ran: base config, overrides, evaluation episodes."""
     s = sweep.sweep
     over = ", ".join(f"`{k}: {json.dumps(v)}`" for k, v in (s.get("overrides") or {}).items())
-    cases = [v for values in (s.get("grid") or {}).values() for v in values if isinstance(v, dict)]
-    own = sorted({c["base"] for c in cases if c.get("base")})
-    if own and not all(c.get("base") for c in cases):
-        own.append(str(s.get("base")))  # the cases without their own
-    bases = f"bases {', '.join(f'`{b}`' for b in own)}" if own else f"base `{s.get('base')}`"
+    own = _own_bases(s)
+    names = sorted({str(s.get("base")) if b is None else b for b in own or []})
+    bases = f"bases {', '.join(f'`{b}`' for b in names)}" if own else f"base `{s.get('base')}`"
     return (
         f"Sweep `{sweep.name}` (`configs/sweeps/{sweep.name}.yaml`): {bases}, "
         f"grid {', '.join(f'`{k}`' for k in s.get('grid') or {})}, overrides {over or 'none'}; "
