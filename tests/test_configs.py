@@ -32,7 +32,7 @@ from agents.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ROOT / "configs"
-SHIPPED = sorted(CONFIGS.glob("*.yaml"))
+SHIPPED = sorted(CONFIGS.glob("*.yaml")) + sorted(CONFIGS.glob("tuned/*.yaml"))
 
 
 def _minimal() -> dict:

@@ -1,0 +1,61 @@
+# sidewinding: configs/forward_ppo.yaml with shape sidewinding, its PPO settings tuned by `snake tune`
+# (benchmarks/tune_families.py, issue 12): 6 Optuna trials of 32768 env steps on snake_env:SnakeForward-v4,
+# TPE after 4 random trials (the first is the base config), median pruning after 4 trials at
+# every 8192-step evaluation, training seed 0; 5 complete, 1 pruned. Score: mean return of
+# 3 deterministic episodes. Best: trial 3, -0.418; the base config scored -21.93.
+# The policy starts at the family's scripted gait (benchmarks/results/sweeps/scripted).
+# Record of the study: benchmarks/results/tuned/sidewinding.json.
+env_id: snake_env:SnakeForward-v4
+env_kwargs:
+  shape: sidewinding
+  n_segments: 8
+algo: PPO
+policy: MlpPolicy
+algo_kwargs:
+  n_steps: 256
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: 0.0006466422717414558
+  gamma: 0.95
+  gae_lambda: 0.9079284666078471
+  clip_range: 0.2
+  ent_coef: 0.0035775015430827006
+  policy_kwargs:
+    net_arch:
+      pi:
+      - 64
+      - 64
+      vf:
+      - 64
+      - 64
+    activation_fn: tanh
+    log_std_init: -0.334760308904124
+n_envs: 2
+vec_env: auto
+total_timesteps: 49152
+seed: 0
+critic_warmup: 0
+eval_freq: 16384
+eval_episodes: 3
+checkpoint_freq: 8192
+normalize:
+  norm_obs: true
+  norm_reward: true
+  clip_obs: 10.0
+device: cpu
+torch_threads: 1
+baseline:
+  budget: 128
+  popsize: 8
+  sigma0: 0.5
+  episode_steps: 200
+  episodes_per_candidate: 2
+  eval_episodes: 10
+  n_workers: 2
+  x0: family
+init_action:
+- -0.9988422393798828
+- 0.07229720801115036
+- -0.012884480878710747
+- -0.8307738900184631
+- -0.8223575949668884
