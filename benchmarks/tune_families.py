@@ -82,23 +82,27 @@ def _setup(family: str, timesteps: int) -> dict[str, Any]:
             "eval_freq": EVAL_FREQ}  # fmt: skip
 
 
+def _saved_setup(folder: Path) -> dict[str, Any] | None:
+    """The setup a study in ``folder`` was run with, if it was saved."""
+    saved = folder / SETUP
+    return json.loads(saved.read_text(encoding="utf-8")) if saved.is_file() else None
+
+
 def run_study(family: str, folder: Path, trials: int, timesteps: int, processes: int) -> None:
     """``processes`` ``snake tune`` processes on one study, ``trials`` trials between them
     (those the study still lacks, when it exists)."""
     setup = _setup(family, timesteps)
-    saved = folder / SETUP
-    if saved.is_file() and json.loads(saved.read_text(encoding="utf-8")) != setup:
+    if _saved_setup(folder) not in (None, setup):
         raise SystemExit(
-            f"{family}: the study in {folder} was run with another base or budget ({saved}); "
-            "give another --storage-dir"
+            f"{family}: the study in {folder} was run with another base or budget "
+            f"({folder / SETUP}); give another --storage-dir"
         )
-    write_json(setup, saved)
+    write_json(setup, folder / SETUP)
     base = setup["base_config"]
-    settings = [*setup["settings"], "vec_env=dummy", "torch_threads=1", f"eval_freq={EVAL_FREQ}"]
-    trials -= finished_trials(folder, family)
-    share = [
-        max(trials, 0) // processes + (i < max(trials, 0) % processes) for i in range(processes)
-    ]
+    settings = [*setup["settings"], "vec_env=dummy", "torch_threads=1"]
+    settings.append(f"eval_freq={setup['eval_freq']}")
+    trials = max(0, trials - finished_trials(folder, family))
+    share = [trials // processes + (i < trials % processes) for i in range(processes)]
     procs = []
     for i, n in enumerate(share):
         if n == 0:
@@ -130,11 +134,10 @@ def write_tuned(
     study = json_ready(study_summary(live))  # from the database: study.json may be older
     if study["best"] is None:
         return None
-    saved = folder / SETUP
-    setup = json.loads(saved.read_text(encoding="utf-8")) if saved.is_file() else None
-    setup = setup or _setup(family, timesteps)  # a study made before the setup was saved
-    base_file, settings, timesteps = (
-        setup["base_config"], setup["settings"], setup["timesteps_per_trial"]
+    # a study made before setups were saved ran with today's
+    setup = _saved_setup(folder) or _setup(family, timesteps)
+    base_file, settings, timesteps, eval_freq = (
+        setup["base_config"], setup["settings"], setup["timesteps_per_trial"], setup["eval_freq"]
     )  # fmt: skip
     base = apply_settings(load_config(REPO / base_file), settings)
     tuned = apply(base, study["best"]["params"])
@@ -161,7 +164,7 @@ def write_tuned(
         f"{timesteps} env steps on {base['env_id']},",
         f"# TPE after {TPE_STARTUP_TRIALS} random trials (the first is the base config), median "
         f"pruning after {PRUNER_STARTUP_TRIALS} trials at",
-        f"# every {EVAL_FREQ}-step evaluation, training seed 0; "
+        f"# every {eval_freq}-step evaluation, training seed 0; "
         + ", ".join(f"{v} {k}" for k, v in sorted(states.items()))
         + ". Score: mean return of",
         f"# {base['eval_episodes']} deterministic episodes. Best: trial {study['best']['number']}, "
@@ -178,7 +181,7 @@ def write_tuned(
         base_config=base_file,
         settings=settings,
         timesteps_per_trial=timesteps,
-        eval_freq=EVAL_FREQ,
+        eval_freq=eval_freq,
         base_trial=None if first is None else first["number"],
         base_score=None if first is None else first["value"],
         **study,

@@ -42,13 +42,17 @@ def planned(sweep: SweepResult) -> tuple[list[str], list[int]]:
 
 def start_label(sweep: SweepResult) -> str:
     """Where the sweep's policies start: SB3's initialisation or the family's scripted gait."""
-    grid = sweep.sweep.get("grid") or {}
-    cases = [v for values in grid.values() for v in values if isinstance(v, dict)]
-    warm = any(c.get("init_action") is not None for c in cases)
+    warm = any(c.get("init_action") is not None for c in _cases(sweep.sweep))
     warm = warm or (sweep.sweep.get("overrides") or {}).get("init_action") is not None
     if warm or any((t.config or {}).get("init_action") is not None for t in sweep.done()):
         return "from each family's scripted gait where it has one"
     return "from SB3's start"
+
+
+def _cases(spec: dict) -> list[dict]:
+    """Every case of the sweep file ``spec``'s case axes (grid values that are mappings)."""
+    grid = spec.get("grid") or {}
+    return [v for values in grid.values() for v in values if isinstance(v, dict)]
 
 
 def config_label(sweep: SweepResult) -> str:
@@ -67,8 +71,7 @@ def _own_bases(spec: dict) -> list[str | None] | None:
     grid = spec.get("grid") or {}
     if isinstance(grid.get("base"), list):
         return [str(b) for b in grid["base"]]
-    cases = [v for values in grid.values() for v in values if isinstance(v, dict)]
-    own = [c.get("base") for c in cases]
+    own = [c.get("base") for c in _cases(spec)]
     return own if any(b is not None for b in own) else None
 
 
