@@ -25,7 +25,7 @@ Search space (:data:`SEARCH_SPACE`; PPO only):
 | ``gae_lambda`` | uniform 0.8 .. 0.99 |
 | ``ent_coef`` | log-uniform 1e-8 .. 1e-2 |
 | network width (``net_arch`` pi and vf, 2 layers) | 32, 64, 128 |
-| ``log_std_init`` | uniform -2 .. 0 |
+| ``log_std_init`` | uniform -4 .. 0 |
 
 The first trial of a new study (and of one whose base trial failed) is the base config's
 own point (:func:`base_point`: its values, each brought into the space -- a float clamped to
@@ -68,7 +68,7 @@ SEARCH_SPACE: dict[str, tuple[str, tuple[Any, ...]]] = {
     "gae_lambda": ("float", (0.8, 0.99)),
     "ent_coef": ("log", (1e-8, 1e-2)),
     "net_width": ("cat", (32, 64, 128)),
-    "log_std_init": ("float", (-2.0, 0.0)),
+    "log_std_init": ("float", (-4.0, 0.0)),
 }
 #: Random trials (the base config's included) before TPE models the finished ones.
 TPE_STARTUP_TRIALS = 4
@@ -255,8 +255,34 @@ def _objective(trial: Any, cfg: Mapping[str, Any], run_dir: Path) -> float:
     return float(result["mean_return"])
 
 
+def _space_of(distribution: Any) -> list[Any]:
+    """An Optuna distribution as ``[kind, arguments]`` (the form of :data:`SEARCH_SPACE`)."""
+    if hasattr(distribution, "choices"):
+        return ["cat", list(distribution.choices)]
+    kind = "log" if getattr(distribution, "log", False) else "float"
+    return [kind, [distribution.low, distribution.high]]
+
+
+def study_space(study: Any) -> dict[str, list[Any]]:
+    """The search space the study's trials were drawn from, as ``{name: [kind, arguments]}``.
+
+    A key no trial has drawn yet takes :data:`SEARCH_SPACE`'s.
+    """
+    space = {k: [kind, list(a)] for k, (kind, a) in SEARCH_SPACE.items()}
+    seen: set[str] = set()
+    for t in study.trials:
+        for name, dist in t.distributions.items():
+            if name not in seen:
+                space[name] = _space_of(dist)
+                seen.add(name)
+    return space
+
+
 def study_summary(study: Any) -> dict[str, Any]:
-    """Every trial's number, state, value, parameters and host; the best trial."""
+    """Every trial's number, state, value, parameters and host; the space; the best trial.
+
+    The space is the one the trials were drawn from (:func:`study_space`).
+    """
     trials = [
         {
             "number": t.number,
@@ -274,7 +300,7 @@ def study_summary(study: Any) -> dict[str, Any]:
     return {
         "study_name": study.study_name,
         "direction": "maximize",
-        "search_space": {k: [kind, list(a)] for k, (kind, a) in SEARCH_SPACE.items()},
+        "search_space": study_space(study),
         "best": None
         if best is None
         else {"number": best.number, "value": best.value, "params": best.params},
@@ -323,6 +349,13 @@ def tune(
         seed = (cfg["seed"] or 0) + os.getpid()
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = open_study(storage, study_name, seed=seed)
+    ours = {k: [kind, list(a)] for k, (kind, a) in SEARCH_SPACE.items()}
+    if study_space(study) != ours:
+        changed = sorted(k for k, v in study_space(study).items() if ours.get(k) != v)
+        raise SnakeCLIError(
+            f"study {study_name!r} was searched over another space ({', '.join(changed)} "
+            "differ from this version's); give another --study-name or --storage"
+        )
     with _sqlite_lock(storage):  # one process enqueues the base, the others see it
         bases = [t for t in study.trials if t.user_attrs.get("base")]
         if not any(t.state.name in ("COMPLETE", "WAITING", "RUNNING") for t in bases):

@@ -7,7 +7,12 @@ evaluation every 8 192 steps for the pruner, training seed 0. The base is
 ``configs/forward_ppo.yaml`` with the family's shape, its policy starting at the family's
 scripted gait (the committed scripted sweep, ``make results``); joint space, which has no
 scripted gait, starts from ``configs/forward_joint_ppo.yaml`` at SB3's initialisation. Every
-action space gets the same search space, trials and steps.
+action space gets the same search space, trials and steps, and the same two fixed first trials:
+the base config, and the base with :data:`QUIETER` less ``log_std_init`` (exploration std
+``e**-1`` = 0.37 of the base's). Why the second: PPO learns from its noisy rollouts, and under
+the default config's noise (std 0.135 per 0.1 s step) the sidewinding gait goes backwards and the
+modes gait stands still at 30 W (``benchmarks/exploration_noise.py``); the first studies, whose
+space stopped at the base's -2, lost both gaits in every trial.
 
 The best trial of each study becomes ``configs/tuned/<family>.yaml`` (the base config with the
 trial's settings, a header saying how it was found) and ``benchmarks/results/tuned/<family>.json``
@@ -33,12 +38,24 @@ from physics_convergence import run_meta  # a sibling script
 
 from agents.config import apply_settings, dump_config, load_config
 from agents.formatting import json_ready, write_json
-from agents.tune import PRUNER_STARTUP_TRIALS, TPE_STARTUP_TRIALS, apply, study_summary
+from agents.tune import (
+    PRUNER_STARTUP_TRIALS,
+    SEARCH_SPACE,
+    TPE_STARTUP_TRIALS,
+    apply,
+    base_point,
+    open_study,
+    study_summary,
+)
 
 REPO = Path(__file__).resolve().parents[1]
 FAMILIES = ("serpenoid", "sidewinding", "rolling", "bezier", "modes", "joint")
 SCRIPTED = REPO / "benchmarks" / "results" / "sweeps" / "scripted" / "trials"
 EVAL_FREQ = 8192
+#: The second fixed trial of every study: the base with ``log_std_init`` lower by this much.
+QUIETER = 1.0
+#: Trial states that keep a fixed trial from being queued again.
+_KEPT = ("COMPLETE", "WAITING", "RUNNING")
 #: What a study was run with (base, settings, budget), beside its database.
 SETUP = "setup.json"
 
@@ -78,8 +95,22 @@ def finished_trials(folder: Path, family: str) -> int:
 
 def _setup(family: str, timesteps: int) -> dict[str, Any]:
     base, settings = base_of(family)
+    space = {name: [kind, list(args)] for name, (kind, args) in SEARCH_SPACE.items()}
     return {"base_config": base, "settings": settings, "timesteps_per_trial": timesteps,
-            "eval_freq": EVAL_FREQ}  # fmt: skip
+            "eval_freq": EVAL_FREQ, "search_space": space, "quieter": QUIETER}  # fmt: skip
+
+
+def queue_fixed_trials(family: str, folder: Path, setup: dict[str, Any]) -> None:
+    """Queue the study's two fixed trials, the base and the quieter base, unless they ran,
+    wait or run (a failed one is queued again; ``snake tune`` would queue only the base)."""
+    cfg = apply_settings(load_config(REPO / setup["base_config"]), setup["settings"])
+    base = base_point(cfg)
+    low = SEARCH_SPACE["log_std_init"][1][0]
+    quiet = {**base, "log_std_init": max(low, base["log_std_init"] - setup["quieter"])}
+    study = open_study(f"sqlite:///{folder / 'study.db'}", family, seed=0)
+    for attr, point in (("base", base), ("quiet", quiet)):
+        if not any(t.user_attrs.get(attr) and t.state.name in _KEPT for t in study.trials):
+            study.enqueue_trial(point, user_attrs={attr: True})
 
 
 def _saved_setup(folder: Path) -> dict[str, Any] | None:
@@ -98,6 +129,7 @@ def run_study(family: str, folder: Path, trials: int, timesteps: int, processes:
             f"({folder / SETUP}); give another --storage-dir"
         )
     write_json(setup, folder / SETUP)
+    queue_fixed_trials(family, folder, setup)
     base = setup["base_config"]
     settings = [*setup["settings"], "vec_env=dummy", "torch_threads=1"]
     settings.append(f"eval_freq={setup['eval_freq']}")
@@ -123,6 +155,18 @@ def run_study(family: str, folder: Path, trials: int, timesteps: int, processes:
             raise SystemExit(f"{family}: snake tune exited with {code} (see {name})")
 
 
+def _fixed(trials: list[dict[str, Any]], flag: str) -> dict[str, Any] | None:
+    """The fixed trial marked ``flag``: its completed run if one completed (a failed one is
+    queued again), else its latest."""
+    marked = [t for t in trials if t.get(flag)]
+    done = [t for t in marked if t["state"] == "COMPLETE"]
+    return (done or marked or [None])[-1]
+
+
+def _score(trial: dict[str, Any] | None) -> str:
+    return "n/a" if trial is None or trial["value"] is None else f"{trial['value']:.4g}"
+
+
 def write_tuned(
     family: str, folder: Path, timesteps: int, out_root: Path = REPO
 ) -> dict[str, object] | None:
@@ -141,7 +185,10 @@ def write_tuned(
     )  # fmt: skip
     base = apply_settings(load_config(REPO / base_file), settings)
     tuned = apply(base, study["best"]["params"])
-    first = next((t for t in study["trials"] if t.get("base")), None)
+    quiet_numbers = {t.number for t in live.trials if t.user_attrs.get("quiet")}
+    for t in study["trials"]:
+        t["quiet"] = t["number"] in quiet_numbers
+    first, quiet = _fixed(study["trials"], "base"), _fixed(study["trials"], "quiet")
     states: dict[str, int] = {}
     for t in study["trials"]:
         states[t["state"].lower()] = states.get(t["state"].lower(), 0) + 1
@@ -157,18 +204,23 @@ def write_tuned(
         if family == "joint"
         else "the family's scripted gait (benchmarks/results/sweeps/scripted)"
     )
-    base_score = "n/a" if first is None or first["value"] is None else f"{first['value']:.4g}"
+    base_score = _score(first)
+    quiet_score = ""
+    if quiet is not None:
+        quieter = quiet["params"]["log_std_init"]
+        quiet_score = f", the base with log_std_init {quieter:g} scored {_score(quiet)}"
+    fixed = "the first two are the base and the quieter base" if quiet else "the first is the base"
     header = [
         f"# {family}: {base_file} with shape {family}, its PPO settings tuned by `snake tune`",
         f"# (benchmarks/tune_families.py, issue 12): {len(study['trials'])} Optuna trials of "
         f"{timesteps} env steps on {base['env_id']},",
-        f"# TPE after {TPE_STARTUP_TRIALS} random trials (the first is the base config), median "
+        f"# TPE after {TPE_STARTUP_TRIALS} trials ({fixed}, then random), median "
         f"pruning after {PRUNER_STARTUP_TRIALS} trials at",
         f"# every {eval_freq}-step evaluation, training seed 0; "
         + ", ".join(f"{v} {k}" for k, v in sorted(states.items()))
         + ". Score: mean return of",
         f"# {base['eval_episodes']} deterministic episodes. Best: trial {study['best']['number']}, "
-        f"{study['best']['value']:.4g}; the base config scored {base_score}.",
+        f"{study['best']['value']:.4g}; the base config scored {base_score}{quiet_score}.",
         f"# The policy starts at {start}.",
         f"# Record of the study: benchmarks/results/tuned/{family}.json.",
     ]
@@ -184,6 +236,8 @@ def write_tuned(
         eval_freq=eval_freq,
         base_trial=None if first is None else first["number"],
         base_score=None if first is None else first["value"],
+        quiet_trial=None if quiet is None else quiet["number"],
+        quiet_score=None if quiet is None else quiet["value"],
         **study,
     )
     write_json(record, out_root / "benchmarks" / "results" / "tuned" / f"{family}.json")

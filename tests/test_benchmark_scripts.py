@@ -57,6 +57,7 @@ def test_a_tuned_config_is_the_base_with_the_best_trials_settings(tmp_path, monk
         (1.0, base_point, "COMPLETE", {"base": True, "run_dir": "/elsewhere/0"}),
         (2.5, best, "COMPLETE", {}),
         (None, base_point, "PRUNED", {}),
+        (0.5, {**base_point, "log_std_init": -2.5}, "COMPLETE", {"quiet": True}),
     ):
         study.add_trial(
             optuna.trial.create_trial(
@@ -78,9 +79,13 @@ def test_a_tuned_config_is_the_base_with_the_best_trials_settings(tmp_path, monk
     assert tuned["env_kwargs"]["shape"] == "joint" and tuned["init_action"] is None
     assert tuned["total_timesteps"] == base["total_timesteps"]
     text = (tmp_path / "configs" / "tuned" / "joint.yaml").read_text(encoding="utf-8")
-    assert "Best: trial 1, 2.5; the base config scored 1." in text and "1 pruned" in text
+    assert "Best: trial 1, 2.5; the base config scored 1," in text
+    assert "the base with log_std_init -2.5 scored 0.5." in text
+    assert "1 pruned" in text
     saved = json.loads((tmp_path / "benchmarks/results/tuned/joint.json").read_text("utf-8"))
     assert saved["base_score"] == 1.0 and record["best"]["value"] == 2.5
+    assert saved["quiet_trial"] == 3 and saved["quiet_score"] == 0.5 and saved["trials"][3]["quiet"]
+    assert saved["search_space"]["log_std_init"] == ["float", list(SEARCH_SPACE["log_std_init"][1])]
     assert all("run_dir" not in t for t in saved["trials"])  # no paths of the tuning machine
     assert saved["trials"][1]["metrics"]["body_lengths_per_s"] == 0.5  # the trial's eval.json
     assert "metrics" not in saved["trials"][0]
@@ -103,3 +108,20 @@ def test_a_familys_study_starts_at_its_scripted_gait(tmp_path, monkeypatch):
     assert cfg["init_action"] == action and cfg["env_kwargs"]["shape"] == "bezier"
     with pytest.raises(SystemExit, match="expected one scripted gait"):
         tune_families.base_of("modes")  # not collected
+
+
+def test_every_study_starts_with_the_base_and_the_quieter_base(tmp_path, monkeypatch):
+    monkeypatch.syspath_prepend(str(BENCHMARKS))
+    import optuna
+    import tune_families
+
+    setup = tune_families._setup("joint", 32768)
+    tune_families.queue_fixed_trials("joint", tmp_path, setup)
+    tune_families.queue_fixed_trials("joint", tmp_path, setup)  # a resumed run: not again
+    study = optuna.load_study(study_name="joint", storage=f"sqlite:///{tmp_path / 'study.db'}")
+    trials = study.get_trials(deepcopy=False)
+    assert [sorted(t.user_attrs) for t in trials] == [["base"], ["quiet"]]
+    assert all(t.state.name == "WAITING" for t in trials)
+    base, quiet = (t.system_attrs["fixed_params"] for t in trials)
+    assert base["log_std_init"] == -1.0  # forward_joint_ppo.yaml's
+    assert quiet == {**base, "log_std_init": -1.0 - tune_families.QUIETER}

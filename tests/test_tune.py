@@ -176,3 +176,22 @@ def test_processes_starting_together_on_a_fresh_database_all_join_one_study(tmp_
     outs = [p.communicate(timeout=120)[0].decode().strip() for p in procs]
     assert [p.returncode for p in procs] == [0] * 4 and outs == ["race"] * 4
     assert [s.study_name for s in optuna.get_all_study_summaries(url)] == ["race"]
+
+
+def test_a_study_drawn_from_another_space_reports_it_and_is_not_joined(tmp_path, monkeypatch):
+    # the record of an old study must give the space its trials came from, not today's
+    import agents.tune as tune_module
+    from agents.errors import SnakeCLIError
+    from agents.tune import open_study, study_summary
+
+    url = f"sqlite:///{tmp_path / 'old.db'}"
+    old = dict(SEARCH_SPACE, log_std_init=("float", (-2.0, 0.0)))
+    monkeypatch.setattr(tune_module, "SEARCH_SPACE", old)
+    study = open_study(url, "old", seed=0)
+    trial = study.ask()
+    sample(trial)  # draws every parameter from the old space
+    study.tell(trial, 1.0)
+    monkeypatch.setattr(tune_module, "SEARCH_SPACE", SEARCH_SPACE)
+    assert study_summary(study)["search_space"]["log_std_init"] == ["float", [-2.0, 0.0]]
+    with pytest.raises(SnakeCLIError, match=r"another space \(log_std_init differ"):
+        tune(validate_config(dict(TINY)), tmp_path / "run", trials=1, storage=url, study_name="old")
