@@ -216,11 +216,12 @@ def _build_parser() -> argparse.ArgumentParser:
         "baseline",
         help="tune a scripted gait (constant action) with CMA-ES and evaluate it",
         description=(
-            "For serpenoid, sidewinding and rolling the action is the normalized shape "
-            "parameter vector and a constant action is a scripted gait. CMA-ES searches the "
-            "constant action in [-1,1]^k that maximizes the return of short episodes, within "
-            "a budget of objective evaluations; the best one is then evaluated like "
-            "'snake evaluate'. bezier, modes and joint have no scripted gait (exit code 2)."
+            "For the shape families the action is the normalized shape parameter vector and "
+            "the env advances the gait phase, so a constant action is a scripted gait. CMA-ES "
+            "searches the constant action in [-1,1]^k that maximizes the return of episodes, "
+            "within a budget of objective evaluations (the start is scored besides); the best "
+            "one is then evaluated like 'snake evaluate'. Joint space and the static forms "
+            "(shape_kwargs travelling: false) have no scripted gait (exit code 2)."
         ),
     )
     baseline.add_argument(
@@ -256,6 +257,15 @@ def _build_parser() -> argparse.ArgumentParser:
         type=Path,
         metavar="JSON",
         help="skip the search: re-evaluate the gait tuned in this 'snake baseline --json' file",
+    )
+    baseline.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        dest="settings",
+        metavar="KEY=VALUE",
+        help="set a config key (dotted, e.g. env_kwargs.shape=modes or baseline.sigma0=0.3; "
+        "the value is YAML); repeatable, applied after CONFIG",
     )
     baseline.add_argument("-q", "--quiet", action="store_true", help="no per-generation lines")
 
@@ -470,7 +480,7 @@ def _cmd_baseline(args: argparse.Namespace) -> int:
     from agents.baseline import run_baseline
     from agents.formatting import format_physical, format_table, write_json
 
-    cfg, _ = _load_cfg(args.config)
+    cfg, _ = _load_cfg(args.config, args.settings)
     cfg = _apply_overrides(cfg, seed=args.seed)
     if args.tuned is not None:
         import json

@@ -595,6 +595,14 @@ def test_baseline_refuses_frozen_shape_families(shape, tmp_path, capsys):
     assert_one_line_error(capsys, code, "baseline", f"no scripted baseline for shape '{shape}'")
 
 
+def test_baseline_takes_set_like_train(tmp_path, capsys):
+    config = write_config(tmp_path / "c.yaml", tiny_config())
+    code = run_cli("baseline", config, "--set", "env_kwargs.shape=joint")  # reaches the config
+    assert_one_line_error(capsys, code, "baseline", "no scripted baseline for shape 'joint'")
+    code = run_cli("baseline", config, "--set", "baseline.budget=[1")
+    assert_one_line_error(capsys, code, "baseline", "is not YAML")
+
+
 # ----------------------------------------------------------------- report ----------------
 
 
