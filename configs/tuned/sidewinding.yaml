@@ -1,8 +1,8 @@
 # sidewinding: configs/forward_ppo.yaml with shape sidewinding, its PPO settings tuned by `snake tune`
 # (benchmarks/tune_families.py, issue 12): 6 Optuna trials of 32768 env steps on snake_env:SnakeForward-v4,
-# TPE after 4 random trials (the first is the base config), median pruning after 4 trials at
+# TPE after 4 trials (the first two are the base and the quieter base, then random), median pruning after 4 trials at
 # every 8192-step evaluation, training seed 0; 5 complete, 1 pruned. Score: mean return of
-# 3 deterministic episodes. Best: trial 3, -0.418; the base config scored -21.93.
+# 3 deterministic episodes. Best: trial 1, 25.81; the base config scored -21.93, the base with log_std_init -3 scored 25.81.
 # The policy starts at the family's scripted gait (benchmarks/results/sweeps/scripted).
 # Record of the study: benchmarks/results/tuned/sidewinding.json.
 env_id: snake_env:SnakeForward-v4
@@ -12,14 +12,14 @@ env_kwargs:
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:
-  n_steps: 256
-  batch_size: 256
+  n_steps: 512
+  batch_size: 128
   n_epochs: 10
-  learning_rate: 0.0006466422717414558
-  gamma: 0.95
-  gae_lambda: 0.9079284666078471
+  learning_rate: 0.001
+  gamma: 0.99
+  gae_lambda: 0.95
   clip_range: 0.2
-  ent_coef: 0.0035775015430827006
+  ent_coef: 1.0e-08
   policy_kwargs:
     net_arch:
       pi:
@@ -29,7 +29,7 @@ algo_kwargs:
       - 64
       - 64
     activation_fn: tanh
-    log_std_init: -0.334760308904124
+    log_std_init: -3.0
 n_envs: 2
 vec_env: auto
 total_timesteps: 49152

@@ -1,0 +1,62 @@
+# modes: configs/forward_ppo.yaml with shape modes, its PPO settings tuned by `snake tune`
+# (benchmarks/tune_families.py, issue 12): 6 Optuna trials of 32768 env steps on snake_env:SnakeForward-v4,
+# TPE after 4 trials (the first two are the base and the quieter base, then random), median pruning after 4 trials at
+# every 8192-step evaluation, training seed 0; 5 complete, 1 pruned. Score: mean return of
+# 3 deterministic episodes. Best: trial 4, 149.2; the base config scored -15.01, the base with log_std_init -3 scored 100.9.
+# The policy starts at the family's scripted gait (benchmarks/results/sweeps/scripted).
+# Record of the study: benchmarks/results/tuned/modes.json.
+env_id: snake_env:SnakeForward-v4
+env_kwargs:
+  shape: modes
+  n_segments: 8
+algo: PPO
+policy: MlpPolicy
+algo_kwargs:
+  n_steps: 1024
+  batch_size: 128
+  n_epochs: 10
+  learning_rate: 0.0006371511936977436
+  gamma: 0.95
+  gae_lambda: 0.9127839253843713
+  clip_range: 0.2
+  ent_coef: 0.004091763402282629
+  policy_kwargs:
+    net_arch:
+      pi:
+      - 32
+      - 32
+      vf:
+      - 32
+      - 32
+    activation_fn: tanh
+    log_std_init: -2.9445931768419435
+n_envs: 2
+vec_env: auto
+total_timesteps: 49152
+seed: 0
+critic_warmup: 0
+eval_freq: 16384
+eval_episodes: 3
+checkpoint_freq: 8192
+normalize:
+  norm_obs: true
+  norm_reward: true
+  clip_obs: 10.0
+device: cpu
+torch_threads: 1
+baseline:
+  budget: 128
+  popsize: 8
+  sigma0: 0.5
+  episode_steps: 200
+  episodes_per_candidate: 2
+  eval_episodes: 10
+  n_workers: 2
+  x0: family
+init_action:
+- 0.0
+- 0.0
+- 0.800000011920929
+- 0.0
+- 0.0
+- 0.5
