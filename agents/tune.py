@@ -74,6 +74,8 @@ SEARCH_SPACE: dict[str, tuple[str, tuple[Any, ...]]] = {
 TPE_STARTUP_TRIALS = 4
 #: A process joining a study with N trials seeds its sampler with seed + N * this.
 JOIN_SEED_STRIDE = 7919
+#: States of a fixed trial (the base) that keep it from being queued again: only a failed one is.
+KEPT_STATES = ("COMPLETE", "PRUNED", "WAITING", "RUNNING")
 #: Median pruning starts once this many trials have finished.
 PRUNER_STARTUP_TRIALS = 4
 #: Tries to create or join a study on a database other processes may be creating.
@@ -358,8 +360,8 @@ def tune(
         )
     with _sqlite_lock(storage):  # one process enqueues the base, the others see it
         bases = [t for t in study.trials if t.user_attrs.get("base")]
-        if not any(t.state.name in ("COMPLETE", "WAITING", "RUNNING") for t in bases):
-            # a new study, or one whose base trial failed: (re)queue it
+        if not any(t.state.name in KEPT_STATES for t in bases):
+            # a new study, or one whose base trial failed: (re)queue it (a pruned one was judged)
             study.enqueue_trial(base_point(cfg), user_attrs={"base": True})
     study.optimize(
         lambda t: _objective(t, cfg, run_dir),

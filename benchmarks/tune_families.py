@@ -39,6 +39,7 @@ from physics_convergence import run_meta  # a sibling script
 from agents.config import apply_settings, dump_config, load_config
 from agents.formatting import json_ready, write_json
 from agents.tune import (
+    KEPT_STATES,
     PRUNER_STARTUP_TRIALS,
     SEARCH_SPACE,
     TPE_STARTUP_TRIALS,
@@ -54,8 +55,6 @@ SCRIPTED = REPO / "benchmarks" / "results" / "sweeps" / "scripted" / "trials"
 EVAL_FREQ = 8192
 #: The second fixed trial of every study: the base with ``log_std_init`` lower by this much.
 QUIETER = 1.0
-#: Trial states that keep a fixed trial from being queued again.
-_KEPT = ("COMPLETE", "WAITING", "RUNNING")
 #: What a study was run with (base, settings, budget), beside its database.
 SETUP = "setup.json"
 
@@ -109,7 +108,7 @@ def queue_fixed_trials(family: str, folder: Path, setup: dict[str, Any]) -> None
     quiet = {**base, "log_std_init": max(low, base["log_std_init"] - setup["quieter"])}
     study = open_study(f"sqlite:///{folder / 'study.db'}", family, seed=0)
     for attr, point in (("base", base), ("quiet", quiet)):
-        if not any(t.user_attrs.get(attr) and t.state.name in _KEPT for t in study.trials):
+        if not any(t.user_attrs.get(attr) and t.state.name in KEPT_STATES for t in study.trials):
             study.enqueue_trial(point, user_attrs={attr: True})
 
 
