@@ -18,7 +18,6 @@ it started at.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from pathlib import Path
@@ -27,7 +26,8 @@ import gymnasium as gym
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from physics_convergence import ROOT, run_meta  # a sibling script
+from physics_convergence import ROOT, run_meta  # sibling scripts
+from tune_families import SCRIPTED, scripted_gait
 
 import snake_env  # noqa: F401  (registers the ids)
 from agents.formatting import write_json
@@ -37,13 +37,6 @@ ENV_ID = "snake_env:SnakeForward-v4"
 FAMILIES = ("serpenoid", "sidewinding", "rolling", "bezier", "modes")
 #: ``log_std_init`` values; ``None`` is the gait itself (no noise).
 LOG_STDS = (None, -4.0, -3.0, -2.0, -1.0)
-SCRIPTED = ROOT / "results" / "sweeps" / "scripted" / "trials"
-
-
-def scripted_gait(family: str) -> np.ndarray:
-    """The committed scripted gait (normalised action) of ``family``."""
-    (path,) = SCRIPTED.glob(f"*_shape={family}/baseline.json")
-    return np.asarray(json.loads(path.read_text())["tuned_action"], dtype=np.float32)
 
 
 def noisy_runs(
@@ -90,7 +83,7 @@ def main() -> None:
     print("| family | log_std_init | std | noise drawn | return (min) | BL/s (min) | W |")
     print("|---|---:|---:|---|---:|---:|---:|")
     for family in args.families:
-        gait = scripted_gait(family)
+        gait = np.asarray(scripted_gait(family), dtype=np.float32)
         for log_std in LOG_STDS:
             std = 0.0 if log_std is None else math.exp(log_std)
             for per_step in (True,) if log_std is None else (True, False):

@@ -59,17 +59,22 @@ QUIETER = 1.0
 SETUP = "setup.json"
 
 
-def base_of(family: str) -> tuple[str, list[str]]:
-    """The base config file of ``family``'s study and the ``--set`` settings on top of it."""
-    if family == "joint":
-        return "configs/forward_joint_ppo.yaml", ["env_kwargs.shape=joint", "init_action=null"]
+def scripted_gait(family: str) -> list[float]:
+    """The committed scripted gait (normalised constant action) of ``family``."""
     gaits = sorted(SCRIPTED.glob(f"*_shape={family}/baseline.json"))
     if len(gaits) != 1:
         raise SystemExit(
             f"{family}: expected one scripted gait under {SCRIPTED}, found {len(gaits)} "
             "(collect the scripted sweep first: make results)"
         )
-    action = json.loads(gaits[0].read_text(encoding="utf-8"))["tuned_action"]
+    return json.loads(gaits[0].read_text(encoding="utf-8"))["tuned_action"]
+
+
+def base_of(family: str) -> tuple[str, list[str]]:
+    """The base config file of ``family``'s study and the ``--set`` settings on top of it."""
+    if family == "joint":
+        return "configs/forward_joint_ppo.yaml", ["env_kwargs.shape=joint", "init_action=null"]
+    action = scripted_gait(family)
     return "configs/forward_ppo.yaml", [f"env_kwargs.shape={family}", f"init_action={action}"]
 
 
