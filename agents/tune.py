@@ -265,12 +265,26 @@ def _space_of(distribution: Any) -> list[Any]:
     return [kind, [distribution.low, distribution.high]]
 
 
+def listed_space() -> dict[str, list[Any]]:
+    """:data:`SEARCH_SPACE` as ``{name: [kind, [arguments]]}`` (the form records keep)."""
+    return {k: [kind, list(a)] for k, (kind, a) in SEARCH_SPACE.items()}
+
+
+def queue_fixed(study: Any, flag: str, point: Mapping[str, Any]) -> None:
+    """Queue ``point`` as a trial marked ``flag``, unless a trial so marked is kept.
+
+    Kept: in :data:`KEPT_STATES`; so it is queued in a new study, or after its trial failed.
+    """
+    if not any(t.user_attrs.get(flag) and t.state.name in KEPT_STATES for t in study.trials):
+        study.enqueue_trial(dict(point), user_attrs={flag: True})
+
+
 def study_space(study: Any) -> dict[str, list[Any]]:
     """The search space the study's trials were drawn from, as ``{name: [kind, arguments]}``.
 
     A key no trial has drawn yet takes :data:`SEARCH_SPACE`'s.
     """
-    space = {k: [kind, list(a)] for k, (kind, a) in SEARCH_SPACE.items()}
+    space = listed_space()
     seen: set[str] = set()
     for t in study.trials:
         for name, dist in t.distributions.items():
@@ -351,18 +365,15 @@ def tune(
         seed = (cfg["seed"] or 0) + os.getpid()
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = open_study(storage, study_name, seed=seed)
-    ours = {k: [kind, list(a)] for k, (kind, a) in SEARCH_SPACE.items()}
-    if study_space(study) != ours:
-        changed = sorted(k for k, v in study_space(study).items() if ours.get(k) != v)
+    ours, theirs = listed_space(), study_space(study)
+    if theirs != ours:
+        changed = sorted(k for k, v in theirs.items() if ours.get(k) != v)
         raise SnakeCLIError(
             f"study {study_name!r} was searched over another space ({', '.join(changed)} "
             "differ from this version's); give another --study-name or --storage"
         )
     with _sqlite_lock(storage):  # one process enqueues the base, the others see it
-        bases = [t for t in study.trials if t.user_attrs.get("base")]
-        if not any(t.state.name in KEPT_STATES for t in bases):
-            # a new study, or one whose base trial failed: (re)queue it (a pruned one was judged)
-            study.enqueue_trial(base_point(cfg), user_attrs={"base": True})
+        queue_fixed(study, "base", base_point(cfg))
     study.optimize(
         lambda t: _objective(t, cfg, run_dir),
         n_trials=trials,

@@ -39,13 +39,14 @@ from physics_convergence import run_meta  # a sibling script
 from agents.config import apply_settings, dump_config, load_config
 from agents.formatting import json_ready, write_json
 from agents.tune import (
-    KEPT_STATES,
     PRUNER_STARTUP_TRIALS,
     SEARCH_SPACE,
     TPE_STARTUP_TRIALS,
     apply,
     base_point,
+    listed_space,
     open_study,
+    queue_fixed,
     study_summary,
 )
 
@@ -99,9 +100,8 @@ def finished_trials(folder: Path, family: str) -> int:
 
 def _setup(family: str, timesteps: int) -> dict[str, Any]:
     base, settings = base_of(family)
-    space = {name: [kind, list(args)] for name, (kind, args) in SEARCH_SPACE.items()}
     return {"base_config": base, "settings": settings, "timesteps_per_trial": timesteps,
-            "eval_freq": EVAL_FREQ, "search_space": space, "quieter": QUIETER}  # fmt: skip
+            "eval_freq": EVAL_FREQ, "search_space": listed_space(), "quieter": QUIETER}  # fmt: skip
 
 
 def queue_fixed_trials(family: str, folder: Path, setup: dict[str, Any]) -> None:
@@ -112,9 +112,8 @@ def queue_fixed_trials(family: str, folder: Path, setup: dict[str, Any]) -> None
     low = SEARCH_SPACE["log_std_init"][1][0]
     quiet = {**base, "log_std_init": max(low, base["log_std_init"] - setup["quieter"])}
     study = open_study(f"sqlite:///{folder / 'study.db'}", family, seed=0)
-    for attr, point in (("base", base), ("quiet", quiet)):
-        if not any(t.user_attrs.get(attr) and t.state.name in KEPT_STATES for t in study.trials):
-            study.enqueue_trial(point, user_attrs={attr: True})
+    queue_fixed(study, "base", base)
+    queue_fixed(study, "quiet", quiet)
 
 
 def _saved_setup(folder: Path) -> dict[str, Any] | None:
