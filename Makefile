@@ -64,9 +64,10 @@ tune-configs: $(STAMP)
 # resumes interrupted ones. SWEEPS=DIR puts the run folders elsewhere; SNAKE_SWEEP_ARGS adds
 # e.g. `--address auto` (a Ray cluster) or `--max-concurrent 1`.
 SWEEPS ?= runs/sweeps
-# The scripted gaits are collected before the learning sweeps: families_warm starts each family
-# at the gait committed under benchmarks/results/sweeps/scripted/.
-LEARNING := default_seeds families_warm families goal terrain
+# The scripted gaits are collected before the learning sweeps: families_tuned and families_warm
+# start each family at the gait committed under benchmarks/results/sweeps/scripted/, and
+# families_tuned takes its PPO settings from configs/tuned/ (make tune-configs).
+LEARNING := default_seeds families_tuned families_warm families goal terrain
 results: $(STAMP)
 	for s in scripted $(LEARNING); do $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --check > /dev/null || exit 1; done
 	$(VENV)/bin/snake sweep configs/sweeps/scripted.yaml --storage $(SWEEPS) $(SNAKE_SWEEP_ARGS)
