@@ -52,8 +52,8 @@ first.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -113,6 +113,43 @@ class ShapeFamily:
         ``"frequency"`` (Hz); a travelling wave names its waves per body length ``"waves"``.
         """
         raise NotImplementedError
+
+    def set_bounds(self, bounds: Mapping[str, Sequence[float]]) -> None:
+        """Give the named parameters other bounds: ``{"frequency": (-2.5, 2.5)}``.
+
+        The action box still maps linearly onto the bounds (``-1`` to ``low``, ``1`` to
+        ``high``), so a wider range gives the same action resolution over more values; a normalized
+        action (a policy's, a tuned gait's ``tuned_action``) means other parameters afterwards.
+        The env's ``shape_kwargs={"bounds": {...}}`` calls this after the family is built.
+
+        Args:
+            bounds: ``{parameter name: (low, high)}``, finite, ``low < high``.
+
+        Raises:
+            ValueError: an unknown name or bad bounds (one line naming the parameters).
+        """
+        if not isinstance(bounds, Mapping):
+            raise ValueError(f"{self.name} bounds must map parameter names to (low, high)")
+        params = list(self.params)
+        for name, pair in bounds.items():
+            if name not in self._index:
+                known = ", ".join(p.name for p in self.params)
+                raise ValueError(f"{self.name} has no parameter {name!r} (it has {known})")
+            try:
+                low, high = (float(v) for v in pair)
+            except (TypeError, ValueError):
+                raise ValueError(
+                    f"{self.name} bounds of {name!r} must be two numbers (low, high), got {pair!r}"
+                ) from None
+            if not (np.isfinite(low) and np.isfinite(high) and low < high):
+                raise ValueError(
+                    f"{self.name} bounds of {name!r} must be finite with low < high, "
+                    f"got ({low}, {high})"
+                )
+            params[self._index[name]] = replace(params[self._index[name]], low=low, high=high)
+        self.params = tuple(params)
+        self._low = np.array([p.low for p in self.params])
+        self._high = np.array([p.high for p in self.params])
 
     @property
     def dim(self) -> int:
@@ -626,6 +663,24 @@ def resolve_family(shape: str) -> type[ShapeFamily]:
     return lookup(shape, FAMILIES, ShapeFamily, "shape")
 
 
-def make_family(name: str, n_segments: int, length: float, **kwargs) -> ShapeFamily:
-    """Instantiate the family ``name`` (registered or ``"module:Class"``) for a snake."""
-    return resolve_family(name)(n_segments, length, **kwargs)
+def make_family(
+    name: str,
+    n_segments: int,
+    length: float,
+    bounds: Mapping[str, Sequence[float]] | None = None,
+    **kwargs,
+) -> ShapeFamily:
+    """Instantiate the family ``name`` (registered or ``"module:Class"``) for a snake.
+
+    Args:
+        name: A registered family or an import path ``"module:ClassName"``.
+        n_segments: Segments of the snake.
+        length: Its body length (m).
+        bounds: Other bounds for some parameters (:meth:`ShapeFamily.set_bounds`); any family,
+            a plugin's too, takes them.
+        **kwargs: The family's own options (Bezier ``degree``, modes ``n_yaw``, ...).
+    """
+    family = resolve_family(name)(n_segments, length, **kwargs)
+    if bounds:
+        family.set_bounds(bounds)
+    return family

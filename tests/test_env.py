@@ -257,11 +257,23 @@ def test_rgb_array_render():
         ({"render_width": 8}, "render_width"),
         ({"render_height": 100.5}, "render_height"),
         ({"shape_kwargs": {"degree": 0}, "shape": "bezier"}, "degree"),
+        ({"shape_kwargs": {"bounds": {"freq": (-2, 2)}}, "shape": "rolling"}, "no parameter"),
     ],
 )
 def test_bad_kwargs_are_clear_errors(kwargs, match):
     with pytest.raises(ValueError, match=match):
         make(**kwargs)
+
+
+def test_shape_kwargs_bounds_reach_the_family_and_keep_the_action_box():
+    env = make(shape="rolling", shape_kwargs={"bounds": {"frequency": (-3.0, 3.0)}})
+    family = env.unwrapped.controller.family
+    assert (family.params[1].low, family.params[1].high) == (-3.0, 3.0)
+    assert env.action_space.shape == (2,) and env.action_space.high.tolist() == [1.0, 1.0]
+    env.reset(seed=0)
+    env.step(np.ones(2, np.float32))
+    assert family.phase_rate(family.from_normalized(np.ones(2)))[0] == pytest.approx(6 * np.pi)
+    env.close()
 
 
 def test_unknown_task_kwarg_is_a_type_error():

@@ -78,6 +78,37 @@ def test_dimensions_and_flags(case):
     assert fam.phase_drives_roll == (name in ("rolling", "helix"))
 
 
+def test_other_bounds_remap_the_action_box_onto_them():
+    roll = make_family("rolling", 8, 1.0, bounds={"frequency": (-3.0, 3.0)})
+    assert {p.name: (p.low, p.high) for p in roll.params} == {
+        "bend": (0.5, 3.0),
+        "frequency": (-3.0, 3.0),
+    }
+    np.testing.assert_allclose(roll.from_normalized(np.array([1.0, -1.0])), [3.0, -3.0])
+    np.testing.assert_allclose(roll.to_normalized(np.array([0.5, 1.5])), [-1.0, 0.5])
+    assert roll.phase_rate(np.array([1.0, 3.0]))[0] == pytest.approx(6.0 * np.pi)
+    # the family's own options still pass through with bounds
+    bez = make_family("bezier", 8, 1.0, degree=2, bounds={"p1y": [-0.1, 0.1]})
+    assert bez.dim == 7 and (bez.params[1].low, bez.params[1].high) == (-0.1, 0.1)
+
+
+@pytest.mark.parametrize(
+    "bounds, match",
+    [
+        ({"speed": (0, 1)}, r"rolling has no parameter 'speed' \(it has bend, frequency\)"),
+        ({"frequency": (2.0, 1.0)}, "low < high"),
+        ({"frequency": (0.0, float("inf"))}, "finite"),
+        ({"frequency": 3.0}, "two numbers"),
+        ({"frequency": (1, 2, 3)}, "two numbers"),
+        ([("frequency", (1, 2))], "map parameter names"),
+    ],
+)
+def test_bad_bounds_are_one_line_errors(bounds, match):
+    with pytest.raises(ValueError, match=match) as err:
+        make_family("rolling", 8, 1.0, bounds=bounds)
+    assert "\n" not in str(err.value)
+
+
 @pytest.mark.parametrize("case", CASES, ids=case_id)
 @PROPERTY
 @given(data=st.data())
