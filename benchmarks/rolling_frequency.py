@@ -1,0 +1,98 @@
+"""How fast can the rolling arc go? Its speed against its roll frequency, past the family's bound.
+
+Issue 11 item 3 asks every family for 0.3 body lengths/s; the rolling family's scripted gait
+(``benchmarks/results/sweeps/scripted/``) makes about 0.2, with its roll frequency at the
+family's bound (1.5 Hz), and PPO from it about 0.22. A body that rolled without slipping
+would travel ``2 pi f r`` (r = 0.0255 m, the module's radius): 0.24 m/s at 1.5 Hz, 0.32 m/s
+(0.31 BL/s) at 2 Hz. This script widens the bound (``shape_kwargs={"bounds": {"frequency":
+(-3, 3)}}``) and runs constant arcs of a few bends (the scripted gait's among them) at roll
+frequencies up to 3 Hz on ``SnakeForward-v4``, 3 reset seeds each, recording speed along the
+heading and power (:mod:`snake_env.metrics`), to see whether a faster roll is a faster gait.
+
+    .venv/bin/python benchmarks/rolling_frequency.py   # -> results/rolling_frequency.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from physics_convergence import ROOT, run_meta  # sibling scripts
+from tune_families import scripted_gait
+
+import snake_env  # noqa: F401  (registers the ids)
+from agents.formatting import write_json
+from snake_env.metrics import rollout
+from snake_env.shapes import make_family
+
+ENV_ID = "snake_env:SnakeForward-v4"
+#: The widened range of the roll frequency (Hz); the family's own is (-1.5, 1.5).
+BOUNDS = {"frequency": (-3.0, 3.0)}
+#: Roll frequencies (Hz), in the sense the scripted gait rolls.
+FREQUENCIES = (0.75, 1.0, 1.25, 1.5, 1.6, 1.7, 1.8, 2.0, 2.5, 3.0)
+#: Bends (rad over the body) besides the scripted gait's.
+BENDS = (0.3, 1.0)
+
+
+def arc_runs(bend: float, frequency: float, seeds: list[int]) -> dict[str, float]:
+    """Mean and worst BL/s and mean power of the constant arc over ``seeds``."""
+    env = gym.make(ENV_ID, shape="rolling", shape_kwargs={"bounds": BOUNDS})
+    family = env.unwrapped.controller.family
+    action = family.to_normalized(np.array([bend, frequency])).astype(np.float32)
+    speeds, powers = [], []
+    try:
+        for seed in seeds:
+            record = rollout(env, lambda _obs: action, seed)
+            speeds.append(record["metrics"]["body_lengths_per_s"])
+            powers.append(record["metrics"]["power"])
+    finally:
+        env.close()
+    return {
+        "body_lengths_per_s": float(np.mean(speeds)),
+        "body_lengths_per_s_min": float(np.min(speeds)),
+        "power": float(np.mean(powers)),
+    }
+
+
+def main() -> None:
+    """Run every (bend, frequency), write the JSON and print the table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=3, help="reset seeds 10000.. per cell")
+    ap.add_argument("--out", type=Path, default=ROOT / "results" / "rolling_frequency.json")
+    args = ap.parse_args()
+    seeds = [10000 + i for i in range(args.seeds)]
+    own = make_family("rolling", 8, 1.0)  # the family's own bounds read the committed gait
+    bend, f_gait = own.from_normalized(np.asarray(scripted_gait("rolling"))).tolist()
+    sense = 1.0 if f_gait >= 0 else -1.0
+    rows = []
+    print("| bend (rad) | roll frequency (Hz) | BL/s (worst) | W |")
+    print("|---:|---:|---:|---:|")
+    for b in (round(bend, 3), *BENDS):
+        for f in FREQUENCIES:
+            cell = arc_runs(b, sense * f, seeds)
+            rows.append({"bend": b, "frequency": sense * f, **cell})
+            print(
+                f"| {b} | {sense * f} | {cell['body_lengths_per_s']:.3f} "
+                f"({cell['body_lengths_per_s_min']:.3f}) | {cell['power']:.1f} |",
+                flush=True,
+            )
+    out = {
+        **run_meta(
+            env_id=ENV_ID,
+            seeds=seeds,
+            bounds=BOUNDS,
+            scripted_gait={"bend": bend, "frequency": f_gait},
+        ),
+        "rows": rows,
+    }
+    write_json(out, args.out)
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
