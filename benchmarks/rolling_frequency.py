@@ -15,6 +15,7 @@ heading and power (:mod:`snake_env.metrics`), to see whether a faster roll is a 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -40,22 +41,40 @@ BENDS = (0.3, 1.0)
 
 
 def arc_runs(bend: float, frequency: float, seeds: list[int]) -> dict[str, float]:
-    """Mean and worst BL/s and mean power of the constant arc over ``seeds``."""
+    """The constant arc over ``seeds``: BL/s along the heading (mean, worst), power, and the
+    net travel in any direction (BL/s of the COM's start-to-end displacement; its angle from
+    the episode's heading in degrees, the mean of the absolute angles)."""
     env = gym.make(ENV_ID, shape="rolling", shape_kwargs={"bounds": BOUNDS})
-    family = env.unwrapped.controller.family
+    base = env.unwrapped
+    family = base.controller.family
     action = family.to_normalized(np.array([bend, frequency])).astype(np.float32)
-    speeds, powers = [], []
+    speeds, powers, travels, angles = [], [], [], []
+    start: list[np.ndarray] = []
     try:
         for seed in seeds:
-            record = rollout(env, lambda _obs: action, seed)
+            start.clear()
+            record = rollout(
+                env,
+                lambda _obs: action,
+                seed,
+                on_reset=lambda e: start.append(e.unwrapped.robot.com_state()[0][:2].copy()),
+            )
+            moved = base.robot.com_state()[0][:2] - start[0]
+            seconds = record["length"] / base.control_hz
+            heading = base.task.heading[:2]
             speeds.append(record["metrics"]["body_lengths_per_s"])
             powers.append(record["metrics"]["power"])
+            travels.append(float(np.linalg.norm(moved)) / seconds / base.robot.body_length)
+            cross = heading[0] * moved[1] - heading[1] * moved[0]
+            angles.append(abs(math.degrees(math.atan2(cross, float(heading @ moved)))))
     finally:
         env.close()
     return {
         "body_lengths_per_s": float(np.mean(speeds)),
         "body_lengths_per_s_min": float(np.min(speeds)),
         "power": float(np.mean(powers)),
+        "travel_body_lengths_per_s": float(np.mean(travels)),
+        "travel_angle_deg": float(np.mean(angles)),
     }
 
 
@@ -70,15 +89,16 @@ def main() -> None:
     bend, f_gait = own.from_normalized(np.asarray(scripted_gait("rolling"))).tolist()
     sense = 1.0 if f_gait >= 0 else -1.0
     rows = []
-    print("| bend (rad) | roll frequency (Hz) | BL/s (worst) | W |")
-    print("|---:|---:|---:|---:|")
+    print("| bend (rad) | roll frequency (Hz) | BL/s (worst) | W | travel BL/s | its angle (deg) |")
+    print("|---:|---:|---:|---:|---:|---:|")
     for b in (round(bend, 3), *BENDS):
         for f in FREQUENCIES:
             cell = arc_runs(b, sense * f, seeds)
             rows.append({"bend": b, "frequency": sense * f, **cell})
             print(
                 f"| {b} | {sense * f} | {cell['body_lengths_per_s']:.3f} "
-                f"({cell['body_lengths_per_s_min']:.3f}) | {cell['power']:.1f} |",
+                f"({cell['body_lengths_per_s_min']:.3f}) | {cell['power']:.1f} "
+                f"| {cell['travel_body_lengths_per_s']:.3f} | {cell['travel_angle_deg']:.0f} |",
                 flush=True,
             )
     out = {
