@@ -100,10 +100,14 @@ class ShapeFamily:
             raise ValueError("length must be positive")
         self.n_segments = int(n_segments)
         self.length = float(length)
-        self.params: tuple[Param, ...] = self.make_params()
+        self._use_params(self.make_params())
+        self._index = {p.name: i for i, p in enumerate(self.params)}
+
+    def _use_params(self, params: tuple[Param, ...]) -> None:
+        """Make ``params`` the family's parameters, with the bound arrays the mapping uses."""
+        self.params: tuple[Param, ...] = tuple(params)
         self._low = np.array([p.low for p in self.params])
         self._high = np.array([p.high for p in self.params])
-        self._index = {p.name: i for i, p in enumerate(self.params)}
 
     def make_params(self) -> tuple[Param, ...]:  # pragma: no cover - abstract
         """Hook: the family's parameters, in action order, with bounds and units.
@@ -147,9 +151,7 @@ class ShapeFamily:
                     f"got ({low}, {high})"
                 )
             params[self._index[name]] = replace(params[self._index[name]], low=low, high=high)
-        self.params = tuple(params)
-        self._low = np.array([p.low for p in self.params])
-        self._high = np.array([p.high for p in self.params])
+        self._use_params(tuple(params))
 
     @property
     def dim(self) -> int:
