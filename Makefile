@@ -18,6 +18,8 @@ $(PY):
 $(STAMP): $(PY) pyproject.toml
 	$(PIP) install $(TORCH)
 	$(PIP) install -e ".[dev]"
+	@# compile the numba kernels into their cache once, here, not in every first process
+	$(PY) -m snake_env.warmup
 	touch $(STAMP)
 
 venv install: $(STAMP)
