@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import gymnasium as gym
@@ -40,14 +41,22 @@ FREQUENCIES = (0.75, 1.0, 1.25, 1.5, 1.6, 1.7, 1.8, 2.0, 2.5, 3.0)
 BENDS = (0.3, 1.0)
 
 
-def arc_runs(bend: float, frequency: float, seeds: list[int]) -> dict[str, float]:
-    """The constant arc over ``seeds``: BL/s along the heading (mean, worst), power, and the
-    net travel in any direction (BL/s of the COM's start-to-end displacement; its angle from
-    the episode's heading in degrees, the mean of the absolute angles)."""
-    env = gym.make(ENV_ID, shape="rolling", shape_kwargs={"bounds": BOUNDS})
+def gait_runs(
+    shape: str, params: Sequence[float], seeds: list[int], bounds: Mapping[str, tuple]
+) -> dict[str, float]:
+    """The constant gait ``params`` (physical values, in the family's parameter order) of
+    ``shape`` with the parameter ranges ``bounds``, over ``seeds``: BL/s along the heading (mean,
+    worst), power, and the net travel in any direction (BL/s of the COM's start-to-end
+    displacement; its angle from the episode's heading in degrees, the mean of the absolute
+    angles)."""
+    env = gym.make(ENV_ID, shape=shape, shape_kwargs={"bounds": dict(bounds)})
     base = env.unwrapped
     family = base.controller.family
-    action = family.to_normalized(np.array([bend, frequency])).astype(np.float32)
+    action = family.to_normalized(np.asarray(params, dtype=float)).astype(np.float32)
+    if np.any(np.abs(action) > 1.0 + 1e-6):  # the env would clip it: another gait than asked
+        env.close()
+        outside = [p.name for p, u in zip(family.params, action, strict=True) if abs(u) > 1.0]
+        raise ValueError(f"{shape}: {params} is outside the bounds of {', '.join(outside)}")
     speeds, powers, travels, angles = [], [], [], []
     start: list[np.ndarray] = []
     try:
@@ -76,6 +85,11 @@ def arc_runs(bend: float, frequency: float, seeds: list[int]) -> dict[str, float
         "travel_body_lengths_per_s": float(np.mean(travels)),
         "travel_angle_deg": float(np.mean(angles)),
     }
+
+
+def arc_runs(bend: float, frequency: float, seeds: list[int]) -> dict[str, float]:
+    """The constant rolling arc ``(bend, frequency)`` with :data:`BOUNDS` (:func:`gait_runs`)."""
+    return gait_runs("rolling", (bend, frequency), seeds, BOUNDS)
 
 
 def main() -> None:

@@ -125,3 +125,18 @@ def test_every_study_starts_with_the_base_and_the_quieter_base(tmp_path, monkeyp
     base, quiet = (t.system_attrs["fixed_params"] for t in trials)
     assert base["log_std_init"] == -1.0  # forward_joint_ppo.yaml's
     assert quiet == {**base, "log_std_init": -1.0 - tune_families.QUIETER}
+
+
+def test_a_constant_gaits_net_travel_bounds_its_speed_along_the_heading(monkeypatch):
+    """``gait_runs`` (rolling_frequency, sidewinding_frequency): the COM's net travel in any
+    direction is at least its travel along the heading, and the angle says how far off it went."""
+    monkeypatch.syspath_prepend(str(BENCHMARKS))
+    from rolling_frequency import gait_runs
+
+    cell = gait_runs("sidewinding", [0.3, 0.3, 1.2, -2.5, -2.0], [10000], {"frequency": (-3, 3)})
+    assert set(cell) >= {"body_lengths_per_s", "travel_body_lengths_per_s", "travel_angle_deg"}
+    assert cell["travel_body_lengths_per_s"] >= abs(cell["body_lengths_per_s"]) - 1e-9
+    assert 0.0 <= cell["travel_angle_deg"] <= 180.0
+    assert cell["body_lengths_per_s"] == cell["body_lengths_per_s_min"]  # one seed
+    with pytest.raises(ValueError, match="frequency"):  # 2.5 Hz is outside the family's own range
+        gait_runs("sidewinding", [0.3, 0.3, 1.2, -2.5, -2.5], [10000], {})
