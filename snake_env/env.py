@@ -140,7 +140,8 @@ class SnakeEnv(gym.Env, EzPickle):
     | `render_height`      |               |                                                    |
     | `camera`             | `"follow"`    | `"follow"` (oblique), `"top"` or `"side"`          |
     | `shape_kwargs`       | None          | family options (Bezier `degree`, modes `n_yaw`,    |
-    |                      |               | `travelling` for both, ...); any family takes      |
+    |                      |               | `travelling` for both, sidewinding `turn`, ...);   |
+    |                      |               | any family takes                                   |
     |                      |               | `bounds={"frequency": (-3, 3)}`: other parameter   |
     |                      |               | ranges for the same [-1, 1] action box             |
     | `fixed_obs_segments` | None          | resample the joint observation to this many segs  |

@@ -26,8 +26,8 @@ family          parameters (physical units, bounds)
 serpenoid       amplitude [0.1, 1.0] rad, waves per body [0.5, 2.0], turn (curvature offset
                 times length) [-1.5, 1.5] rad, frequency [-1.5, 1.5] Hz
 sidewinding     horizontal amplitude [0.1, 1.0] rad, vertical amplitude [0.0, 0.6] rad, waves
-                per body [0.5, 2.0], vertical phase offset [-pi, pi] rad, frequency
-                [-1.5, 1.5] Hz
+                per body [0.5, 2.0], vertical phase offset [-pi, pi] rad, (``turn=True``: turn
+                as serpenoid's [-1.5, 1.5] rad,) frequency [-1.5, 1.5] Hz
 rolling         arc bend (total turning angle of the C) [0.5, 3.0] rad, roll frequency
                 [-1.5, 1.5] Hz (v4; v3: [-1, 1], below the fastest roll, see
                 ``benchmarks/rolling_limit.py``)
@@ -308,30 +308,47 @@ class Serpenoid(ShapeFamily):
 
 
 class Sidewinding(ShapeFamily):
-    """Horizontal and vertical serpenoid bending waves with a phase offset (3-D)."""
+    """Horizontal and vertical serpenoid bending waves with a phase offset (3-D).
+
+    Args:
+        n_segments: segments of the snake.
+        length: body length (m).
+        turn: add serpenoid's steering term, a constant yaw curvature ``turn / L`` (parameter
+            ``turn``, [-1.5, 1.5] rad, before ``frequency``). Off by default: the family's
+            action is then the five parameters of the table. Without it a sidewinding policy
+            can hold its direction of travel only by modulating the waves from step to step
+            (``benchmarks/sidewinding_frequency.py``).
+    """
 
     name = "sidewinding"
     has_phase = True
 
+    def __init__(self, n_segments: int, length: float, turn: bool = False) -> None:
+        self.turn = bool(turn)
+        super().__init__(n_segments, length)
+
     def make_params(self) -> tuple[Param, ...]:
         """Parameters of the family, with bounds (see the module table)."""
+        steer = (Param("turn", -1.5, 1.5, "rad", "yaw curvature offset times body length"),)
         return (
             Param("amplitude_h", 0.1, 1.0, "rad", "horizontal (yaw) heading amplitude"),
             Param("amplitude_v", 0.0, 0.6, "rad", "vertical (pitch) amplitude"),
             Param("waves", 0.5, 2.0, "1", "waves per body length"),
             Param("offset", -np.pi, np.pi, "rad", "phase of the vertical wave vs the horizontal"),
+            *(steer if self.turn else ()),
             Param("frequency", -1.5, 1.5, "Hz", "temporal frequency; > 0 travels head to tail"),
         )
 
     def build_curve(self, p: ArrayF, phase: ArrayF) -> Curve:
         """The batched curve for parameters ``p`` ``(B, k)`` at ``phase`` ``(B,)``."""
         ah, av, waves, off = p[:, 0:1], p[:, 1:2], p[:, 2:3], p[:, 3:4]
+        bias = p[:, 4:5] / self.length if self.turn else 0.0
         b = 2.0 * np.pi * waves / self.length
         ph = phase[:, None]
 
         def omega(s: ArrayF) -> ArrayF:
             out = np.zeros((p.shape[0], s.size, 3))
-            out[..., 2] = -ah * b * np.sin(b * s - ph)
+            out[..., 2] = -ah * b * np.sin(b * s - ph) + bias
             out[..., 1] = -av * b * np.sin(b * s - ph + off)
             return out
 

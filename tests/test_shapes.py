@@ -14,7 +14,7 @@ from snake_env.shapes import EXTENSION, FAMILIES, ShapeFamily, make_family
 PROPERTY = settings(max_examples=40, deadline=None)
 KWARGS = {
     "serpenoid": [{}],
-    "sidewinding": [{}],
+    "sidewinding": [{}, {"turn": True}],
     "rolling": [{}],
     "helix": [{}],
     "bezier": [{}, {"degree": 1}, {"degree": 2}, {"degree": 6}, {"travelling": False}],
@@ -65,7 +65,7 @@ def test_dimensions_and_flags(case):
     travelling = kw.get("travelling", True)
     expected_dim = {
         "serpenoid": 4,
-        "sidewinding": 5,
+        "sidewinding": 5 + kw.get("turn", False),
         "rolling": 2,
         "helix": 3,
         "bezier": 3 * kw.get("degree", 4) + travelling,
@@ -458,3 +458,24 @@ def test_starting_gait_is_an_action_and_a_wave_where_the_centre_is_frozen(case):
     # the wave moves: a quarter cycle later the body has another shape
     later = np.asarray(fam.curve(p, np.pi / 2)(s)).reshape(-1, 3)
     assert np.max(np.abs(later - pts)) > 0.01
+
+
+def test_sidewinding_turn_is_an_opt_in_yaw_bias():
+    plain, steer = make_family("sidewinding", 8, 1.0), make_family("sidewinding", 8, 1.0, turn=True)
+    assert [p.name for p in plain.params] == [
+        "amplitude_h",
+        "amplitude_v",
+        "waves",
+        "offset",
+        "frequency",
+    ]
+    assert [p.name for p in steer.params][4:] == ["turn", "frequency"]
+    gait = np.array([0.4, 0.3, 1.2, -2.5, 0.9])
+    s = np.linspace(0.0, 1.0, 21)
+    with_zero = steer.curve(np.insert(gait, 4, 0.0), 0.3)
+    np.testing.assert_allclose(with_zero(s), plain.curve(gait, 0.3)(s), atol=1e-12)
+    assert steer.phase_rate(np.insert(gait, 4, 0.7))[0] == pytest.approx(2 * np.pi * 0.9)
+    # a turn adds turn / L of yaw rate along the whole body and leaves the pitch waves alone
+    w0, w1 = body_rates(with_zero), body_rates(steer.curve(np.insert(gait, 4, 0.8), 0.3))
+    np.testing.assert_allclose(w1[:, 2] - w0[:, 2], 0.8, atol=0.05)
+    np.testing.assert_allclose(w1[:, 1], w0[:, 1], atol=0.05)
