@@ -56,13 +56,14 @@ def warm_up(
     runs: list[tuple[str, str | None]] = [(i, None) for i in ids]
     if forward is not None:
         runs += [(forward, s) for s in (snake_env.SHAPES if shapes is None else shapes)]
-    for k, (env_id, shape) in enumerate(runs):
+    for env_id, shape in runs:
         kwargs = {} if shape is None else {"shape": shape}
-        if env_id == forward and k == 0:
+        if env_id == forward and shape is None:
             kwargs["setpoints"] = "smoothstep"  # the other set-point interpolation
         env = gym.make(f"snake_env:{env_id}", **kwargs)
         try:
             env.reset(seed=0)
+            env.action_space.seed(0)
             for _ in range(steps):
                 env.step(env.action_space.sample())
         finally:

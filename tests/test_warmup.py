@@ -38,11 +38,13 @@ def test_warm_up_runs_each_id_and_each_shape_on_forward():
 def test_default_warm_up_covers_every_id_and_shape(monkeypatch):
     seen = []
 
+    import gymnasium as gym
+
     class Dummy:
-        action_space = None
+        action_space = gym.spaces.Box(-1.0, 1.0, (2,))
 
         def __init__(self, env_id, **kwargs):
-            seen.append((env_id, kwargs.get("shape")))
+            seen.append((env_id, kwargs.get("shape"), kwargs.get("setpoints")))
 
         def reset(self, seed=None):
             return None, {}
@@ -50,13 +52,12 @@ def test_default_warm_up_covers_every_id_and_shape(monkeypatch):
         def close(self):
             pass
 
-    import gymnasium as gym
-
     monkeypatch.setattr(gym, "make", Dummy)
     runs = warmup.warm_up(steps=0)
     assert {i for i, s in runs if s is None} == set(snake_env.ENV_IDS)
     assert {s for _, s in runs if s is not None} == set(snake_env.SHAPES)
     assert len(seen) == len(runs)
+    assert [s for i, shape, s in seen if s] == ["smoothstep"]  # once, on the forward id
 
 
 @pytest.mark.slow
