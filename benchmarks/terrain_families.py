@@ -4,8 +4,8 @@ Each family runs one constant action (a gait: every family has a phase) from 3 r
 200 steps (20 s) on ``SnakeForward-v4`` with each terrain; the table gives the forward
 velocity (along the body axis at reset: uphill on the slopes, up the stairs) and the
 horizontal speed (any direction: sidewinding moves sideways), averaged from the 3rd second on.
-The gaits were set on flat ground (serpenoid: the committed ``make train`` reference, tuned on
-v3; sidewinding: tuned on v2; rolling, modes and Bezier: hand-set) and are not re-tuned per
+The gaits are each family's scripted gait, tuned on flat ground by CMA-ES in the committed
+``scripted`` sweep (``benchmarks/results/sweeps/scripted/``, v4), and are not re-tuned per
 terrain, so a low number says "this gait does not carry over", not "this family cannot".
 
     .venv/bin/python benchmarks/terrain_families.py   # -> results/terrain_families.json
@@ -22,13 +22,15 @@ import gymnasium as gym
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from physics_convergence import GAITS, ROOT, run_meta  # a sibling script
+from physics_convergence import ROOT, run_meta  # sibling scripts
+from tune_families import scripted_gait
 
 import snake_env  # noqa: F401
 
 ENV_ID = "snake_env:SnakeForward-v4"
 STEPS, SKIP = 200, 20
-SCRIPTED = ROOT / "results" / "scripted" / "forward_serpenoid.json"
+#: The families run (each has a committed scripted gait).
+FAMILIES = ("serpenoid", "sidewinding", "rolling", "modes", "bezier")
 
 #: name -> (env kwargs, physical parameters or None, normalized action or None).
 TERRAINS = {
@@ -44,20 +46,10 @@ TERRAINS = {
 
 
 def gaits() -> dict[str, dict[str, object]]:
-    """Family -> ``{"physical": {...}}`` or ``{"normalized": [...]}`` and where it came from."""
-    tuned = json.loads(SCRIPTED.read_text(encoding="utf-8"))
-    serp = {k: v["value"] for k, v in tuned["tuned_physical_parameters"].items()}
-    bezier = np.zeros(13)
-    bezier[[1, 4, 7, 10]] = [0.8, -0.8, 0.8, -0.8]  # control points zig-zag in y
-    bezier[12] = 0.8  # frequency
-    modes = np.zeros(6)
-    modes[2], modes[5] = 0.8, 0.8  # second yaw mode, frequency
+    """Family -> ``{"normalized": [...], "source": ...}``: its committed scripted gait."""
     return {
-        "serpenoid": {"physical": serp, "source": f"{SCRIPTED.name} (tuned on v3)"},
-        "sidewinding": {"physical": GAITS["sidewinding"], "source": "tuned on v2"},
-        "rolling": {"physical": {"bend": 2.0, "frequency": 0.5}, "source": "hand-set"},
-        "modes": {"normalized": modes.tolist(), "source": "hand-set"},
-        "bezier": {"normalized": bezier.tolist(), "source": "hand-set"},
+        family: {"normalized": scripted_gait(family), "source": "scripted sweep (flat, v4)"}
+        for family in FAMILIES
     }
 
 
