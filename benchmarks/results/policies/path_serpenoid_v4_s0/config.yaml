@@ -1,4 +1,4 @@
-env_id: snake_env:SnakePath-v3
+env_id: snake_env:SnakePath-v4
 env_kwargs:
   shape: serpenoid
   n_segments: 8
@@ -27,7 +27,8 @@ algo_kwargs:
 n_envs: 2
 vec_env: dummy
 total_timesteps: 49152
-seed: 1
+seed: 0
+critic_warmup: 0
 eval_freq: 16384
 eval_episodes: 5
 checkpoint_freq: 16384
@@ -45,8 +46,9 @@ baseline:
   episodes_per_candidate: 2
   eval_episodes: 5
   n_workers: 2
+  x0: family
 init_action:
-- -0.3969182
-- -0.21329108
-- -0.022032434
-- 0.8455281
+- -0.3082203
+- -0.21449637
+- -0.0028660425
+- 0.81897503
