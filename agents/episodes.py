@@ -52,7 +52,9 @@ def _nanmean(values: Sequence[float]) -> float:
 def _nanstd(values: Sequence[float]) -> float:
     arr = np.asarray(values, dtype=float)
     finite = arr[~np.isnan(arr)]
-    return float(finite.std()) if finite.size else float("nan")
+    if not finite.size or np.isinf(finite).any():  # the spread of an infinite value is undefined
+        return float("nan")  # (numpy gives NaN too, with a RuntimeWarning from inf - inf)
+    return float(finite.std())
 
 
 def run_episodes(

@@ -81,3 +81,19 @@ def test_rollout_is_the_step_means_of_info_and_calls_its_hooks():
         cost_of_transport(last["power"], mass, last["forward_velocity"])
     )
     assert rec["is_success"] is None  # the forward task reports no success
+
+
+def test_a_summary_of_standing_episodes_has_no_spread_for_an_infinite_cost(recwarn):
+    """A snake that does not move has cost of transport inf; its spread over episodes is NaN
+    (undefined), said without numpy's inf - inf RuntimeWarning; finite metrics keep theirs."""
+    from agents.episodes import summarize
+
+    def record(seed: int, cot: float) -> dict:
+        metrics = {"forward_velocity": 0.1 * seed, "cost_of_transport": cot}
+        return {"seed": seed, "return": 1.0, "length": 5, "is_success": None, "metrics": metrics}
+
+    out = summarize([record(1, math.inf), record(2, 2.0)], "snake_env:SnakeForward-v4", {})
+    assert out["metrics"]["cost_of_transport"] == math.inf
+    assert math.isnan(out["metrics_std"]["cost_of_transport"])
+    assert out["metrics_std"]["forward_velocity"] == pytest.approx(0.05)
+    assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
