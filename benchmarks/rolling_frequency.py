@@ -25,12 +25,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from physics_convergence import ROOT, run_meta  # sibling scripts
-from tune_families import scripted_gait
+from tune_families import scripted_shape
 
 import snake_env  # noqa: F401  (registers the ids)
 from agents.formatting import write_json
 from snake_env.metrics import rollout
-from snake_env.shapes import make_family
 
 ENV_ID = "snake_env:SnakeForward-v4"
 #: The widened range of the roll frequency (Hz); the family's own is (-1.5, 1.5).
@@ -53,13 +52,12 @@ def gait_runs(
     base = env.unwrapped
     family = base.controller.family
     action = family.to_normalized(np.asarray(params, dtype=float)).astype(np.float32)
-    if np.any(np.abs(action) > 1.0 + 1e-6):  # the env would clip it: another gait than asked
-        env.close()
-        outside = [p.name for p, u in zip(family.params, action, strict=True) if abs(u) > 1.0]
-        raise ValueError(f"{shape}: {params} is outside the bounds of {', '.join(outside)}")
     speeds, powers, travels, angles = [], [], [], []
     start: list[np.ndarray] = []
     try:
+        if np.any(np.abs(action) > 1.0 + 1e-6):  # the env would clip it: another gait than asked
+            outside = [p.name for p, u in zip(family.params, action, strict=True) if abs(u) > 1.0]
+            raise ValueError(f"{shape}: {params} is outside the bounds of {', '.join(outside)}")
         for seed in seeds:
             start.clear()
             record = rollout(
@@ -99,8 +97,7 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "rolling_frequency.json")
     args = ap.parse_args()
     seeds = [10000 + i for i in range(args.seeds)]
-    own = make_family("rolling", 8, 1.0)  # the family's own bounds read the committed gait
-    bend, f_gait = own.from_normalized(np.asarray(scripted_gait("rolling"))).tolist()
+    bend, f_gait = scripted_shape("rolling")
     sense = 1.0 if f_gait >= 0 else -1.0
     rows = []
     print("| bend (rad) | roll frequency (Hz) | BL/s (worst) | W | travel BL/s | its angle (deg) |")

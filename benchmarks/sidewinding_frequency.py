@@ -26,7 +26,7 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from physics_convergence import ROOT, run_meta  # sibling scripts
 from rolling_frequency import ENV_ID, gait_runs
-from tune_families import scripted_gait
+from tune_families import scripted_shape
 
 import snake_env  # noqa: F401  (registers the ids)
 from agents.evaluate import load_model, make_policy
@@ -72,9 +72,8 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "sidewinding_frequency.json")
     args = ap.parse_args()
     seeds = [10000 + i for i in range(args.seeds)]
-    own = make_family("sidewinding", 8, 1.0)  # the family's own bounds read the committed gait
-    names = [p.name for p in own.params]
-    gaits = {"scripted": own.from_normalized(np.asarray(scripted_gait("sidewinding"))).tolist()}
+    names = [p.name for p in make_family("sidewinding", 8, 1.0).params]
+    gaits = {"scripted": scripted_shape("sidewinding")}
     for trial in sorted(TRIALS.glob("*_family=sidewinding")):
         gaits[f"learned {trial.name.split('_')[1]}"] = learned_shape(trial)
     rows = []

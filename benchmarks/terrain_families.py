@@ -53,19 +53,10 @@ def gaits() -> dict[str, dict[str, object]]:
     }
 
 
-def action_for(env: gym.Env, gait: dict[str, object]) -> np.ndarray:
-    """The normalized constant action of ``gait`` for ``env``'s family."""
-    if "normalized" in gait:
-        return np.asarray(gait["normalized"], dtype=np.float32)
-    family = env.unwrapped.controller.family
-    phys = np.array([gait["physical"][p.name] for p in family.params])
-    return family.to_normalized(phys).astype(np.float32)
-
-
 def run(shape: str, gait: dict[str, object], kwargs: dict, seeds: list[int]) -> dict[str, float]:
     """Mean forward velocity, horizontal speed and power over ``seeds``; blow-ups counted."""
     env = gym.make(ENV_ID, shape=shape, **kwargs)
-    action = action_for(env, gait)
+    action = np.asarray(gait["normalized"], dtype=np.float32)
     fwd, speed, power, blowups = [], [], [], 0
     try:
         for seed in seeds:

@@ -71,6 +71,17 @@ def scripted_gait(family: str) -> list[float]:
     return json.loads(gaits[0].read_text(encoding="utf-8"))["tuned_action"]
 
 
+def scripted_shape(family: str) -> list[float]:
+    """The committed scripted gait of ``family`` in physical units, in the family's parameter
+    order, read with the family's own bounds (those it was tuned with)."""
+    import numpy as np
+
+    from snake_env.shapes import make_family
+
+    own = make_family(family, 8, 1.0)
+    return own.from_normalized(np.asarray(scripted_gait(family))).tolist()
+
+
 def base_of(family: str) -> tuple[str, list[str]]:
     """The base config file of ``family``'s study and the ``--set`` settings on top of it."""
     if family == "joint":
