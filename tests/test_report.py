@@ -67,7 +67,7 @@ def committed(tmp_path_factory):
         "default_seeds": _sweep_file(tmp, "default_seeds", TINY, grid={"seed": [0, 1]}),
         "terrain": _sweep_file(
             tmp, "terrain", TINY, grid={"env_kwargs.terrain": ["rough"],
-                                        "env_kwargs.shape": ["serpenoid"]},
+                                        "family": [{"env_kwargs.shape": "serpenoid"}]},
         ),
     }  # fmt: skip
     storage = tmp / "storage"

@@ -106,11 +106,17 @@ def _terrain_learned(sweep: SweepResult | None) -> list[str]:
         ground = t.config["env_kwargs"].get("terrain", "flat")
         by.setdefault((ground, t.family), []).append(t.result["forward_velocity"])
     grounds = list((sweep.sweep.get("grid") or {}).get("env_kwargs.terrain") or [])
-    families = list((sweep.sweep.get("grid") or {}).get("env_kwargs.shape") or [])
+    families = list(dict.fromkeys(t.family for t in sweep.trials if t.config))
+    steps = (sweep.sweep.get("overrides") or {}).get("total_timesteps")
+    start = (
+        "from each family's flat-tuned scripted gait"
+        if any(t.config.get("init_action") is not None for t in sweep.trials)
+        else "from SB3's start"
+    )
     out = [
         f"Learned (sweep `terrain`, {len(sweep.done())} of {len(sweep.trials)} trials finished; "
-        f"the base config's PPO from SB3's start, {sweep.sweep.get('episodes')} evaluation "
-        "episodes each): forward velocity, m/s, mean ± std over the finished seeds:",
+        f"the default config's PPO {start}, {steps} steps, {sweep.sweep.get('episodes')} "
+        "evaluation episodes each): forward velocity, m/s, mean ± std over the finished seeds:",
         "",
         "| family | " + " | ".join(grounds) + " |",
         "|---|" + "---:|" * len(grounds),
