@@ -40,6 +40,7 @@ def committed(tmp_path_factory):
     baseline = {"budget": 4, "popsize": 2, "episode_steps": 16, "episodes_per_candidate": 1,
                 "eval_episodes": 1}  # fmt: skip
     goal = tiny_config(env_id="snake_env:SnakeGoal-v4")
+    path = tiny_config(env_id="snake_env:SnakePath-v4")
     files = {
         "families": _sweep_file(
             tmp, "families", TINY, grid={"seed": [0], "env_kwargs.shape": ["serpenoid", "joint"]},
@@ -65,6 +66,7 @@ def committed(tmp_path_factory):
         ),
         "goal": _sweep_file(tmp, "goal", goal, grid={"seed": [0, 1]}),
         "default_seeds": _sweep_file(tmp, "default_seeds", TINY, grid={"seed": [0, 1]}),
+        "path": _sweep_file(tmp, "path", path, grid={"seed": [0]}),
         "terrain": _sweep_file(
             tmp, "terrain", TINY, grid={"env_kwargs.terrain": ["rough"],
                                         "family": [{"env_kwargs.shape": "serpenoid"}]},
@@ -74,7 +76,7 @@ def committed(tmp_path_factory):
     for name, path in files.items():
         sweep = load_sweep(path)
         # the last scripted and goal trials stay unrun: the report must say so
-        full = ("families", "families_warm", "families_tuned", "terrain", "default_seeds")
+        full = ("families", "families_warm", "families_tuned", "path", "terrain", "default_seeds")
         todo = sweep.trials if name in full else sweep.trials[:1]
         for t in todo:
             run_trial(t.config, str(sweep.run_dir(storage, t)), sweep.episodes,
@@ -84,7 +86,7 @@ def committed(tmp_path_factory):
     written = collect(storage, dest, files={**files, "absent": tmp / "absent.yaml"})
     assert [p.parent.name for p in written] == [
         "families", "families_warm", "families_tuned", "scripted", "goal", "default_seeds",
-        "terrain",
+        "path", "terrain",
     ]  # fmt: skip
     return storage, dest, files
 
@@ -151,6 +153,11 @@ def test_the_report_shows_every_finished_trial_and_lists_the_rest(committed, tmp
     sec8 = text.split("## 8.")[1].split("## 9.")[0].splitlines()
     line = next(x for x in sec8 if x.startswith("| serpenoid | ") and "1 seed" in x)
     assert f"{fmt(rough)} (1 seed)" in line
+    # section 8: the path policy's row, with the path task's own metrics
+    trial = load("path", dest).done()[0]
+    row = next(x for x in sec8 if x.startswith(f"| {trial.name} | "))
+    assert f"| {fmt(trial.eval['metrics']['lateral_error'])} |" in row
+    assert f"| {fmt(trial.eval['success_rate'], 2)} |" in row
     assert "`snake_env:SnakeForward-v4`" in text and "`snake_env:SnakeGoal-v4`" in text
 
 

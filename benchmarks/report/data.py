@@ -22,6 +22,7 @@ SWEEP_FILES = {
     "families_warm": ROOT / "configs" / "sweeps" / "families_warm.yaml",
     "families_tuned": ROOT / "configs" / "sweeps" / "families_tuned.yaml",
     "goal": ROOT / "configs" / "sweeps" / "goal.yaml",
+    "path": ROOT / "configs" / "sweeps" / "path.yaml",
     "terrain": ROOT / "configs" / "sweeps" / "terrain.yaml",
 }
 

@@ -7,6 +7,7 @@ from typing import Any
 
 from benchmarks.report.common import LABEL, RESULTS, fmt, fmt_stats, read_json, stats
 from benchmarks.report.data import SweepResult
+from benchmarks.report.learning import setup_line
 
 
 def _made(meta: Mapping[str, Any]) -> str:
@@ -14,7 +15,7 @@ def _made(meta: Mapping[str, Any]) -> str:
     return f"`{meta.get('env_id', 'n/a')}`, {str(meta.get('date', 'n/a'))[:10]}, commit {commit}"
 
 
-def _path() -> list[str]:
+def _path(sweep: SweepResult | None) -> list[str]:
     out = ["### SnakePath", ""]
     steering = read_json(RESULTS / "path_steering.json")
     if steering is not None:
@@ -35,26 +36,27 @@ def _path() -> list[str]:
                 f"| {fmt(r['lateral_error_max'])} | {fmt(r['completion_time'], 2)} |"
             )
         out.append("")
-    learned = read_json(RESULTS / "path_learned.json")
-    if learned is not None:
-        prov = learned.get("provenance") or {}
-        out += [
-            f"Learned (`benchmarks/results/path_learned.json`, `{learned['env_id']}`, "
-            f"{prov.get('date', 'n/a')}, {prov.get('commit', 'n/a')}; 10 deterministic episodes "
-            "each):",
-            "",
-            "| run | training seed | env steps | success | lateral error (m) | max lateral "
-            "error (m) | time to the end (s) | what |",
-            "|---|---:|---:|---:|---:|---:|---:|---|",
-        ]
-        for name, r in learned["runs"].items():
-            out.append(
-                f"| {name} | {r.get('training_seed')} | {r.get('timesteps')} "
-                f"| {fmt(r.get('success_rate'), 2)} | {fmt(r.get('lateral_error'))} "
-                f"| {fmt(r.get('lateral_error_max'))} | {fmt(r.get('completion_time'), 2)} "
-                f"| {r.get('what') or r.get('config')} |"
-            )
-        out.append("")
+    if sweep is None:
+        return [*out, "The path sweep (`configs/sweeps/path.yaml`) has not been collected yet.", ""]
+    done = sorted(sweep.done(), key=lambda t: t.seed)
+    out += [
+        f"Learned: {setup_line(sweep)} {len(done)} of {len(sweep.trials)} trials finished. "
+        "Lateral error and its maximum: means over the episodes; time to the end: the mean over "
+        "the successful episodes:",
+        "",
+        "| trial | env steps | success | lateral error (m) | max lateral error (m) "
+        "| time to the end (s) | power (W) |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for t in done:
+        r = t.result
+        m = r.get("metrics") or {}
+        out.append(
+            f"| {t.name} | {t.state.get('num_timesteps')} | {fmt(r.get('success_rate'), 2)} "
+            f"| {fmt(m.get('lateral_error'))} | {fmt(m.get('lateral_error_max'))} "
+            f"| {fmt(m.get('completion_time'), 2)} | {fmt(r.get('power'))} |"
+        )
+    out.append("")
     return out
 
 
@@ -83,17 +85,6 @@ def _terrain() -> list[str]:
             ]  # fmt: skip
             out.append(f"| {family} ({src}) | " + " | ".join(cells) + " |")
         out.append("")
-    learned = read_json(RESULTS / "terrain_learned.json")
-    if learned is not None:
-        lv, sv = learned["learned"], learned["scripted"]
-        out += [
-            f"Learned (`benchmarks/results/terrain_learned.json`): {learned['what']}: the "
-            f"policy {fmt(lv['forward_velocity'])} m/s (worst episode "
-            f"{fmt(min(lv['per_episode']))}), the scripted gait {fmt(sv['forward_velocity'])} m/s "
-            f"(worst {fmt(min(sv['per_episode']))}). Other families and terrains are not trained "
-            "yet.",
-            "",
-        ]
     return out
 
 
@@ -166,12 +157,12 @@ def _pole() -> list[str]:
     return out
 
 
-def section(terrain: SweepResult | None = None) -> list[str]:
-    """Section 8 of the report (``terrain``: the collected terrain sweep)."""
+def section(path: SweepResult | None = None, terrain: SweepResult | None = None) -> list[str]:
+    """Section 8 of the report (``path``, ``terrain``: the collected path and terrain sweeps)."""
     return [
         "## 8. Other tasks and terrain (issue 13)",
         "",
-        *_path(),
+        *_path(path),
         *_terrain(),
         *_terrain_learned(terrain),
         *_pole(),
