@@ -22,7 +22,7 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-from physics_convergence import ENV_ID, GAITS, ROOT, gait_action, run_meta  # a sibling script
+from physics_convergence import ENV_ID, ROOT, gait_action, run_meta, scripted_gaits  # siblings
 
 from snake_env.robot import FRICTION_MODELS
 
@@ -30,10 +30,12 @@ HEADINGS_DEG = (0, 15, 30, 45, 60, 75, 90)
 STEPS, SKIP = 100, 30
 
 
-def speed_at(shape: str, friction: str, degrees: float, seeds: list[int]) -> list[float]:
+def speed_at(
+    shape: str, gait: dict[str, float], friction: str, degrees: float, seeds: list[int]
+) -> list[float]:
     """Mean horizontal COM speed (m/s) per seed over steps ``SKIP..STEPS`` at a turned start."""
     env = gym.make(ENV_ID, shape=shape, friction=friction)
-    action = gait_action(env, shape)
+    action = gait_action(env, gait)
     out = []
     for seed in seeds:
         env.reset(seed=seed)
@@ -58,9 +60,10 @@ def main() -> None:
         + " | spread | worst seed |"
     )
     print("|---|---|" + "---:|" * (len(HEADINGS_DEG) + 2))
-    for shape in GAITS:
+    gaits = scripted_gaits(("serpenoid", "sidewinding"))
+    for shape, gait in gaits.items():
         for friction in FRICTION_MODELS:
-            per = {d: speed_at(shape, friction, d, seeds) for d in HEADINGS_DEG}
+            per = {d: speed_at(shape, gait, friction, d, seeds) for d in HEADINGS_DEG}
             means = [float(np.mean(v)) for v in per.values()]
             spread = max(means) / min(means) - 1
             by_seed = np.array(list(per.values()))  # (headings, seeds)
@@ -82,7 +85,7 @@ def main() -> None:
                 f"| {shape} | {friction} | {cells} | {100 * spread:.1f} % | {100 * worst:.1f} % |",
                 flush=True,
             )
-    meta = run_meta(env_id=ENV_ID, seeds=seeds, steps=STEPS, averaged_from_step=SKIP, gaits=GAITS)
+    meta = run_meta(env_id=ENV_ID, seeds=seeds, steps=STEPS, averaged_from_step=SKIP, gaits=gaits)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps({"meta": meta, "rows": rows}, indent=1) + "\n")
     print(f"wrote {args.out}")

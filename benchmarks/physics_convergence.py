@@ -34,6 +34,7 @@ import math
 import platform
 import subprocess
 import time
+from collections.abc import Mapping
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -45,17 +46,25 @@ from snake_env.env import SnakeEnv
 ROOT = Path(__file__).resolve().parent
 ENV_ID = "snake_env:SnakeForward-v4"
 
-#: The tuned constant gaits of docs/RESULTS.md section 4 (physical parameters).
-GAITS = {
-    "serpenoid": {"amplitude": 0.6284, "waves": 0.7969, "turn": 0.1208, "frequency": 1.2682},
-    "sidewinding": {
-        "amplitude_h": 0.6218,
-        "amplitude_v": 0.1183,
-        "waves": 1.0389,
-        "offset": -2.4306,
-        "frequency": -1.1631,
-    },
-}
+#: The shape families run, each at its committed scripted gait (``benchmarks/results/sweeps/
+#: scripted/``, the gaits of docs/RESULTS.md section 4). v3's run used the serpenoid and
+#: sidewinding gaits tuned on v2 (in its JSON's meta).
+FAMILIES = ("serpenoid", "sidewinding", "rolling", "bezier", "modes")
+
+
+def scripted_gaits(families: tuple[str, ...] = FAMILIES) -> dict[str, dict[str, float]]:
+    """Each family's committed scripted gait in physical units, by parameter name."""
+    from tune_families import scripted_shape  # here: tune_families imports this module
+
+    from snake_env.shapes import make_family
+
+    out = {}
+    for name in families:
+        params = [p.name for p in make_family(name, 8, 1.0).params]
+        out[name] = dict(zip(params, scripted_shape(name), strict=True))
+    return out
+
+
 SPEED_TOL, POWER_TOL = 0.05, 0.10
 REF_ITERATIONS = 100
 #: The reference rate, as a multiple of the setting under test. 8x since v3: with the env's
@@ -71,19 +80,24 @@ def env_defaults(*names: str) -> dict[str, object]:
     return {k: params[k].default for k in names or ("physics_hz", "solver_iterations")}
 
 
-def gait_action(env: gym.Env, shape: str) -> np.ndarray:
-    """The normalized constant action of the tuned gait ``shape``."""
+def gait_action(env: gym.Env, gait: Mapping[str, float]) -> np.ndarray:
+    """The normalized constant action of ``gait`` (physical values by parameter name) in
+    ``env``'s family."""
     family = env.unwrapped.controller.family
-    phys = np.array([GAITS[shape][p.name] for p in family.params])
+    phys = np.array([gait[p.name] for p in family.params])
     return family.to_normalized(phys).astype(np.float32)
 
 
 def run_gait(
-    shape: str, seeds: list[int], steps: int = 200, **env_kwargs: float
+    shape: str,
+    gait: Mapping[str, float],
+    seeds: list[int],
+    steps: int = 200,
+    **env_kwargs: float,
 ) -> dict[str, object]:
     """Per-seed forward velocity, horizontal speed, power, heading offset; and env steps/s."""
     env = gym.make(ENV_ID, shape=shape, **env_kwargs)
-    action = gait_action(env, shape)
+    action = gait_action(env, gait)
     rows = []
     t0, n = time.perf_counter(), 0
     for seed in seeds:
@@ -123,12 +137,14 @@ def run_gait(
     return {"per_seed": rows, **mean, "steps_per_s": steps_per_s}
 
 
-def convergence(hz: float, iterations: int, seeds: list[int]) -> list[dict]:
-    """The 1x / 2x / 8x table for both gaits at base setting ``(hz, iterations)``."""
+def convergence(
+    hz: float, iterations: int, seeds: list[int], gaits: Mapping[str, Mapping[str, float]]
+) -> list[dict]:
+    """The 1x / 2x / 8x table for every gait of ``gaits`` at base setting ``(hz, iterations)``."""
     out = []
-    for shape in GAITS:
+    for shape, gait in gaits.items():
         settings = [(hz, iterations), (2 * hz, iterations), (REF_MULTIPLIER * hz, REF_ITERATIONS)]
-        res = [run_gait(shape, seeds, physics_hz=h, solver_iterations=i) for h, i in settings]
+        res = [run_gait(shape, gait, seeds, physics_hz=h, solver_iterations=i) for h, i in settings]
         ref = res[-1]
         labels = ("1x", "2x", f"{REF_MULTIPLIER}x")
         for (h, i), r, mult in zip(settings, res, labels, strict=True):
@@ -198,15 +214,19 @@ def main() -> None:
         "--ladder", action="store_true", help="also 1x..16x the default rate (slow: 16x is 1920 Hz)"
     )
     ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument(
+        "--families", nargs="+", default=list(FAMILIES), help="shape families (default: all)"
+    )
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "physics_convergence.json")
     args = ap.parse_args()
     seeds = list(range(args.seeds))
     defaults = env_defaults()
+    gaits = scripted_gaits(tuple(args.families))
     result: dict[str, object] = {
-        "meta": run_meta(env_id=ENV_ID, seeds=seeds, steps=200, defaults=defaults, gaits=GAITS)
+        "meta": run_meta(env_id=ENV_ID, seeds=seeds, steps=200, defaults=defaults, gaits=gaits)
     }
     print(f"defaults: {defaults}")
-    rows = convergence(defaults["physics_hz"], defaults["solver_iterations"], seeds)
+    rows = convergence(defaults["physics_hz"], defaults["solver_iterations"], seeds, gaits)
     print_table(rows)
     ok = all(r["within_tolerance"] for r in rows if r["rate"] == "1x")
     print(f"defaults within tolerance (speed {SPEED_TOL:.0%}, power {POWER_TOL:.0%}): {ok}")
@@ -217,7 +237,7 @@ def main() -> None:
             if (hz, it) == (defaults["physics_hz"], defaults["solver_iterations"]):
                 continue
             print(f"\nscan: physics_hz={hz:.0f}, solver_iterations={it}")
-            r = convergence(hz, it, seeds)
+            r = convergence(hz, it, seeds, gaits)
             print_table(r)
             scan[f"{hz:.0f}/{it}"] = r
         result["scan"] = scan
@@ -225,9 +245,11 @@ def main() -> None:
         print("\nladder: the default rate doubled up to 16x (100 iterations above 1x)")
         ladder = []
         hz0, it0 = defaults["physics_hz"], defaults["solver_iterations"]
-        for shape in GAITS:
+        for shape, gait in gaits.items():
             rungs = [(hz0 * 2**k, it0 if k == 0 else REF_ITERATIONS) for k in range(5)]
-            res = [run_gait(shape, seeds, physics_hz=h, solver_iterations=i) for h, i in rungs]
+            res = [
+                run_gait(shape, gait, seeds, physics_hz=h, solver_iterations=i) for h, i in rungs
+            ]
             top = res[-1]
             for (h, i), r in zip(rungs, res, strict=True):
                 row = {"shape": shape, "physics_hz": h, "solver_iterations": i}
@@ -245,7 +267,7 @@ def main() -> None:
     if args.spread:
         spread_seeds = list(range(10))
         print("\nsidewinding over 10 reset seeds (defaults)")
-        res = run_gait("sidewinding", spread_seeds)
+        res = run_gait("sidewinding", scripted_gaits(("sidewinding",))["sidewinding"], spread_seeds)
         for r in res["per_seed"]:
             print(
                 f"  seed {r['seed']}: fwd {r['forward_velocity']:+.3f} m/s, speed "
