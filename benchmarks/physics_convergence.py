@@ -95,7 +95,9 @@ def run_gait(
     steps: int = 200,
     **env_kwargs: float,
 ) -> dict[str, object]:
-    """Per-seed forward velocity, horizontal speed, power, heading offset; and env steps/s."""
+    """Per-seed forward velocity, horizontal speed (the mean of the steps' speeds), net speed (the
+    episode's start-to-end COM displacement per second), power, heading offset; and env
+    steps/s."""
     env = gym.make(ENV_ID, shape=shape, **env_kwargs)
     action = gait_action(env, gait)
     rows = []
@@ -126,6 +128,7 @@ def run_gait(
                 "seed": seed,
                 "forward_velocity": float(np.mean(v)),
                 "speed": float(np.mean(speed)),
+                "net_speed": float(np.linalg.norm(travel)) * u.control_hz / len(v),
                 "power": float(np.mean(power)),
                 "travel_vs_heading_deg": offset,
                 "blowup": bool(info["physics_blowup"]),
@@ -133,7 +136,8 @@ def run_gait(
         )
     steps_per_s = n / (time.perf_counter() - t0)
     env.close()
-    mean = {k: float(np.mean([r[k] for r in rows])) for k in ("forward_velocity", "speed", "power")}
+    keys = ("forward_velocity", "speed", "net_speed", "power")
+    mean = {k: float(np.mean([r[k] for r in rows])) for k in keys}
     return {"per_seed": rows, **mean, "steps_per_s": steps_per_s}
 
 
@@ -153,9 +157,11 @@ def convergence(
                 "rate": mult,
                 "physics_hz": h,
                 "solver_iterations": i,
-                **{k: r[k] for k in ("forward_velocity", "speed", "power", "steps_per_s")},
+                **{k: r[k] for k in ("forward_velocity", "speed", "net_speed", "power")},
+                "steps_per_s": r["steps_per_s"],
                 "forward_velocity_err": r["forward_velocity"] / ref["forward_velocity"] - 1,
                 "speed_err": r["speed"] / ref["speed"] - 1,
+                "net_speed_err": r["net_speed"] / ref["net_speed"] - 1,
                 "power_err": r["power"] / ref["power"] - 1,
                 "per_seed": r["per_seed"],
             }
@@ -169,15 +175,16 @@ def convergence(
 def print_table(rows: list[dict]) -> None:
     """Markdown table of a convergence run."""
     print(
-        "| gait | rate | physics_hz | iters | fwd m/s (err) | speed m/s (err) | power W (err) "
-        "| steps/s |"
+        "| gait | rate | physics_hz | iters | fwd m/s (err) | speed m/s (err) "
+        "| net speed m/s (err) | power W (err) | steps/s |"
     )
-    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
     for r in rows:
         print(
             f"| {r['shape']} | {r['rate']} | {r['physics_hz']:.0f} | {r['solver_iterations']} "
             f"| {r['forward_velocity']:.3f} ({100 * r['forward_velocity_err']:+.1f} %) "
             f"| {r['speed']:.3f} ({100 * r['speed_err']:+.1f} %) "
+            f"| {r['net_speed']:.3f} ({100 * r['net_speed_err']:+.1f} %) "
             f"| {r['power']:.2f} ({100 * r['power_err']:+.1f} %) | {r['steps_per_s']:.0f} |",
             flush=True,
         )
