@@ -41,14 +41,18 @@ BENDS = (0.3, 1.0)
 
 
 def gait_runs(
-    shape: str, params: Sequence[float], seeds: list[int], bounds: Mapping[str, tuple]
+    shape: str,
+    params: Sequence[float],
+    seeds: list[int],
+    bounds: Mapping[str, tuple],
+    **env_kwargs: float,
 ) -> dict[str, float]:
     """The constant gait ``params`` (physical values, in the family's parameter order) of
     ``shape`` with the parameter ranges ``bounds``, over ``seeds``: BL/s along the heading (mean,
     worst), power, and the net travel in any direction (BL/s of the COM's start-to-end
     displacement; its angle from the episode's heading in degrees, the mean of the absolute
-    angles)."""
-    env = gym.make(ENV_ID, shape=shape, shape_kwargs={"bounds": dict(bounds)})
+    angles). ``env_kwargs`` go to the env (e.g. ``physics_hz``)."""
+    env = gym.make(ENV_ID, shape=shape, shape_kwargs={"bounds": dict(bounds)}, **env_kwargs)
     base = env.unwrapped
     family = base.controller.family
     action = family.to_normalized(np.asarray(params, dtype=float)).astype(np.float32)
@@ -85,17 +89,23 @@ def gait_runs(
     }
 
 
-def arc_runs(bend: float, frequency: float, seeds: list[int]) -> dict[str, float]:
+def arc_runs(
+    bend: float, frequency: float, seeds: list[int], **env_kwargs: float
+) -> dict[str, float]:
     """The constant rolling arc ``(bend, frequency)`` with :data:`BOUNDS` (:func:`gait_runs`)."""
-    return gait_runs("rolling", (bend, frequency), seeds, BOUNDS)
+    return gait_runs("rolling", (bend, frequency), seeds, BOUNDS, **env_kwargs)
 
 
 def main() -> None:
     """Run every (bend, frequency), write the JSON and print the table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3, help="reset seeds 10000.. per cell")
+    ap.add_argument(
+        "--physics-hz", type=float, default=None, help="physics rate (default: the env's)"
+    )
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "rolling_frequency.json")
     args = ap.parse_args()
+    physics = {} if args.physics_hz is None else {"physics_hz": args.physics_hz}
     seeds = [10000 + i for i in range(args.seeds)]
     bend, f_gait = scripted_shape("rolling")
     sense = 1.0 if f_gait >= 0 else -1.0
@@ -104,7 +114,7 @@ def main() -> None:
     print("|---:|---:|---:|---:|---:|---:|")
     for b in (round(bend, 3), *BENDS):
         for f in FREQUENCIES:
-            cell = arc_runs(b, sense * f, seeds)
+            cell = arc_runs(b, sense * f, seeds, **physics)
             rows.append({"bend": b, "frequency": sense * f, **cell})
             print(
                 f"| {b} | {sense * f} | {cell['body_lengths_per_s']:.3f} "
@@ -118,6 +128,7 @@ def main() -> None:
             seeds=seeds,
             bounds=BOUNDS,
             scripted_gait={"bend": bend, "frequency": f_gait},
+            env_kwargs=physics,
         ),
         "rows": rows,
     }
