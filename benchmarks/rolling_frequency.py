@@ -4,10 +4,12 @@ Issue 11 item 3 asks every family for 0.3 body lengths/s; the rolling family's s
 (``benchmarks/results/sweeps/scripted/``) makes about 0.2, with its roll frequency at the
 family's bound (1.5 Hz), and PPO from it about 0.22. A body that rolled without slipping
 would travel ``2 pi f r`` (r = 0.0255 m, the module's radius): 0.24 m/s at 1.5 Hz, 0.32 m/s
-(0.31 BL/s) at 2 Hz. This script widens the bound (``shape_kwargs={"bounds": {"frequency":
-(-3, 3)}}``) and runs constant arcs of a few bends (the scripted gait's among them) at roll
-frequencies up to 3 Hz on ``SnakeForward-v4``, 3 reset seeds each, recording speed along the
-heading and power (:mod:`snake_env.metrics`), to see whether a faster roll is a faster gait.
+(0.31 BL/s) at 2 Hz. This script widens the bounds (:data:`BOUNDS`, through
+``shape_kwargs={"bounds": ...}``) and runs constant arcs of a few bends (the scripted gait's
+among them) at roll frequencies up to 3 Hz on ``SnakeForward-v4``, 3 reset seeds each,
+recording speed along the heading and power (:mod:`snake_env.metrics`), to see whether a faster
+roll is a faster gait. ``--physics-hz`` runs it on another timestep (the default 120 Hz is not
+converged for rolling: README "Timestep convergence").
 
     .venv/bin/python benchmarks/rolling_frequency.py   # -> results/rolling_frequency.json
 """
@@ -32,8 +34,9 @@ from agents.formatting import write_json
 from snake_env.metrics import rollout
 
 ENV_ID = "snake_env:SnakeForward-v4"
-#: The widened range of the roll frequency (Hz); the family's own is (-1.5, 1.5).
-BOUNDS = {"frequency": (-3.0, 3.0)}
+#: The widened ranges: roll frequency (Hz; the family's own is (-1.5, 1.5)) and bend (rad; its own
+#: is (0.5, 3.0), so 0.3 is a gentler arc than the family allows).
+BOUNDS = {"frequency": (-3.0, 3.0), "bend": (0.3, 3.0)}
 #: Roll frequencies (Hz), in the sense the scripted gait rolls.
 FREQUENCIES = (0.75, 1.0, 1.25, 1.5, 1.6, 1.7, 1.8, 2.0, 2.5, 3.0)
 #: Bends (rad over the body) besides the scripted gait's.
