@@ -140,3 +140,41 @@ def test_a_constant_gaits_net_travel_bounds_its_speed_along_the_heading(monkeypa
     assert cell["body_lengths_per_s"] == cell["body_lengths_per_s_min"]  # one seed
     with pytest.raises(ValueError, match="frequency"):  # 2.5 Hz is outside the family's own range
         gait_runs("sidewinding", [0.3, 0.3, 1.2, -2.5, -2.5], [10000], {})
+
+
+def test_friction_timestep_variants_patch_the_friction_and_restore_it(monkeypatch):
+    """``benchmarks/friction_timestep.py``'s diagnostic patches hold inside their block only."""
+    monkeypatch.syspath_prepend(str(BENCHMARKS))
+    from friction_timestep import variant
+
+    import snake_env.robot as robot_module
+
+    eps, apply = robot_module.FRICTION_EPS, robot_module.SnakeRobot._apply_friction
+    with variant("smoothing 0.03") as kwargs:
+        assert robot_module.FRICTION_EPS == 0.03 and kwargs == {}
+    with variant("no twist extrapolation"):
+        assert robot_module.SnakeRobot._apply_friction is not apply
+    with variant("pybullet friction") as kwargs:
+        assert kwargs == {"friction": "pybullet"}
+    assert robot_module.FRICTION_EPS == eps
+    assert robot_module.SnakeRobot._apply_friction is apply
+
+
+def test_physics_convergence_runs_every_familys_committed_gait(monkeypatch):
+    """``scripted_gaits``: each family's committed scripted gait, by its parameter names, and
+    ``gait_action`` maps it back to the committed normalised action."""
+    monkeypatch.syspath_prepend(str(BENCHMARKS))
+    import gymnasium as gym
+    import numpy as np
+    from physics_convergence import FAMILIES, gait_action, scripted_gaits
+    from tune_families import scripted_gait
+
+    gaits = scripted_gaits()
+    assert tuple(gaits) == FAMILIES
+    env = gym.make("snake_env:SnakeForward-v4", shape="rolling")
+    try:
+        assert list(gaits["rolling"]) == [p.name for p in env.unwrapped.controller.family.params]
+        action = gait_action(env, gaits["rolling"])
+        np.testing.assert_allclose(action, scripted_gait("rolling"), atol=1e-6)
+    finally:
+        env.close()
