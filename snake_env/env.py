@@ -182,8 +182,11 @@ class SnakeEnv(gym.Env, EzPickle):
     solve to 0.3 % of speed and 1 % of power. The actuator (``snake_env.robot``) is specified
     in physical units, so its behaviour does not depend on ``physics_hz``. The defaults are the
     cheapest setting whose scripted serpenoid and sidewinding gaits (5 reset seeds) stay within
-    5 % of speed and 10 % of power of a reference at 4x the rate and 100 iterations
-    (``benchmarks/physics_convergence.py``; the table is in the README).
+    5 % of speed and 10 % of power of a reference at 8x the rate and 100 iterations
+    (``benchmarks/physics_convergence.py``; the table is in the README). On v4 the scripted
+    rolling, Bezier and modes gaits miss that tolerance at the default 120 Hz (speed +9 %,
+    -16 %, -8 %; within 6 % at 240 Hz): the env's explicit friction is timestep-sensitive
+    for them, so compare those families' numbers at one ``physics_hz`` only.
 
     ## Fallbacks
     A curve that cannot be fitted keeps the previous targets (``info["fit_failed"]``); angles

@@ -332,22 +332,39 @@ def test_rolling_starts_with_its_arc_flat_on_the_ground():
     env.close()
 
 
+_NOT_CONVERGED = pytest.mark.xfail(
+    strict=True,
+    reason="v4's 120 Hz default is not converged for this family's scripted gait (speed "
+    "+9 % rolling, -16 % Bezier, -8 % modes against 960 Hz; README 'Timestep convergence')",
+)
+
+
 @pytest.mark.slow
-def test_default_physics_is_converged_against_8x_the_rate():
-    # issue 10's tolerance at the defaults: the scripted serpenoid and sidewinding gaits (5
-    # reset seeds) within 5 % of speed and 10 % of power of 8x the rate at 100 iterations
+@pytest.mark.parametrize(
+    "shape",
+    [
+        "serpenoid",
+        "sidewinding",
+        pytest.param("rolling", marks=_NOT_CONVERGED),
+        pytest.param("bezier", marks=_NOT_CONVERGED),
+        pytest.param("modes", marks=_NOT_CONVERGED),
+    ],
+)
+def test_default_physics_is_converged_against_8x_the_rate(shape):
+    # issue 10's tolerance at the defaults: the family's committed scripted gait (5 reset
+    # seeds) within 5 % of speed and 10 % of power of 8x the rate at 100 iterations
     import sys
     from pathlib import Path
 
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    from physics_convergence import convergence, env_defaults
+    from physics_convergence import convergence, env_defaults, scripted_gaits
 
     d = env_defaults()
-    rows = convergence(d["physics_hz"], d["solver_iterations"], list(range(5)))
-    for row in rows:
-        if row["rate"] == "1x":
-            assert abs(row["speed_err"]) <= 0.05, row["shape"]
-            assert abs(row["power_err"]) <= 0.10, row["shape"]
+    gaits = scripted_gaits((shape,))
+    rows = convergence(d["physics_hz"], d["solver_iterations"], list(range(5)), gaits)
+    row = next(r for r in rows if r["rate"] == "1x")
+    assert abs(row["speed_err"]) <= 0.05
+    assert abs(row["power_err"]) <= 0.10
 
 
 @pytest.mark.parametrize("shape", ["bezier", "modes"])
