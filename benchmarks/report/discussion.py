@@ -8,8 +8,10 @@ from benchmarks.report.learning import SEEDS_NEEDED, planned, speed
 from benchmarks.report.scripted import scripted_by_family
 from benchmarks.report.transfer import kept
 
-#: The rolling-speed benchmark (``benchmarks/rolling_limit.py``).
-ROLLING_LIMIT = RESULTS / "rolling_limit.json"
+#: The rolling arcs past the family's bounds (``benchmarks/rolling_frequency.py``), at the
+#: default physics and on a finer timestep (``--physics-hz 480``).
+ROLLING_FREQUENCY = RESULTS / "rolling_frequency.json"
+ROLLING_FREQUENCY_FINE = RESULTS / "rolling_frequency_480hz.json"
 
 
 def _learning(families: SweepResult) -> list[str]:
@@ -38,16 +40,24 @@ def _learning(families: SweepResult) -> list[str]:
         + (f"**Not met: {', '.join(failed)}.** " if failed else "")
         + (f"Still open (seeds to run): {', '.join(open_)}." if open_ else "")
     )
-    limit = read_json(ROLLING_LIMIT)
-    if "rolling" in names and limit and limit.get("best"):
-        best = limit["best"]
-        reach = "below" if best["body_lengths_per_s"] < LEARN_BAR else "above"
+    coarse, fine = read_json(ROLLING_FREQUENCY), read_json(ROLLING_FREQUENCY_FINE)
+    if "rolling" in names and coarse and fine:
+        along = max(coarse["rows"], key=lambda r: r["body_lengths_per_s"])
+        travel = max(coarse["rows"], key=lambda r: r["travel_body_lengths_per_s"])
+        roll = max(fine["rows"], key=lambda r: r["travel_body_lengths_per_s"])
+        fine_along = max(r["body_lengths_per_s"] for r in fine["rows"])
+        hz = (fine.get("env_kwargs") or {}).get("physics_hz")
         out.append(
-            f"- **Rolling's ceiling.** The fastest constant rolling gait with the frequency bound "
-            f"lifted to {limit.get('wide_bound'):g} Hz makes {fmt(best['body_lengths_per_s'])} "
-            f"BL/s (bend {best['bend']:g} rad at {best['frequency']:g} Hz; "
-            f"`{rel(ROLLING_LIMIT)}`), {reach} the bar: a rolling body moves at most at its "
-            "modules' surface speed, and past 1.5 Hz the joints stop following the arc."
+            "- **Rolling's ceiling.** Constant rolling arcs with the bounds widened "
+            f"(`{rel(ROLLING_FREQUENCY)}`): on the default physics at most "
+            f"{fmt(along['body_lengths_per_s'])} BL/s along the heading (bend {along['bend']:g} "
+            f"rad at {abs(along['frequency']):g} Hz) and {fmt(travel['travel_body_lengths_per_s'])}"
+            f" in any direction; at {hz:g} Hz (`{rel(ROLLING_FREQUENCY_FINE)}`), where rolling "
+            f"does not slip, {fmt(roll['travel_body_lengths_per_s'])} BL/s at "
+            f"{abs(roll['frequency']):g} Hz but {roll['travel_angle_deg']:.0f}° off the heading, "
+            f"and at most {fmt(fine_along)} along it. Along the body axis the bar is out of "
+            "rolling's reach; along its roll it needs a wider frequency bound and a finer "
+            "timestep (README, *Rolling's ceiling*)."
         )
     speeds = {f: stats([speed(t) for t in by[f]]) for f in names if f in by}
     if "joint" in speeds and len(speeds) > 1:
