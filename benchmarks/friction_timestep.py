@@ -8,8 +8,12 @@ explicit Coulomb friction changed at a time, to see which part carries the error
 - ``default``: the env as it is;
 - ``smoothing 0.03``: the Coulomb law's sign smoothed over 0.03 m/s instead of
   ``snake_env.robot.FRICTION_EPS`` = 0.01 (a stiffer explicit law is the usual suspect);
+- ``smoothing 0.1``: over 0.1 m/s (wider than the explicit law's stick-slip chatter, about
+  mu g dt = 0.025 m/s per substep at 120 Hz);
 - ``no twist extrapolation``: friction for the head's twist at the start of the substep, not
   extrapolated from the last two (the extrapolation amplifies a velocity that alternates);
+- ``measured joint rates``: the joints at their measured start-of-substep rates instead of the
+  rate their motors aim for;
 - ``pybullet friction``: PyBullet's own contact friction (``friction="pybullet"``, implicit in
   its contact solve) instead of the env's.
 
@@ -42,11 +46,19 @@ def variant(name: str) -> Iterator[dict[str, str]]:
         self._prev_twist = None
         return apply(self, *args)
 
+    def measured_rates(
+        self: robot_module.SnakeRobot, cid: int, states: list, _set: list, _rate: list
+    ) -> None:
+        self._kp_rate = 0.0  # aim = the "set-point rate" passed: the measured joint rates
+        return apply(self, cid, states, [s[0] for s in states], [s[1] for s in states])
+
     try:
-        if name == "smoothing 0.03":
-            robot_module.FRICTION_EPS = 0.03
+        if name.startswith("smoothing "):
+            robot_module.FRICTION_EPS = float(name.split()[1])
         elif name == "no twist extrapolation":
             robot_module.SnakeRobot._apply_friction = without_extrapolation
+        elif name == "measured joint rates":
+            robot_module.SnakeRobot._apply_friction = measured_rates
         yield {"friction": "pybullet"} if name == "pybullet friction" else {}
     finally:
         robot_module.FRICTION_EPS = eps
@@ -63,7 +75,14 @@ def main() -> None:
     args = ap.parse_args()
     seeds = list(range(args.seeds))
     gait = scripted_gaits((args.shape,))[args.shape]
-    names = ("default", "smoothing 0.03", "no twist extrapolation", "pybullet friction")
+    names = (
+        "default",
+        "smoothing 0.03",
+        "smoothing 0.1",
+        "no twist extrapolation",
+        "measured joint rates",
+        "pybullet friction",
+    )
     rows = []
     print("| variant | net speed 120 Hz | net speed 960 Hz | error | power 120 / 960 Hz |")
     print("|---|---:|---:|---:|---:|")

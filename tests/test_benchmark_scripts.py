@@ -152,8 +152,11 @@ def test_friction_timestep_variants_patch_the_friction_and_restore_it(monkeypatc
     eps, apply = robot_module.FRICTION_EPS, robot_module.SnakeRobot._apply_friction
     with variant("smoothing 0.03") as kwargs:
         assert robot_module.FRICTION_EPS == 0.03 and kwargs == {}
-    with variant("no twist extrapolation"):
-        assert robot_module.SnakeRobot._apply_friction is not apply
+    with variant("smoothing 0.1"):
+        assert robot_module.FRICTION_EPS == 0.1
+    for name in ("no twist extrapolation", "measured joint rates"):
+        with variant(name):
+            assert robot_module.SnakeRobot._apply_friction is not apply
     with variant("pybullet friction") as kwargs:
         assert kwargs == {"friction": "pybullet"}
     assert robot_module.FRICTION_EPS == eps
