@@ -9,6 +9,9 @@ policy (its physical parameters averaged over its deterministic evaluation episo
 wave frequencies up to 3 Hz (``shape_kwargs={"bounds": {"frequency": (-3, 3)}}``), 3 reset seeds
 each: speed along the heading, power, and the net travel in any direction with its angle from
 the heading -- to see whether a faster wave is a faster gait, and in which direction it goes.
+``--physics-hz`` runs the constant gaits on another timestep (the learned shapes are read on
+the policies' own; the default 120 Hz does not converge sidewinding's direction of travel:
+README "Timestep convergence").
 
     .venv/bin/python benchmarks/sidewinding_frequency.py   # -> results/sidewinding_frequency.json
 """
@@ -69,8 +72,12 @@ def main() -> None:
     """Run every (gait, frequency), write the JSON and print the table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3, help="reset seeds 10000.. per cell")
+    ap.add_argument(
+        "--physics-hz", type=float, default=None, help="physics rate (default: the env's)"
+    )
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "sidewinding_frequency.json")
     args = ap.parse_args()
+    physics = {} if args.physics_hz is None else {"physics_hz": args.physics_hz}
     seeds = [10000 + i for i in range(args.seeds)]
     names = [p.name for p in make_family("sidewinding", 8, 1.0).params]
     gaits = {"scripted": scripted_shape("sidewinding")}
@@ -83,7 +90,7 @@ def main() -> None:
         sense = 1.0 if shape[-1] >= 0 else -1.0
         text = ", ".join(f"{n} {v:.3g}" for n, v in zip(names[:-1], shape[:-1], strict=True))
         for f in (abs(shape[-1]), *FREQUENCIES):
-            cell = gait_runs("sidewinding", [*shape[:-1], sense * f], seeds, BOUNDS)
+            cell = gait_runs("sidewinding", [*shape[:-1], sense * f], seeds, BOUNDS, **physics)
             rows.append({"gait": label, "shape": dict(zip(names, shape, strict=True)),
                          "frequency": sense * f, **cell})  # fmt: skip
             print(
@@ -92,7 +99,8 @@ def main() -> None:
                 f"| {cell['travel_body_lengths_per_s']:.3f} | {cell['travel_angle_deg']:.0f} |",
                 flush=True,
             )
-    out = {**run_meta(env_id=ENV_ID, seeds=seeds, bounds=BOUNDS, gaits=gaits), "rows": rows}
+    meta = run_meta(env_id=ENV_ID, seeds=seeds, bounds=BOUNDS, gaits=gaits, env_kwargs=physics)
+    out = {**meta, "rows": rows}
     write_json(out, args.out)
     print(f"wrote {args.out}")
 
