@@ -218,3 +218,24 @@ def test_one_gif_per_family_shows_its_fastest_seed(committed, tmp_path):
             assert gif.size == (240, 180) and gif.n_frames == index[family]["frames"]
     text = writer.build(dest, tmp_path)
     assert "![serpenoid](figures/learned_serpenoid.gif)" in text
+
+
+def test_a_terrain_policy_is_set_beside_its_starting_gait_on_its_episodes(
+    committed, tmp_path, monkeypatch
+):
+    """Section 8: with ``terrain_scripted.json``, each terrain trial's row gives the policy and
+    the gait it started from on the same episodes, and their ratio."""
+    from benchmarks.report import tasks
+
+    _, dest, _ = committed
+    trial = load("terrain", dest).done()[0]
+    gait = {"forward_velocity": trial.eval["forward_velocity"] / 2, "metrics": {},
+            "per_episode": [{"metrics": {"forward_velocity": 0.01}}]}  # fmt: skip
+    meta = {"env_id": "snake_env:SnakeForward-v4", "date": "2026-12-17", "commit": "abc"}
+    (tmp_path / "terrain_scripted.json").write_text(
+        json.dumps({"meta": meta, "trials": {trial.name: gait}}), encoding="utf-8"
+    )
+    monkeypatch.setattr(tasks, "RESULTS", tmp_path)
+    lines = tasks._terrain_learned(load("terrain", dest))
+    row = next(x for x in lines if x.startswith(f"| {trial.name} | "))
+    assert "| 2.00\u00d7 |" in row and f"| {fmt(gait['forward_velocity'])} (0.010) |" in row

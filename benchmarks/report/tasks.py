@@ -118,6 +118,35 @@ def _terrain_learned(sweep: SweepResult | None) -> list[str]:
             + " | ".join(fmt_stats(stats(by.get((g, f), []))) for g in grounds)
             + " |"
         )
+    out.append("")
+    gaits = read_json(RESULTS / "terrain_scripted.json")
+    if gaits is None or not sweep.done():
+        return out
+    out += [
+        "Each finished policy against the gait it started from, run as a constant action on the "
+        "same evaluation episodes (`benchmarks/terrain_scripted.py`, "
+        f"`benchmarks/results/terrain_scripted.json`, {_made(gaits['meta'])}): forward velocity, "
+        "m/s (worst episode), and the horizontal speed in any direction:",
+        "",
+        "| trial | policy | its starting gait | policy / gait | policy's horizontal speed "
+        "| gait's horizontal speed |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for t in sorted(sweep.done(), key=lambda t: t.name):
+        g = (gaits.get("trials") or {}).get(t.name)
+        r = t.result
+        if g is None:
+            continue
+        worst_p = min(e["metrics"]["forward_velocity"] for e in r["per_episode"])
+        worst_g = min(e["metrics"]["forward_velocity"] for e in g["per_episode"])
+        ratio = r["forward_velocity"] / g["forward_velocity"] if g["forward_velocity"] else None
+        ratio_text = "n/a" if ratio is None else f"{ratio:.2f}\u00d7"
+        out.append(
+            f"| {t.name} | {fmt(r['forward_velocity'])} ({fmt(worst_p)}) "
+            f"| {fmt(g['forward_velocity'])} ({fmt(worst_g)}) | {ratio_text} "
+            f"| {fmt((r.get('metrics') or {}).get('horizontal_speed'))} "
+            f"| {fmt((g.get('metrics') or {}).get('horizontal_speed'))} |"
+        )
     return [*out, ""]
 
 
