@@ -66,7 +66,12 @@ def main() -> None:
             trials[t.name] = r
             worst = min(e["metrics"]["forward_velocity"] for e in r["per_episode"])
             print(f"| {t.name} | {r['forward_velocity']:.3f} ({worst:.3f}) | {r['power']:.2f} |")
-    meta = run_meta(sweep=str(args.sweep.relative_to(ROOT.parent)), episodes=sweep.episodes)
+    env_ids = sorted({r["env_id"] for r in trials.values()})
+    meta = run_meta(
+        env_id=", ".join(env_ids),
+        sweep=str(args.sweep.relative_to(ROOT.parent)),
+        episodes=sweep.episodes,
+    )
     write_json({"meta": meta, "trials": trials}, args.out)
     print(f"wrote {args.out}")
 
