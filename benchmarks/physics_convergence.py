@@ -1,20 +1,22 @@
 """Physics convergence: the scripted gaits at 1x / 2x / 8x the physics rate.
 
-The tuned scripted serpenoid and sidewinding gaits (docs/RESULTS.md section 4, fixed below in
-physical units) run 200 steps from 5 reset seeds at ``physics_hz`` = 1x, 2x and 8x the setting
-under test (:data:`REF_MULTIPLIER`; 4x before v3); 1x and 2x use its ``solver_iterations``, the
-reference uses 100. Per gait and
+Each shape family's committed scripted gait (:data:`FAMILIES`, docs/RESULTS.md section 4; v3's
+run used only the serpenoid and sidewinding, at gaits tuned on v2) runs 200 steps from 5 reset
+seeds at ``physics_hz`` = 1x, 2x and 8x the setting under test (:data:`REF_MULTIPLIER`; 4x
+before v3); 1x and 2x use its ``solver_iterations``, the reference uses 100. Per gait and
 setting the table gives the mean forward velocity (m/s, along the initial heading: what the
-reward pays), the mean horizontal COM speed (m/s), the mean power (W) and env steps/s. Target
-(issue 10): at the env's defaults, both gaits within 5 % of the reference's speed and 10 % of
-its power. "Speed" is the horizontal COM speed. The forward velocity is printed beside it but
-not held to the tolerance: it is speed x cos(angle between the travel and the initial head
-heading), and that angle is large for these gaits (sidewinding travels up to 60 deg off its
+reward pays), the mean horizontal COM speed (m/s), the net speed (start-to-end travel per
+second), the mean power (W) and env steps/s. Target (issue 10): at the env's defaults, every
+gait within 5 % of the reference's speed and 10 % of its power (on v4 the serpenoid and
+sidewinding meet it, rolling, Bezier and modes do not). "Speed" is the horizontal COM speed.
+The forward velocity is printed beside it but not held to the tolerance: it is speed x
+cos(angle between the travel and the initial head heading), and that angle is large for some
+gaits (sidewinding travels up to 60 deg off its
 initial head heading, depending on the reset phase; the tuned serpenoid turns, so its travel
 direction drifts), where a change of a few degrees of direction moves the cosine by several
 per cent (the ``--spread`` section prints the angles).
 
-``--ladder`` runs both gaits at 1x, 2x, 4x, 8x and 16x the default rate, against the 16x
+``--ladder`` runs every gait at 1x, 2x, 4x, 8x and 16x the default rate, against the 16x
 rung, to see whether the reference itself has converged.
 
 ``--scan`` also tries other (physics_hz, solver_iterations) pairs, each against its own 8x
