@@ -1,8 +1,8 @@
 """Where does sidewinding go, and how fast? Its gaits past the family's frequency bound.
 
 Issue 11 item 3 asks every family for 0.3 body lengths/s along the task's heading (the body
-axis at reset). The sidewinding policies of ``families_tuned`` (seeds 0 and 1) make about 0.24
-along it, with their wave frequency near the family's bound (about -1.3 to -1.4 Hz of +-1.5)
+axis at reset). The sidewinding policies of ``families_tuned`` (seeds 0-4) make 0.21-0.24
+along it, with their wave frequency near the family's bound (about -1.24 to -1.38 Hz of +-1.5)
 and the horizontal amplitude near its lower bound. This script runs, as constant gaits on
 ``SnakeForward-v4``, the committed scripted gait and the mean shape of each committed learned
 policy (its physical parameters averaged over its deterministic evaluation episodes), each at
