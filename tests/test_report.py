@@ -229,7 +229,7 @@ def test_a_terrain_policy_is_set_beside_its_starting_gait_on_its_episodes(
 
     _, dest, _ = committed
     trial = load("terrain", dest).done()[0]
-    gait = {"forward_velocity": trial.eval["forward_velocity"] / 2, "metrics": {},
+    gait = {"forward_velocity": 0.004, "metrics": {},
             "per_episode": [{"metrics": {"forward_velocity": 0.01}}]}  # fmt: skip
     meta = {"env_id": "snake_env:SnakeForward-v4", "date": "2026-12-17", "commit": "abc"}
     (tmp_path / "terrain_scripted.json").write_text(
@@ -238,4 +238,12 @@ def test_a_terrain_policy_is_set_beside_its_starting_gait_on_its_episodes(
     monkeypatch.setattr(tasks, "RESULTS", tmp_path)
     lines = tasks._terrain_learned(load("terrain", dest))
     row = next(x for x in lines if x.startswith(f"| {trial.name} | "))
-    assert "| 2.00\u00d7 |" in row and f"| {fmt(gait['forward_velocity'])} (0.010) |" in row
+    ratio = trial.eval["forward_velocity"] / 0.004
+    assert f"| {ratio:.2f}\u00d7 |" in row and f"| {fmt(0.004)} (0.010) |" in row
+    # a gait that does not go forward gives no ratio (a ratio of two negatives reads as a gain)
+    gait["forward_velocity"] = -0.02
+    (tmp_path / "terrain_scripted.json").write_text(
+        json.dumps({"meta": meta, "trials": {trial.name: gait}}), encoding="utf-8"
+    )
+    row = next(x for x in tasks._terrain_learned(load("terrain", dest)) if trial.name in x)
+    assert "| n/a |" in row

@@ -135,8 +135,8 @@ def _terrain_learned(sweep: SweepResult | None) -> list[str]:
         "velocity, "
         "m/s (worst episode), and the horizontal speed in any direction:",
         "",
-        "| trial | policy | its starting gait | policy / gait | policy's horizontal speed "
-        "| gait's horizontal speed |",
+        "| trial | policy | its starting gait | policy / gait (gait > 0) "
+        "| policy's horizontal speed | gait's horizontal speed |",
         "|---|---:|---:|---:|---:|---:|",
     ]
     for t in sorted(sweep.done(), key=lambda t: t.name):
@@ -146,7 +146,8 @@ def _terrain_learned(sweep: SweepResult | None) -> list[str]:
             continue
         worst_p = min(e["metrics"]["forward_velocity"] for e in r["per_episode"])
         worst_g = min(e["metrics"]["forward_velocity"] for e in g["per_episode"])
-        ratio = r["forward_velocity"] / g["forward_velocity"] if g["forward_velocity"] else None
+        # a ratio to a gait that does not go forward says nothing
+        ratio = r["forward_velocity"] / g["forward_velocity"] if g["forward_velocity"] > 0 else None
         ratio_text = "n/a" if ratio is None else f"{ratio:.2f}\u00d7"
         out.append(
             f"| {t.name} | {fmt(r['forward_velocity'])} ({fmt(worst_p)}) "
