@@ -3,8 +3,6 @@ env_kwargs:
   shape: serpenoid
   n_segments: 8
   terrain: rough
-  terrain_kwargs:
-    amplitude: 0.02
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:
@@ -28,12 +26,12 @@ algo_kwargs:
     log_std_init: -2.0
 n_envs: 2
 vec_env: dummy
-total_timesteps: 49152
-seed: 0
+total_timesteps: 65536
+seed: 1
 critic_warmup: 0
 eval_freq: 16384
 eval_episodes: 3
-checkpoint_freq: 8192
+checkpoint_freq: 16384
 normalize:
   norm_obs: true
   norm_reward: true
@@ -50,7 +48,7 @@ baseline:
   n_workers: 2
   x0: family
 init_action:
-- -0.3082203
-- -0.21449637
-- -0.0028660425
-- 0.81897503
+- -0.3082202970981598
+- -0.21449637413024902
+- -0.0028660425450652838
+- 0.818975031375885
