@@ -257,6 +257,28 @@ def _objective(trial: Any, cfg: Mapping[str, Any], run_dir: Path) -> float:
     return float(result["mean_return"])
 
 
+def _run_trial(study: Any, storage: str, cfg: Mapping[str, Any], run_dir: Path) -> None:
+    """Ask the study for a trial, run it and tell the study how it ended.
+
+    ``study.optimize`` would ask without a lock: on SQLite two processes can then both pop the
+    same queued trial (the base config) and the second fails to tell a trial already COMPLETE
+    (seen once in CI, 2026-12-17). The ask is serialised by the file lock beside the database.
+    """
+    import optuna
+
+    with _sqlite_lock(storage):
+        trial = study.ask()
+    try:
+        value = _objective(trial, cfg, run_dir)
+    except optuna.TrialPruned:
+        study.tell(trial, state=optuna.trial.TrialState.PRUNED)
+    except BaseException:
+        study.tell(trial, state=optuna.trial.TrialState.FAIL)
+        raise
+    else:
+        study.tell(trial, value)
+
+
 def _space_of(distribution: Any) -> list[Any]:
     """An Optuna distribution as ``[kind, arguments]`` (the form of :data:`SEARCH_SPACE`)."""
     if hasattr(distribution, "choices"):
@@ -374,11 +396,8 @@ def tune(
         )
     with _sqlite_lock(storage):  # one process enqueues the base, the others see it
         queue_fixed(study, "base", base_point(cfg))
-    study.optimize(
-        lambda t: _objective(t, cfg, run_dir),
-        n_trials=trials,
-        catch=(),
-    )
+    for _ in range(trials):
+        _run_trial(study, storage, cfg, run_dir)
     summary = study_summary(study)
     (run_dir / "study.json").write_text(
         json.dumps(json_ready(summary), indent=1) + "\n", encoding="utf-8"
