@@ -28,7 +28,7 @@ import numpy as np
 from agents.envs import _ignore_termination_signals, make_env
 from agents.episodes import run_episodes, summarize
 from agents.errors import SnakeCLIError
-from agents.seeds import EVAL_SEED_OFFSET
+from agents.seeds import first_eval_seed
 
 #: Seed offset of the search episodes (distinct from the evaluation episodes).
 SEARCH_SEED_OFFSET = 20_000
@@ -269,7 +269,7 @@ def run_baseline(
     best_action = to_action(best_x)
     env = make_env(env_id, env_kwargs)
     try:
-        first_seed = seed + EVAL_SEED_OFFSET
+        first_seed = first_eval_seed(seed)
         records, _ = run_episodes(env, lambda _obs: best_action, opts["eval_episodes"], first_seed)
     finally:
         env.close()
@@ -348,7 +348,7 @@ def evaluate_tuned(
                 f"the tuned action has shape {action.shape}, the env's is {env.action_space.shape}"
             )
         n = int(episodes or cfg["baseline"]["eval_episodes"])
-        first_seed = int(cfg["seed"] or 0) + EVAL_SEED_OFFSET
+        first_seed = first_eval_seed(cfg["seed"])
         t0 = time.monotonic()
         records, _ = run_episodes(env, lambda _obs: action, n, first_seed)
     finally:

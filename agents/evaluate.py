@@ -22,7 +22,7 @@ from agents.envs import make_env
 from agents.episodes import Policy, run_episodes, summarize
 from agents.errors import LengthTransferError, SnakeCLIError
 from agents.run import RunDir
-from agents.seeds import EVAL_SEED_OFFSET
+from agents.seeds import first_eval_seed
 from agents.video import check_video_path, write_video
 
 
@@ -175,7 +175,7 @@ def evaluate_run(
     try:
         _check_spaces(env, model, kwargs)
         policy = make_policy(run, model, env)
-        first_seed = seed if seed is not None else (cfg["seed"] or 0) + EVAL_SEED_OFFSET
+        first_seed = seed if seed is not None else first_eval_seed(cfg["seed"])
         t0 = time.monotonic()
         records, frames = run_episodes(env, policy, episodes, first_seed, video is not None)
         elapsed = time.monotonic() - t0

@@ -39,7 +39,7 @@ from agents.envs import check_env, make_vec_env
 from agents.errors import ConfigError, SnakeCLIError
 from agents.plots import plot_learning_curve
 from agents.run import Checkpoint, RunDir
-from agents.seeds import EVAL_SEED_OFFSET
+from agents.seeds import first_eval_seed
 
 #: Exit code of a run stopped by SIGINT/SIGTERM after saving a checkpoint.
 EXIT_INTERRUPTED = 130
@@ -75,7 +75,7 @@ def _make_eval_env(cfg: Mapping[str, Any], seed: int | None) -> Any:
 
     env = make_vec_env(cfg["env_id"], cfg["env_kwargs"], 1, vec_env="dummy")
     if seed is not None:
-        env.seed(seed + EVAL_SEED_OFFSET)
+        env.seed(first_eval_seed(seed))
     norm = vecnormalize_kwargs(cfg)
     if norm is not None:
         env = VecNormalize(env, training=False, **{**norm, "norm_reward": False})

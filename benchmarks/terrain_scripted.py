@@ -28,7 +28,7 @@ from agents.config import resolve_init_action
 from agents.envs import make_env
 from agents.episodes import run_episodes, summarize
 from agents.formatting import write_json
-from agents.seeds import EVAL_SEED_OFFSET
+from agents.seeds import first_eval_seed
 from agents.sweep import load_sweep
 
 SWEEP = ROOT.parent / "configs" / "sweeps" / "terrain.yaml"
@@ -41,7 +41,7 @@ def starting_gait(config: dict, episodes: int) -> dict:
         action = resolve_init_action(config, env.action_space)
         if action is None:
             raise SystemExit(f"{config['env_kwargs']}: the trial has no init_action to run")
-        first = int(config.get("seed") or 0) + EVAL_SEED_OFFSET
+        first = first_eval_seed(config.get("seed"))
         records, _ = run_episodes(env, lambda _obs: action, episodes, first)
         result = summarize(records, config["env_id"], config["env_kwargs"])
     finally:
