@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -66,6 +66,11 @@ def fmt(x: Any, digits: int = 3) -> str:
     if abs(x) >= 1000 or (abs(x) < 0.01 and x != 0):
         return f"{x:.{digits}g}"
     return f"{x:.{digits}f}"
+
+
+def episode_velocities(result: Mapping[str, Any]) -> list[float]:
+    """Each episode's forward velocity (m/s) in an evaluation result (``per_episode``)."""
+    return [float(e["metrics"]["forward_velocity"]) for e in result["per_episode"]]
 
 
 def stats(values: Sequence[Any]) -> dict[str, float] | None:

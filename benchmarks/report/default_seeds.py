@@ -18,7 +18,7 @@ from typing import Any
 
 from agents.report import EPISODE_BAR, MEAN_BAR, bar_check
 from benchmarks.report import data as sweeps
-from benchmarks.report.common import RESULTS, SWEEP_RESULTS, X, read_json, rel
+from benchmarks.report.common import RESULTS, SWEEP_RESULTS, X, episode_velocities, read_json, rel
 
 #: Issue 11 item 2: a training seed counts when its mean reaches this fraction of the scripted mean.
 SEED_BAR = 0.9
@@ -26,10 +26,6 @@ SEED_BAR = 0.9
 SEEDS_FILE = RESULTS / "make_train_seeds_v4.json"
 #: The scripted gait the default config starts at and is compared with.
 SCRIPTED_FILE = RESULTS / "scripted" / "forward_serpenoid.json"
-
-
-def _velocities(result: Mapping[str, Any]) -> list[float]:
-    return [float(e["metrics"]["forward_velocity"]) for e in result["per_episode"]]
 
 
 def from_sweep(source: Path = SWEEP_RESULTS, scripted: Path = SCRIPTED_FILE) -> dict | None:
@@ -48,7 +44,7 @@ def from_sweep(source: Path = SWEEP_RESULTS, scripted: Path = SCRIPTED_FILE) -> 
     for t in done:
         res = t.result
         assert res is not None
-        per = _velocities(res)
+        per = episode_velocities(res)
         runs.append(
             {
                 "seed": t.seed,
@@ -71,7 +67,7 @@ def from_sweep(source: Path = SWEEP_RESULTS, scripted: Path = SCRIPTED_FILE) -> 
         "scripted": {
             "file": rel(scripted),
             "forward_velocity": ref,
-            "per_episode": _velocities(gait),
+            "per_episode": episode_velocities(gait),
             "env_id": gait.get("env_id"),
         },
         "bars": {"every_episode": EPISODE_BAR, "mean": MEAN_BAR},

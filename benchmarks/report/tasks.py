@@ -5,7 +5,15 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from benchmarks.report.common import LABEL, RESULTS, fmt, fmt_stats, read_json, stats
+from benchmarks.report.common import (
+    LABEL,
+    RESULTS,
+    episode_velocities,
+    fmt,
+    fmt_stats,
+    read_json,
+    stats,
+)
 from benchmarks.report.data import SweepResult
 from benchmarks.report.learning import setup_line
 
@@ -144,8 +152,7 @@ def _terrain_learned(sweep: SweepResult | None) -> list[str]:
         r = t.result
         if g is None:
             continue
-        worst_p = min(e["metrics"]["forward_velocity"] for e in r["per_episode"])
-        worst_g = min(e["metrics"]["forward_velocity"] for e in g["per_episode"])
+        worst_p, worst_g = min(episode_velocities(r)), min(episode_velocities(g))
         # a ratio to a gait that does not go forward says nothing
         ratio = r["forward_velocity"] / g["forward_velocity"] if g["forward_velocity"] > 0 else None
         ratio_text = "n/a" if ratio is None else f"{ratio:.2f}\u00d7"
