@@ -96,12 +96,6 @@ def _terrain() -> list[str]:
     return out
 
 
-def _with_env_id(data: Mapping[str, Any]) -> dict[str, Any]:
-    """A result file's meta with the env id its trials ran (when the meta does not name it)."""
-    ids = sorted({str(r.get("env_id")) for r in (data.get("trials") or {}).values()})
-    return {"env_id": ", ".join(ids) or "n/a", **data["meta"]}
-
-
 def _terrain_learned(sweep: SweepResult | None) -> list[str]:
     """The terrain sweep: mean final speed per ground and family, seeds finished."""
     if sweep is None:
@@ -139,7 +133,7 @@ def _terrain_learned(sweep: SweepResult | None) -> list[str]:
     out += [
         "Each finished policy against the gait it started from, run as a constant action on the "
         "same evaluation episodes (`benchmarks/terrain_scripted.py`, "
-        f"`benchmarks/results/terrain_scripted.json`, {_made(_with_env_id(gaits))}): forward "
+        f"`benchmarks/results/terrain_scripted.json`, {_made(gaits['meta'])}): forward "
         "velocity, "
         "m/s (worst episode), and the horizontal speed in any direction:",
         "",
