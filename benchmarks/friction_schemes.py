@@ -1,0 +1,287 @@
+"""Can the explicit friction converge at 120 Hz? Three ways to pick its velocity, every family.
+
+``benchmarks/physics_convergence.py`` finds the default 120 Hz physics of ``SnakeForward-v4``
+within 5 % of 960 Hz for the serpenoid and sidewinding gaits but not for rolling, Bezier or
+modes, and ``benchmarks/friction_timestep.py`` puts the error in the env's explicit Coulomb
+friction. The friction is a force applied before each physics step, so everything turns on the
+contact velocity it is computed for. This script runs each family's committed scripted gait
+(reset seeds 0-4, 200 steps) at 120, 240 and 960 Hz with the friction's velocity taken three
+ways, each patched into the env for the run only:
+
+- ``predicted`` (the env as it is): the joints at the rate their motors aim for, the head's
+  twist extrapolated linearly from the last two substeps;
+- ``start``: the velocity the substep starts with (plain explicit Euler);
+- ``implicit``: the joints at their motors' aim and the head's planar twist (x, y velocity, yaw
+  rate) solved by Newton's method so that the whole snake's horizontal momentum and vertical
+  angular momentum change over the substep by exactly the friction (plus the normal forces'
+  horizontal part) at the end-of-substep contact velocities it gives: backward Euler for the
+  friction in the planar momentum balance, which holds to 2 % per substep in PyBullet (the
+  joints' motor forces are internal; gravity and the flat ground's normal forces are vertical).
+  The head's other twist components are taken at the start of the substep.
+
+Each scheme is held against its own 960 Hz run (the three 960 Hz runs agree within a few per
+cent: the schemes differ by O(dt)). One diagnostic row more per family: ``predicted`` at 960 Hz
+with the friction recomputed only every 8th substep and held in between (the friction updated
+at 120 Hz, the rest of the physics at 960 Hz), against ``predicted`` at 960 Hz; if it matches,
+the error is not in how often the friction is updated but in what the 120 Hz step does with it.
+
+The patches are diagnostic, scoped to this script (restored after each run).
+
+    .venv/bin/python benchmarks/friction_schemes.py   # -> results/friction_schemes.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+from physics_convergence import (  # siblings
+    ENV_ID,
+    FAMILIES,
+    REF_ITERATIONS,
+    ROOT,
+    run_gait,
+    run_meta,
+    scripted_gaits,
+)
+
+import snake_env.robot as robot_module
+from agents.formatting import write_json
+from snake_env._kernels import chain_kinematics, coulomb_friction
+from snake_env.bullet import pybullet
+
+SCHEMES = ("predicted", "start", "implicit")
+RATES = (120.0, 240.0)
+REF_HZ = 960.0
+ITERATIONS = 50
+#: substeps the friction is held over in the diagnostic row (960 / 8 = 120 Hz updates)
+HOLD = 8
+
+
+def _planar_momentum(robot: robot_module.SnakeRobot, seg: np.ndarray, cross: np.ndarray, o):
+    """The snake's momentum (x, y) and angular momentum about the vertical through ``o``."""
+    sp = robot.spec
+    m, mc = sp.mass, robot_module._CROSS_MASS
+    ixx = 0.5 * m * sp.radius**2
+    iyy = m * (3 * sp.radius**2 + sp.length**2) / 12.0
+    x, w = seg[:, 3:6], seg[:, 9:12]
+    iw_z = iyy * w[:, 2] + (ixx - iyy) * x[:, 2] * np.sum(x * w, axis=1)
+    d, v = seg[:, 0:3] - o, seg[:, 6:9]
+    dc, vc = cross[:, 0:3] - o, cross[:, 3:6]
+    return np.array(
+        [
+            m * v[:, 0].sum() + mc * vc[:, 0].sum(),
+            m * v[:, 1].sum() + mc * vc[:, 1].sum(),
+            iw_z.sum()
+            + m * (d[:, 0] * v[:, 1] - d[:, 1] * v[:, 0]).sum()
+            + mc * (dc[:, 0] * vc[:, 1] - dc[:, 1] * vc[:, 0]).sum(),
+        ]
+    )
+
+
+def _planar_wrench(table: np.ndarray, forces: np.ndarray, o: np.ndarray) -> np.ndarray:
+    d = table[:, 1:4] - o
+    return np.array(
+        [
+            forces[:, 0].sum(),
+            forces[:, 1].sum(),
+            (d[:, 0] * forces[:, 1] - d[:, 1] * forces[:, 0]).sum(),
+        ]
+    )
+
+
+def _friction(scheme: str):
+    """An ``_apply_friction`` replacement computing the friction for ``scheme``'s velocity."""
+
+    def apply(self, cid: int, joint_states: list, set_point: list, set_point_rate: list) -> None:
+        body = self.body_id
+        vel, omega = (np.array(a) for a in pybullet.getBaseVelocity(body, physicsClientId=cid))
+        contacts = [
+            ct
+            for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid)
+            if ct[9] > 0.0 and ct[2] != body
+        ]
+        if not contacts:
+            return
+        table = np.array([(ct[3], *ct[5], *ct[7], ct[9]) for ct in contacts])
+        pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
+        pos = np.array(pos)
+        rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
+        q, dq, _ = robot_module._joint_arrays(joint_states)
+        mu_ax, mu_lat = self.mu_lateral / self.friction_ratio, self.mu_lateral
+        eps, dt = robot_module.FRICTION_EPS, 1.0 / self.physics_hz
+        out = np.empty((len(contacts), 3))
+
+        def kin(v, w, rates):
+            seg, cross = np.empty_like(self._segments), np.empty_like(self._cross)
+            chain_kinematics(pos, rot, np.asarray(v, float), np.asarray(w, float), q, rates,
+                             self.spec.length, seg, cross)  # fmt: skip
+            return seg, cross
+
+        if scheme == "start":
+            coulomb_friction(table, kin(vel, omega, dq)[0], mu_ax, mu_lat, eps, out)
+        else:
+            aim = np.clip(
+                np.asarray(set_point_rate) + self._kp_rate * (np.asarray(set_point) - q),
+                -self.spec.max_speed,
+                self.spec.max_speed,
+            )
+            h0 = _planar_momentum(self, *kin(vel, omega, dq), pos)
+            fixed, fixed_cross = kin([0, 0, vel[2]], [omega[0], omega[1], 0], aim)
+            units = [kin(e[:3], e[3:], np.zeros_like(q)) for e in np.eye(6)[[0, 1, 5]]]
+            # momentum and contact velocities are linear in u = (v_x, v_y, w_z) of the head
+            hf = _planar_momentum(self, fixed, fixed_cross, pos)
+            k = np.array([_planar_momentum(self, s, c, pos) for s, c in units]).T
+            normal = _planar_wrench(table, table[:, 4:7] * table[:, 7:8], pos)
+
+            def residual(u):
+                seg = fixed.copy()
+                for i in range(3):
+                    seg[:, 6:12] += u[i] * units[i][0][:, 6:12]
+                coulomb_friction(table, seg, mu_ax, mu_lat, eps, out)
+                return hf + k @ u - h0 - dt * (_planar_wrench(table, out, pos) + normal)
+
+            u = np.array([vel[0], vel[1], omega[2]])
+            r = residual(u)
+            for _ in range(20):  # damped Newton, finite-difference Jacobian
+                jac = np.empty((3, 3))
+                for i in range(3):
+                    du = np.zeros(3)
+                    du[i] = 1e-7
+                    jac[:, i] = (residual(u + du) - r) / 1e-7
+                step = np.linalg.lstsq(jac, -r, rcond=None)[0]
+                scale, norm = 1.0, np.abs(r).max()
+                while True:
+                    trial = residual(u + scale * step)
+                    if np.abs(trial).max() < norm or scale < 1e-3:
+                        break
+                    scale *= 0.5
+                u, r = u + scale * step, trial
+                if np.abs(scale * step).max() < 1e-10:
+                    break
+            residual(u)  # leaves the friction at the solution in ``out``
+        for ct, f in zip(contacts, out.tolist(), strict=True):
+            pybullet.applyExternalForce(body, ct[3], f, ct[5], pybullet.WORLD_FRAME,
+                                        physicsClientId=cid)  # fmt: skip
+
+    return apply
+
+
+def _held(every: int):
+    """The env's friction, recomputed every ``every`` substeps and re-applied in between."""
+    apply = robot_module.SnakeRobot._apply_friction
+    state = {"n": 0, "forces": []}
+
+    def held(self, cid: int, *args: list) -> None:
+        if state["n"] % every == 0:
+            forces, real = [], pybullet.applyExternalForce
+
+            def grab(body, link, f, p, frame, physicsClientId):
+                forces.append((link, f, p))
+                real(body, link, f, p, frame, physicsClientId=physicsClientId)
+
+            pybullet.applyExternalForce = grab
+            try:
+                apply(self, cid, *args)
+            finally:
+                pybullet.applyExternalForce = real
+            state["forces"] = forces
+        else:  # keep the twist history of the prediction one substep old
+            vel, omega = pybullet.getBaseVelocity(self.body_id, physicsClientId=cid)
+            self._prev_twist = (np.array(vel), np.array(omega))
+            for link, f, p in state["forces"]:
+                pybullet.applyExternalForce(self.body_id, link, f, p, pybullet.WORLD_FRAME,
+                                            physicsClientId=cid)  # fmt: skip
+        state["n"] += 1
+
+    return held
+
+
+@contextlib.contextmanager
+def patched(apply) -> Iterator[None]:
+    """``SnakeRobot._apply_friction`` replaced by ``apply`` (None: left as it is)."""
+    original = robot_module.SnakeRobot._apply_friction
+    try:
+        if apply is not None:
+            robot_module.SnakeRobot._apply_friction = apply
+        yield
+    finally:
+        robot_module.SnakeRobot._apply_friction = original
+
+
+def _cell(run: dict) -> dict[str, float]:
+    return {k: run[k] for k in ("speed", "net_speed", "forward_velocity", "power", "steps_per_s")}
+
+
+def main() -> None:
+    """Every family x scheme x rate, the held-friction row; write the JSON, print the table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--shapes", nargs="+", default=list(FAMILIES))
+    ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--steps", type=int, default=200)
+    ap.add_argument("--out", type=Path, default=ROOT / "results" / "friction_schemes.json")
+    args = ap.parse_args()
+    seeds = list(range(args.seeds))
+    gaits = scripted_gaits(tuple(args.shapes))
+    rows = []
+    print("| family | scheme | speed error 120 / 240 Hz | net error 120 / 240 Hz | 960 Hz speed |")
+    print("|---|---|---:|---:|---:|")
+    for shape in args.shapes:
+
+        def run(hz: float, apply=None, shape=shape) -> dict[str, float]:
+            iterations = REF_ITERATIONS if hz == REF_HZ else ITERATIONS
+            with patched(apply):
+                return _cell(run_gait(shape, gaits[shape], seeds, steps=args.steps,
+                                      physics_hz=hz, solver_iterations=iterations))  # fmt: skip
+
+        for scheme in SCHEMES:
+            apply = None if scheme == "predicted" else _friction(scheme)
+            cells = {hz: run(hz, apply) for hz in (*RATES, REF_HZ)}
+            ref = cells[REF_HZ]
+            err = {
+                f"{key}_err_{hz:.0f}": cells[hz][key] / ref[key] - 1
+                for hz in RATES
+                for key in ("speed", "net_speed")
+            }
+            rows.append(
+                {
+                    "shape": shape,
+                    "scheme": scheme,
+                    "runs": {f"{h:.0f}": c for h, c in cells.items()},
+                    **err,
+                }
+            )
+            pct = {key: f"{100 * value:+.1f}" for key, value in err.items()}
+            print(
+                f"| {shape} | {scheme} | {pct['speed_err_120']} / {pct['speed_err_240']} % "
+                f"| {pct['net_speed_err_120']} / {pct['net_speed_err_240']} % "
+                f"| {ref['speed']:.3f} |",
+                flush=True,
+            )
+            if scheme == "predicted":
+                held = run(REF_HZ, _held(HOLD))
+                rows.append(
+                    {
+                        "shape": shape,
+                        "scheme": f"predicted, held {HOLD} substeps at 960 Hz",
+                        "runs": {"960": held},
+                        "speed_err": held["speed"] / ref["speed"] - 1,
+                        "net_speed_err": held["net_speed"] / ref["net_speed"] - 1,
+                    }
+                )
+                last = rows[-1]
+                print(
+                    f"| {shape} | held {HOLD} at 960 Hz | {100 * last['speed_err']:+.1f} % "
+                    f"| {100 * last['net_speed_err']:+.1f} % | {held['speed']:.3f} |",
+                    flush=True,
+                )
+    meta = run_meta(env_id=ENV_ID, gaits=gaits, seeds=seeds, steps=args.steps, hold=HOLD)
+    write_json({"meta": meta, "rows": rows}, args.out)
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
