@@ -5,8 +5,8 @@ within 5 % of 960 Hz for the serpenoid and sidewinding gaits but not for rolling
 modes, and ``benchmarks/friction_timestep.py`` puts the error in the env's explicit Coulomb
 friction. The friction is a force applied before each physics step, so everything turns on the
 contact velocity it is computed for. This script runs each family's committed scripted gait
-(reset seeds 0-4, 200 steps) at 120, 240 and 960 Hz with the friction's velocity taken three
-ways, each patched into the env for the run only:
+(reset seeds 0-4, 200 steps) at 120, 240, 480 and 960 Hz with the friction's velocity taken
+four ways, each patched into the env for the run only:
 
 - ``predicted`` (the env as it is): the joints at the rate their motors aim for, the head's
   twist extrapolated linearly from the last two substeps;
@@ -17,9 +17,15 @@ ways, each patched into the env for the run only:
   horizontal part) at the end-of-substep contact velocities it gives: backward Euler for the
   friction in the planar momentum balance, which holds to 2 % per substep in PyBullet (the
   joints' motor forces are internal; gravity and the flat ground's normal forces are vertical).
-  The head's other twist components are taken at the start of the substep.
+  The head's other twist components are taken at the start of the substep;
+- ``trial step``: the velocity a trial substep (with the env's friction) ends with, read from
+  PyBullet after the trial, which is then undone (``saveState`` / ``restoreState``): backward
+  Euler for the friction through PyBullet's own step, one fixed-point iteration. About ten
+  times the cost, so run at 120 and 240 Hz only and held against ``predicted`` at 960 Hz. If
+  even this does not converge at 120 Hz, the error is in the 120 Hz step, not in the friction's
+  velocity.
 
-Each scheme is held against its own 960 Hz run (the three 960 Hz runs agree within a few per
+Each other scheme is held against its own 960 Hz run (the 960 Hz runs agree within a few per
 cent: the schemes differ by O(dt)). One diagnostic row more per family: ``predicted`` at 960 Hz
 with the friction recomputed only every 8th substep and held in between (the friction updated
 at 120 Hz, the rest of the physics at 960 Hz), against ``predicted`` at 960 Hz; if it matches,
@@ -53,8 +59,11 @@ from agents.formatting import write_json
 from snake_env._kernels import chain_kinematics, coulomb_friction
 from snake_env.bullet import pybullet
 
-SCHEMES = ("predicted", "start", "implicit")
-RATES = (120.0, 240.0)
+SCHEMES = ("predicted", "start", "implicit", "trial step")
+RATES = (120.0, 240.0, 480.0)
+#: the trial-step scheme costs a PyBullet save/step/restore per substep: run at the low rates
+#: only and held against ``predicted`` at 960 Hz
+TRIAL_RATES = (120.0, 240.0)
 REF_HZ = 960.0
 ITERATIONS = 50
 #: substeps the friction is held over in the diagnostic row (960 / 8 = 120 Hz updates)
@@ -170,6 +179,49 @@ def _friction(scheme: str):
     return apply
 
 
+def _trial_step() -> object:
+    """Friction at the velocity a trial substep ends with (the env's friction in the trial).
+
+    One fixed-point iteration of backward Euler done by PyBullet itself: save the state, step
+    with the env's predicted friction, read every contact point's end velocity, restore, and
+    apply the friction of that velocity for the real substep.
+    """
+    apply = robot_module.SnakeRobot._apply_friction
+
+    def trial(self, cid: int, joint_states: list, set_point: list, set_point_rate: list) -> None:
+        body = self.body_id
+        contacts = [
+            ct
+            for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid)
+            if ct[9] > 0.0 and ct[2] != body
+        ]
+        if not contacts:
+            return apply(self, cid, joint_states, set_point, set_point_rate)
+        table = np.array([(ct[3], *ct[5], *ct[7], ct[9]) for ct in contacts])
+        state = pybullet.saveState(physicsClientId=cid)
+        apply(self, cid, joint_states, set_point, set_point_rate)
+        twist = self._prev_twist  # the prediction's history, as if the trial had not run
+        pybullet.stepSimulation(physicsClientId=cid)
+        vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
+        pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
+        rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
+        states = pybullet.getJointStates(body, self.joint_indices, physicsClientId=cid)
+        q, dq, _ = robot_module._joint_arrays(states)
+        chain_kinematics(np.array(pos), rot, np.array(vel), np.array(omega), q, dq,
+                         self.spec.length, self._segments, self._cross)  # fmt: skip
+        out = np.empty((len(contacts), 3))
+        coulomb_friction(table, self._segments, self.mu_lateral / self.friction_ratio,
+                         self.mu_lateral, robot_module.FRICTION_EPS, out)  # fmt: skip
+        pybullet.restoreState(stateId=state, physicsClientId=cid)
+        pybullet.removeState(state, physicsClientId=cid)
+        self._prev_twist = twist
+        for ct, f in zip(contacts, out.tolist(), strict=True):
+            pybullet.applyExternalForce(body, ct[3], f, ct[5], pybullet.WORLD_FRAME,
+                                        physicsClientId=cid)  # fmt: skip
+
+    return trial
+
+
 def _held(every: int):
     """The env's friction, recomputed every ``every`` substeps and re-applied in between."""
     apply = robot_module.SnakeRobot._apply_friction
@@ -227,7 +279,7 @@ def main() -> None:
     seeds = list(range(args.seeds))
     gaits = scripted_gaits(tuple(args.shapes))
     rows = []
-    print("| family | scheme | speed error 120 / 240 Hz | net error 120 / 240 Hz | 960 Hz speed |")
+    print("| family | scheme | speed error 120 / 240 / 480 Hz | net error | 960 Hz speed |")
     print("|---|---|---:|---:|---:|")
     for shape in args.shapes:
 
@@ -237,29 +289,36 @@ def main() -> None:
                 return _cell(run_gait(shape, gaits[shape], seeds, steps=args.steps,
                                       physics_hz=hz, solver_iterations=iterations))  # fmt: skip
 
+        refs: dict[str, dict[str, float]] = {}
         for scheme in SCHEMES:
-            apply = None if scheme == "predicted" else _friction(scheme)
-            cells = {hz: run(hz, apply) for hz in (*RATES, REF_HZ)}
-            ref = cells[REF_HZ]
+            apply = {"predicted": None, "trial step": _trial_step()}.get(scheme)
+            if scheme in ("start", "implicit"):
+                apply = _friction(scheme)
+            rates = TRIAL_RATES if scheme == "trial step" else RATES
+            cells = {hz: run(hz, apply) for hz in rates}
+            if scheme != "trial step":
+                cells[REF_HZ] = refs[scheme] = run(REF_HZ, apply)
+            ref = refs.get(scheme, refs["predicted"])
             err = {
                 f"{key}_err_{hz:.0f}": cells[hz][key] / ref[key] - 1
-                for hz in RATES
+                for hz in rates
                 for key in ("speed", "net_speed")
             }
             rows.append(
                 {
                     "shape": shape,
                     "scheme": scheme,
+                    "reference": "predicted" if scheme == "trial step" else scheme,
                     "runs": {f"{h:.0f}": c for h, c in cells.items()},
                     **err,
                 }
             )
-            pct = {key: f"{100 * value:+.1f}" for key, value in err.items()}
+            cols = [
+                " / ".join(f"{100 * err[f'{key}_err_{hz:.0f}']:+.1f}" for hz in rates) + " %"
+                for key in ("speed", "net_speed")
+            ]
             print(
-                f"| {shape} | {scheme} | {pct['speed_err_120']} / {pct['speed_err_240']} % "
-                f"| {pct['net_speed_err_120']} / {pct['net_speed_err_240']} % "
-                f"| {ref['speed']:.3f} |",
-                flush=True,
+                f"| {shape} | {scheme} | {cols[0]} | {cols[1]} | {ref['speed']:.3f} |", flush=True
             )
             if scheme == "predicted":
                 held = run(REF_HZ, _held(HOLD))
@@ -267,6 +326,7 @@ def main() -> None:
                     {
                         "shape": shape,
                         "scheme": f"predicted, held {HOLD} substeps at 960 Hz",
+                        "reference": "predicted",
                         "runs": {"960": held},
                         "speed_err": held["speed"] / ref["speed"] - 1,
                         "net_speed_err": held["net_speed"] / ref["net_speed"] - 1,
@@ -278,7 +338,9 @@ def main() -> None:
                     f"| {100 * last['net_speed_err']:+.1f} % | {held['speed']:.3f} |",
                     flush=True,
                 )
-    meta = run_meta(env_id=ENV_ID, gaits=gaits, seeds=seeds, steps=args.steps, hold=HOLD)
+    meta = run_meta(
+        env_id=ENV_ID, gaits=gaits, seeds=seeds, steps=args.steps, hold=HOLD, iterations=ITERATIONS
+    )
     write_json({"meta": meta, "rows": rows}, args.out)
     print(f"wrote {args.out}")
 
