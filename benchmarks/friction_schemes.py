@@ -25,6 +25,10 @@ four ways, each patched into the env for the run only:
   even this does not converge at 120 Hz, the error is in the 120 Hz step, not in the friction's
   velocity.
 
+Last, with the env's friction as it is, the RMS error of each contact's lateral velocity as the
+env predicts it and as the substep starts with, against the velocity the substep ends with
+(reset seeds 0-1, 100 steps, each rate; ``velocity_errors`` in the JSON).
+
 Each other scheme is held against its own 960 Hz run (the 960 Hz runs agree within a few per
 cent: the schemes differ by O(dt)). One diagnostic row more per family: ``predicted`` at 960 Hz
 with the friction recomputed only every 8th substep and held in between (the friction updated
@@ -40,6 +44,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import json
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -222,6 +227,70 @@ def _trial_step() -> object:
     return trial
 
 
+def _velocity_spy(record: list):
+    """The env's friction, recording each contact's predicted and start-of-substep lateral
+    velocity and, one substep later, the velocity the same material point ended with."""
+    apply = robot_module.SnakeRobot._apply_friction
+    pending: list = []
+
+    def spy(self, cid: int, joint_states: list, set_point: list, set_point_rate: list) -> None:
+        body = self.body_id
+        vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
+        pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
+        rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
+        q, dq, _ = robot_module._joint_arrays(joint_states)
+        now, cross = np.empty_like(self._segments), np.empty_like(self._cross)
+        chain_kinematics(np.array(pos), rot, np.array(vel), np.array(omega), q, dq,
+                         self.spec.length, now, cross)  # fmt: skip
+
+        def lateral(seg: np.ndarray, r: int, offset: np.ndarray, across: np.ndarray) -> float:
+            return float(across @ (seg[r, 6:9] + np.cross(seg[r, 9:12], offset)))
+
+        for r, offset, across, predicted, start in pending:
+            actual = lateral(now, r, offset, across)
+            record.append((predicted - actual, start - actual, actual))
+        pending.clear()
+        apply(self, cid, joint_states, set_point, set_point_rate)  # fills self._segments
+        for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid):
+            if ct[9] <= 0.0 or ct[2] == body:
+                continue
+            r = (ct[3] + 1) // 2
+            offset = np.array(ct[5]) - now[r, 0:3]
+            across = np.cross(ct[7], now[r, 3:6])
+            if np.linalg.norm(across) < 1e-6:
+                continue
+            across /= np.linalg.norm(across)
+            pending.append((r, offset, across, lateral(self._segments, r, offset, across),
+                            lateral(now, r, offset, across)))  # fmt: skip
+
+    return spy
+
+
+def velocity_errors(shape: str, gait: dict, seeds: list[int], steps: int, hz: float) -> dict:
+    """RMS error of the contacts' lateral velocity as the env predicts it and as the substep
+    starts with, against the velocity the substep ends with (m/s; the env's friction runs)."""
+    record: list = []
+    with patched(_velocity_spy(record)):
+        run_gait(shape, gait, seeds, steps=steps, physics_hz=hz, solver_iterations=ITERATIONS)
+    err = np.array(record)
+    rms = np.sqrt(np.mean(err**2, axis=0))
+    return {"predicted": rms[0], "start": rms[1], "lateral_velocity": rms[2], "samples": len(err)}
+
+
+def _velocity_table(shapes: list[str], gaits: dict, seeds: list[int]) -> dict:
+    """:func:`velocity_errors` per family and rate (reset seeds ``seeds[:2]``, 100 steps)."""
+    errors = {}
+    for shape in shapes:
+        errors[shape] = {
+            f"{hz:.0f}": velocity_errors(shape, gaits[shape], seeds[:2], 100, hz) for hz in RATES
+        }
+        cells = ", ".join(
+            f"{hz} Hz {e['predicted']:.3f} / {e['start']:.3f}" for hz, e in errors[shape].items()
+        )
+        print(f"{shape}: contacts' lateral velocity error (m/s rms), predicted / start: {cells}")
+    return errors
+
+
 def _held(every: int):
     """The env's friction, recomputed every ``every`` substeps and re-applied in between."""
     apply = robot_module.SnakeRobot._apply_friction
@@ -275,9 +344,21 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=5)
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "friction_schemes.json")
+    ap.add_argument(
+        "--velocity-errors-only",
+        action="store_true",
+        help="measure only the velocity errors and add them to the existing --out file",
+    )
     args = ap.parse_args()
     seeds = list(range(args.seeds))
     gaits = scripted_gaits(tuple(args.shapes))
+    if args.velocity_errors_only:
+        result = json.loads(args.out.read_text())
+        result["velocity_errors"] = _velocity_table(args.shapes, gaits, seeds)
+        result["velocity_errors_meta"] = run_meta(env_id=ENV_ID, seeds=seeds[:2], steps=100)
+        write_json(result, args.out)
+        print(f"wrote {args.out}")
+        return
     rows = []
     print("| family | scheme | speed error 120 / 240 / 480 Hz | net error | 960 Hz speed |")
     print("|---|---|---:|---:|---:|")
@@ -338,10 +419,11 @@ def main() -> None:
                     f"| {100 * last['net_speed_err']:+.1f} % | {held['speed']:.3f} |",
                     flush=True,
                 )
+    errors = _velocity_table(args.shapes, gaits, seeds)
     meta = run_meta(
         env_id=ENV_ID, gaits=gaits, seeds=seeds, steps=args.steps, hold=HOLD, iterations=ITERATIONS
     )
-    write_json({"meta": meta, "rows": rows}, args.out)
+    write_json({"meta": meta, "rows": rows, "velocity_errors": errors}, args.out)
     print(f"wrote {args.out}")
 
 
