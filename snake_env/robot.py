@@ -419,8 +419,13 @@ class SnakeRobot:
         than the one it starts with: the joints at the rate their motors aim for (the set
         point's rate plus the position loop's correction, clamped at the speed limit) and the
         head's twist extrapolated linearly from the last two steps. With the start-of-step
-        velocity instead, friction lagged the motors by one step: the tuned serpenoid ran 15 %
-        faster at 120 Hz than at 960 Hz; predicted, the two agree to 2 % (2026-12-16).
+        velocity instead, the tuned serpenoid ran 15 % faster at 120 Hz than at 960 Hz on v3
+        (2026-12-16), 4.4 % on v4, where the prediction gives -1.0 %; but the prediction is the
+        worse estimate of the contacts' velocity (0.09-0.25 m/s RMS at 120 Hz against 0.02-0.05
+        for the start-of-step one: the head's twist reacts to each step's joint accelerations,
+        which the extrapolation misses) and leaves other gaits further off (Bezier -16 %, the
+        start-of-step velocity -3 %); no choice of this velocity converges every family at
+        120 Hz (``benchmarks/friction_schemes.py``, README "Timestep convergence").
         The contacts and their normal forces are those PyBullet solved in the step before; the
         forces act at the contact points and are cleared by the step.
         """
