@@ -32,7 +32,6 @@ from __future__ import annotations
 import argparse
 import inspect
 import json
-import math
 import platform
 import subprocess
 import time
@@ -44,6 +43,7 @@ import gymnasium as gym
 import numpy as np
 
 from snake_env.env import SnakeEnv
+from snake_env.metrics import net_travel
 
 ROOT = Path(__file__).resolve().parent
 ENV_ID = "snake_env:SnakeForward-v4"
@@ -118,21 +118,15 @@ def run_gait(
             power.append(info["power"])
             if term or trunc:
                 break
-        travel = (u._state.com - com0)[:2]
-        offset = math.degrees(
-            math.atan2(
-                heading[0] * travel[1] - heading[1] * travel[0],
-                heading[0] * travel[0] + heading[1] * travel[1],
-            )
-        )
+        travel = net_travel(u._state.com - com0, len(v) / u.control_hz, heading)
         rows.append(
             {
                 "seed": seed,
                 "forward_velocity": float(np.mean(v)),
                 "speed": float(np.mean(speed)),
-                "net_speed": float(np.linalg.norm(travel)) * u.control_hz / len(v),
+                "net_speed": travel["net_speed"],
                 "power": float(np.mean(power)),
-                "travel_vs_heading_deg": offset,
+                "travel_vs_heading_deg": travel["travel_angle_deg"],
                 "blowup": bool(info["physics_blowup"]),
             }
         )

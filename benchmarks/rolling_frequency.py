@@ -17,7 +17,6 @@ converged for rolling: README "Timestep convergence").
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -31,7 +30,7 @@ from tune_families import scripted_shape
 
 import snake_env  # noqa: F401  (registers the ids)
 from agents.formatting import write_json
-from snake_env.metrics import rollout
+from snake_env.metrics import net_travel, rollout
 
 ENV_ID = "snake_env:SnakeForward-v4"
 #: The widened ranges: roll frequency (Hz; the family's own is (-1.5, 1.5)) and bend (rad; its own
@@ -74,13 +73,11 @@ def gait_runs(
                 on_reset=lambda e: start.append(e.unwrapped.robot.com_state()[0][:2].copy()),
             )
             moved = base.robot.com_state()[0][:2] - start[0]
-            seconds = record["length"] / base.control_hz
-            heading = base.task.heading[:2]
+            travel = net_travel(moved, record["length"] / base.control_hz, base.task.heading)
             speeds.append(record["metrics"]["body_lengths_per_s"])
             powers.append(record["metrics"]["power"])
-            travels.append(float(np.linalg.norm(moved)) / seconds / base.robot.body_length)
-            cross = heading[0] * moved[1] - heading[1] * moved[0]
-            angles.append(abs(math.degrees(math.atan2(cross, float(heading @ moved)))))
+            travels.append(travel["net_speed"] / base.robot.body_length)
+            angles.append(abs(travel["travel_angle_deg"]))
     finally:
         env.close()
     return {

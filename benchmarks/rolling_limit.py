@@ -28,6 +28,7 @@ from physics_convergence import ROOT, run_meta  # a sibling script
 
 import snake_env
 from agents.formatting import write_json
+from snake_env.metrics import net_travel
 from snake_env.robot import SEA_SNAKE
 from snake_env.shapes import Param, Rolling
 
@@ -71,7 +72,7 @@ def run(bend: float, frequency: float, seeds: list[int]) -> dict[str, object]:
                     break
             blowups += int(info["physics_blowup"])
             moved = snake.robot.com_state()[0][:2] - start
-            net.append(float(np.linalg.norm(moved)) / (taken * snake.dt))
+            net.append(net_travel(moved, taken * snake.dt, snake.task.heading)["net_speed"])
     finally:
         env.close()
     v = float(np.mean(forward))

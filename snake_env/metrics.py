@@ -16,6 +16,10 @@ The env reports per-step values in ``info``; tools (``snake evaluate``, ``snake 
 - **Slip ratio** (:func:`slip_ratio`): horizontal COM speed / body-wave speed; per episode
   ``mean(horizontal_speed) / mean(wave_speed)`` for the same reason. Only for actions with a
   travelling wave (the env omits the keys otherwise).
+- **Net travel** (:func:`net_travel`): the COM's horizontal start-to-end displacement over the
+  episode's duration (m/s), and its signed angle from the task's heading (deg, counter-clockwise
+  positive). Unlike the forward velocity it counts travel in any direction, which is what a
+  gait that goes sideways (sidewinding, rolling) or turns makes.
 - **Episode maxima**: for the keys in :data:`MAX_KEYS` (``lateral_error`` of the path task)
   the episode also reports ``<key>_max``, the largest step value.
 - **Completion time** (``completion_time``, s): for a task that reports ``is_success``, the
@@ -59,6 +63,28 @@ def cost_of_transport(power: float, mass: float, velocity: float) -> float:
 def slip_ratio(speed: float, wave_speed: float) -> float:
     """Horizontal COM speed over the body-wave speed (``inf`` when the wave stands still)."""
     return ratio(speed, abs(wave_speed))
+
+
+def net_travel(displacement: Any, seconds: float, heading: Any) -> dict[str, float]:
+    """Net speed and direction of an episode's horizontal start-to-end COM displacement.
+
+    Args:
+        displacement: the COM's (x, y) displacement from the reset to the end (m).
+        seconds: the episode's duration (s).
+        heading: the (x, y) direction the task rewards (any length).
+
+    Returns:
+        ``net_speed``, ``|displacement| / seconds`` (m/s; :func:`ratio`'s convention for a
+        zero duration), and ``travel_angle_deg``, the signed angle from ``heading`` to the
+        displacement (deg in (-180, 180], counter-clockwise positive; 0 when it did not move).
+    """
+    d = np.asarray(displacement, dtype=float)[:2]
+    h = np.asarray(heading, dtype=float)[:2]
+    cross = h[0] * d[1] - h[1] * d[0]
+    return {
+        "net_speed": ratio(float(np.hypot(d[0], d[1])), seconds),
+        "travel_angle_deg": math.degrees(math.atan2(cross, float(h @ d))),
+    }
 
 
 def _is_number(value: Any) -> bool:

@@ -11,6 +11,7 @@ from snake_env.metrics import (
     GRAVITY,
     cost_of_transport,
     episode_metrics,
+    net_travel,
     ratio,
     rollout,
     slip_ratio,
@@ -25,6 +26,19 @@ def test_ratio_convention_standing_still_is_infinite():
     assert cost_of_transport(3.0, 2.0, 0.0) == math.inf
     assert slip_ratio(0.3, -0.6) == pytest.approx(0.5)
     assert slip_ratio(0.1, 0.0) == math.inf
+
+
+def test_net_travel_speed_and_signed_angle_from_the_heading():
+    ahead = net_travel([3.0, 4.0], 2.0, [1.0, 0.0])
+    assert ahead["net_speed"] == pytest.approx(2.5)
+    assert ahead["travel_angle_deg"] == pytest.approx(math.degrees(math.atan2(4.0, 3.0)))
+    # the heading's length does not matter; clockwise of it is negative
+    right = net_travel([3.0, 4.0, 9.0], 2.0, [0.0, 5.0])
+    assert right["net_speed"] == pytest.approx(2.5)  # z is ignored: horizontal travel
+    assert right["travel_angle_deg"] == pytest.approx(-math.degrees(math.atan2(3.0, 4.0)))
+    assert net_travel([-1.0, 0.0], 1.0, [1.0, 0.0])["travel_angle_deg"] == pytest.approx(180.0)
+    assert net_travel([0.0, 0.0], 1.0, [1.0, 0.0]) == {"net_speed": 0.0, "travel_angle_deg": 0.0}
+    assert net_travel([0.1, 0.0], 0.0, [1.0, 0.0])["net_speed"] == math.inf
 
 
 def test_episode_slip_and_cost_of_transport_are_ratios_of_episode_means():
