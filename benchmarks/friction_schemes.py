@@ -6,11 +6,13 @@ modes, and ``benchmarks/friction_timestep.py`` puts the error in the env's expli
 friction. The friction is a force applied before each physics step, so everything turns on the
 contact velocity it is computed for. This script runs each family's committed scripted gait
 (reset seeds 0-4, 200 steps) at 120, 240, 480 and 960 Hz with the friction's velocity taken
-four ways, each patched into the env for the run only:
+four ways (the others patched into the env for the run only):
 
 - ``predicted`` (the env as it is): the joints at the rate their motors aim for, the head's
   twist extrapolated linearly from the last two substeps;
-- ``start``: the velocity the substep starts with (plain explicit Euler);
+- ``start``: the velocity the substep starts with (plain explicit Euler; the env's
+  ``friction_velocity="start"``, which was added after this table was first made with a patch
+  that gives the same numbers to the last digit);
 - ``implicit``: the joints at their motors' aim and the head's planar twist (x, y velocity, yaw
   rate) solved by Newton's method so that the whole snake's horizontal momentum and vertical
   angular momentum change over the substep by exactly the friction (plus the normal forces'
@@ -107,8 +109,9 @@ def _planar_wrench(table: np.ndarray, forces: np.ndarray, o: np.ndarray) -> np.n
     )
 
 
-def _friction(scheme: str):
-    """An ``_apply_friction`` replacement computing the friction for ``scheme``'s velocity."""
+def _implicit():
+    """An ``_apply_friction`` replacement: the friction by backward Euler in the planar
+    momentum balance (the module docstring's ``implicit``)."""
 
     def apply(self, cid: int, joint_states: list, set_point: list, set_point_rate: list) -> None:
         body = self.body_id
@@ -135,48 +138,45 @@ def _friction(scheme: str):
                              self.spec.length, seg, cross)  # fmt: skip
             return seg, cross
 
-        if scheme == "start":
-            coulomb_friction(table, kin(vel, omega, dq)[0], mu_ax, mu_lat, eps, out)
-        else:
-            aim = np.clip(
-                np.asarray(set_point_rate) + self._kp_rate * (np.asarray(set_point) - q),
-                -self.spec.max_speed,
-                self.spec.max_speed,
-            )
-            h0 = _planar_momentum(self, *kin(vel, omega, dq), pos)
-            fixed, fixed_cross = kin([0, 0, vel[2]], [omega[0], omega[1], 0], aim)
-            units = [kin(e[:3], e[3:], np.zeros_like(q)) for e in np.eye(6)[[0, 1, 5]]]
-            # momentum and contact velocities are linear in u = (v_x, v_y, w_z) of the head
-            hf = _planar_momentum(self, fixed, fixed_cross, pos)
-            k = np.array([_planar_momentum(self, s, c, pos) for s, c in units]).T
-            normal = _planar_wrench(table, table[:, 4:7] * table[:, 7:8], pos)
+        aim = np.clip(
+            np.asarray(set_point_rate) + self._kp_rate * (np.asarray(set_point) - q),
+            -self.spec.max_speed,
+            self.spec.max_speed,
+        )
+        h0 = _planar_momentum(self, *kin(vel, omega, dq), pos)
+        fixed, fixed_cross = kin([0, 0, vel[2]], [omega[0], omega[1], 0], aim)
+        units = [kin(e[:3], e[3:], np.zeros_like(q)) for e in np.eye(6)[[0, 1, 5]]]
+        # momentum and contact velocities are linear in u = (v_x, v_y, w_z) of the head
+        hf = _planar_momentum(self, fixed, fixed_cross, pos)
+        k = np.array([_planar_momentum(self, s, c, pos) for s, c in units]).T
+        normal = _planar_wrench(table, table[:, 4:7] * table[:, 7:8], pos)
 
-            def residual(u):
-                seg = fixed.copy()
-                for i in range(3):
-                    seg[:, 6:12] += u[i] * units[i][0][:, 6:12]
-                coulomb_friction(table, seg, mu_ax, mu_lat, eps, out)
-                return hf + k @ u - h0 - dt * (_planar_wrench(table, out, pos) + normal)
+        def residual(u):
+            seg = fixed.copy()
+            for i in range(3):
+                seg[:, 6:12] += u[i] * units[i][0][:, 6:12]
+            coulomb_friction(table, seg, mu_ax, mu_lat, eps, out)
+            return hf + k @ u - h0 - dt * (_planar_wrench(table, out, pos) + normal)
 
-            u = np.array([vel[0], vel[1], omega[2]])
-            r = residual(u)
-            for _ in range(20):  # damped Newton, finite-difference Jacobian
-                jac = np.empty((3, 3))
-                for i in range(3):
-                    du = np.zeros(3)
-                    du[i] = 1e-7
-                    jac[:, i] = (residual(u + du) - r) / 1e-7
-                step = np.linalg.lstsq(jac, -r, rcond=None)[0]
-                scale, norm = 1.0, np.abs(r).max()
-                while True:
-                    trial = residual(u + scale * step)
-                    if np.abs(trial).max() < norm or scale < 1e-3:
-                        break
-                    scale *= 0.5
-                u, r = u + scale * step, trial
-                if np.abs(scale * step).max() < 1e-10:
+        u = np.array([vel[0], vel[1], omega[2]])
+        r = residual(u)
+        for _ in range(20):  # damped Newton, finite-difference Jacobian
+            jac = np.empty((3, 3))
+            for i in range(3):
+                du = np.zeros(3)
+                du[i] = 1e-7
+                jac[:, i] = (residual(u + du) - r) / 1e-7
+            step = np.linalg.lstsq(jac, -r, rcond=None)[0]
+            scale, norm = 1.0, np.abs(r).max()
+            while True:
+                trial = residual(u + scale * step)
+                if np.abs(trial).max() < norm or scale < 1e-3:
                     break
-            residual(u)  # leaves the friction at the solution in ``out``
+                scale *= 0.5
+            u, r = u + scale * step, trial
+            if np.abs(scale * step).max() < 1e-10:
+                break
+        residual(u)  # leaves the friction at the solution in ``out``
         for ct, f in zip(contacts, out.tolist(), strict=True):
             pybullet.applyExternalForce(body, ct[3], f, ct[5], pybullet.WORLD_FRAME,
                                         physicsClientId=cid)  # fmt: skip
@@ -364,21 +364,22 @@ def main() -> None:
     print("|---|---|---:|---:|---:|")
     for shape in args.shapes:
 
-        def run(hz: float, apply=None, shape=shape) -> dict[str, float]:
+        def run(hz: float, apply=None, shape=shape, **kwargs: str) -> dict[str, float]:
             iterations = REF_ITERATIONS if hz == REF_HZ else ITERATIONS
             with patched(apply):
                 return _cell(run_gait(shape, gaits[shape], seeds, steps=args.steps,
-                                      physics_hz=hz, solver_iterations=iterations))  # fmt: skip
+                                      physics_hz=hz, solver_iterations=iterations,
+                                      **kwargs))  # fmt: skip
 
         refs: dict[str, dict[str, float]] = {}
         for scheme in SCHEMES:
-            apply = {"predicted": None, "trial step": _trial_step()}.get(scheme)
-            if scheme in ("start", "implicit"):
-                apply = _friction(scheme)
+            apply = {"implicit": _implicit(), "trial step": _trial_step()}.get(scheme)
+            # the env's own option (identical to the patch this script used before it existed)
+            kwargs = {"friction_velocity": "start"} if scheme == "start" else {}
             rates = TRIAL_RATES if scheme == "trial step" else RATES
-            cells = {hz: run(hz, apply) for hz in rates}
+            cells = {hz: run(hz, apply, **kwargs) for hz in rates}
             if scheme != "trial step":
-                cells[REF_HZ] = refs[scheme] = run(REF_HZ, apply)
+                cells[REF_HZ] = refs[scheme] = run(REF_HZ, apply, **kwargs)
             ref = refs.get(scheme, refs["predicted"])
             err = {
                 f"{key}_err_{hz:.0f}": cells[hz][key] / ref[key] - 1

@@ -25,7 +25,7 @@ from snake_env import render as look
 from snake_env.bullet import connect, pybullet, quiet_stdout
 from snake_env.control import SETPOINTS, TargetInterpolator, make_controller
 from snake_env.metrics import GRAVITY, cost_of_transport, slip_ratio
-from snake_env.robot import FRICTION_MODELS, SEA_SNAKE, SnakeRobot
+from snake_env.robot import FRICTION_MODELS, FRICTION_VELOCITIES, SEA_SNAKE, SnakeRobot
 from snake_env.shapes import resolve_family
 from snake_env.tasks import SnakeState, resolve_task
 from snake_env.terrain import GROUND_FRICTION, make_terrain
@@ -124,6 +124,10 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | anisotropic Coulomb law, see "Physics") or         |
     |                      |               | `"pybullet"` (PyBullet's anisotropic friction,     |
     |                      |               | v2's; depends on the world heading)                |
+    | `friction_velocity`  | `"predicted"` | contact velocity of the Coulomb law: `"predicted"` |
+    |                      |               | (joints at their motors' aim, head twist           |
+    |                      |               | extrapolated) or `"start"` (the substep's start);  |
+    |                      |               | see "Physics"                                      |
     | `control_hz`         | 10.0          | env steps per second (`frame_skip = physics_hz /   |
     |                      |               | control_hz`)                                       |
     | `physics_hz`         | 120.0         | physics rate (Hz); see "Physics" below             |
@@ -186,7 +190,10 @@ class SnakeEnv(gym.Env, EzPickle):
     (``benchmarks/physics_convergence.py``; the table is in the README). On v4 the scripted
     rolling, Bezier and modes gaits miss that tolerance at the default 120 Hz (speed +9 %,
     -16 %, -8 %; within 6 % at 240 Hz): the env's explicit friction is timestep-sensitive
-    for them, so compare those families' numbers at one ``physics_hz`` only.
+    for them, so compare those families' numbers at one ``physics_hz`` only. No choice of the
+    friction's velocity converges every family at 120 Hz (``benchmarks/friction_schemes.py``);
+    ``physics_hz=240, friction_velocity="start"`` is within 5 % of the 960 Hz speed for all
+    five (rolling's net travel 7.5 % short), at about 1.7x the env time.
 
     ## Fallbacks
     A curve that cannot be fitted keeps the previous targets (``info["fit_failed"]``); angles
@@ -246,6 +253,7 @@ class SnakeEnv(gym.Env, EzPickle):
         n_segments: int = 8,
         friction_ratio: float = 10.0,
         friction: str = "coulomb",
+        friction_velocity: str = "predicted",
         control_hz: float = 10.0,
         physics_hz: float = 120.0,
         solver_iterations: int = 50,
@@ -269,6 +277,7 @@ class SnakeEnv(gym.Env, EzPickle):
             n_segments=n_segments,
             friction_ratio=friction_ratio,
             friction=friction,
+            friction_velocity=friction_velocity,
             control_hz=control_hz,
             physics_hz=physics_hz,
             solver_iterations=solver_iterations,
@@ -307,6 +316,11 @@ class SnakeEnv(gym.Env, EzPickle):
             raise ValueError(f"unknown solver {solver!r}; choose from {sorted(SOLVERS)}")
         if friction not in FRICTION_MODELS:
             raise ValueError(f"unknown friction {friction!r}; choose from {list(FRICTION_MODELS)}")
+        if friction_velocity not in FRICTION_VELOCITIES:
+            raise ValueError(
+                f"unknown friction_velocity {friction_velocity!r}; "
+                f"choose from {list(FRICTION_VELOCITIES)}"
+            )
         if setpoints not in SETPOINTS:
             raise ValueError(f"unknown setpoints {setpoints!r}; choose from {list(SETPOINTS)}")
         frame_skip = physics_hz / control_hz
@@ -342,6 +356,7 @@ class SnakeEnv(gym.Env, EzPickle):
         self._closed = False
         self._n_segments, self._friction_ratio = int(n_segments), float(friction_ratio)
         self.friction = friction
+        self.friction_velocity = friction_velocity
         self._build_world()
         robot = self.robot
         self.n_segments = robot.n_segments
@@ -402,6 +417,7 @@ class SnakeEnv(gym.Env, EzPickle):
             SEA_SNAKE,
             friction_ratio=self._friction_ratio,
             friction=self.friction,
+            friction_velocity=self.friction_velocity,
         )
         if self.render_mode is not None and self.ground is not None:  # visual only
             look.texture(c, self.ground)

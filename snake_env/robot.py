@@ -89,6 +89,9 @@ _CROSS_MASS = 0.01
 
 #: ``friction`` argument of :class:`SnakeRobot`: how the ground's friction is computed.
 FRICTION_MODELS = ("coulomb", "pybullet")
+#: ``friction_velocity`` argument of :class:`SnakeRobot`: the contact velocity the explicit
+#: Coulomb friction is computed for (see :meth:`SnakeRobot._apply_friction`).
+FRICTION_VELOCITIES = ("predicted", "start")
 #: Velocity (m/s) over which the Coulomb friction's sign is smoothed (see :class:`SnakeRobot`).
 FRICTION_EPS = 0.01
 
@@ -158,6 +161,9 @@ class SnakeRobot:
         mu_lateral: friction coefficient across the body.
         friction: ``"coulomb"`` (the module's own anisotropic Coulomb law, applied in
             :meth:`run`) or ``"pybullet"`` (PyBullet's anisotropic friction; heading-dependent).
+        friction_velocity: the velocity the Coulomb law is computed for: ``"predicted"`` (the
+            joints at their motors' aim, the head's twist extrapolated) or ``"start"`` (the
+            velocity the physics step starts with); see :meth:`_apply_friction`.
 
     The PyBullet motor gains are derived from ``spec.tracking_bandwidth`` and the client's
     time step, which must therefore be set (``setTimeStep``) before the robot is built.
@@ -171,6 +177,7 @@ class SnakeRobot:
         friction_ratio: float = 10.0,
         mu_lateral: float = 0.3,
         friction: str = "coulomb",
+        friction_velocity: str = "predicted",
     ) -> None:
         if int(n_segments) != n_segments or n_segments < 2:
             raise ValueError(f"n_segments must be an integer >= 2, got {n_segments!r}")
@@ -178,7 +185,12 @@ class SnakeRobot:
             raise ValueError(f"friction_ratio must be >= 1, got {friction_ratio!r}")
         if friction not in FRICTION_MODELS:
             raise ValueError(f"friction must be one of {FRICTION_MODELS}, got {friction!r}")
+        if friction_velocity not in FRICTION_VELOCITIES:
+            raise ValueError(
+                f"friction_velocity must be one of {FRICTION_VELOCITIES}, got {friction_velocity!r}"
+            )
         self.friction = friction
+        self.friction_velocity = friction_velocity
         self.client = client
         self.n_segments = int(n_segments)
         self.spec = spec
@@ -426,15 +438,19 @@ class SnakeRobot:
         which the extrapolation misses) and leaves other gaits further off (Bezier -16 %, the
         start-of-step velocity -3 %); no choice of this velocity converges every family at
         120 Hz (``benchmarks/friction_schemes.py``, README "Timestep convergence").
+        ``friction_velocity="start"`` takes the velocity the step starts with (plain explicit
+        Euler): at 240 Hz it is within 5 % of 960 Hz for every family's scripted gait.
         The contacts and their normal forces are those PyBullet solved in the step before; the
         forces act at the contact points and are cleared by the step.
         """
         body = self.body_id
+        predicted = self.friction_velocity == "predicted"
         vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
         vel, omega = np.array(vel), np.array(omega)
-        prev, self._prev_twist = self._prev_twist, (vel, omega)
-        if prev is not None:
-            vel, omega = 2.0 * vel - prev[0], 2.0 * omega - prev[1]
+        if predicted:
+            prev, self._prev_twist = self._prev_twist, (vel, omega)
+            if prev is not None:
+                vel, omega = 2.0 * vel - prev[0], 2.0 * omega - prev[1]
         contacts = [
             ct
             for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid)
@@ -445,9 +461,10 @@ class SnakeRobot:
         table = np.array([(ct[3], *ct[5], *ct[7], ct[9]) for ct in contacts])
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
         rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
-        q, _, _ = _joint_arrays(joint_states)
-        aim = np.asarray(set_point_rate) + self._kp_rate * (np.asarray(set_point) - q)
-        dq = np.clip(aim, -self.spec.max_speed, self.spec.max_speed)
+        q, dq, _ = _joint_arrays(joint_states)
+        if predicted:
+            aim = np.asarray(set_point_rate) + self._kp_rate * (np.asarray(set_point) - q)
+            dq = np.clip(aim, -self.spec.max_speed, self.spec.max_speed)
         chain_kinematics(
             np.array(pos), rot, vel, omega, q, dq, self.spec.length, self._segments, self._cross
         )

@@ -253,6 +253,7 @@ def test_rgb_array_render():
         ({"solver_iterations": 0}, "solver_iterations"),
         ({"solver_iterations": 2.5}, "solver_iterations"),
         ({"setpoints": "linear"}, "unknown setpoints"),
+        ({"friction_velocity": "end"}, "unknown friction_velocity"),
         ({"camera": "drone"}, "unknown camera"),
         ({"render_width": 8}, "render_width"),
         ({"render_height": 100.5}, "render_height"),
@@ -263,6 +264,34 @@ def test_rgb_array_render():
 def test_bad_kwargs_are_clear_errors(kwargs, match):
     with pytest.raises(ValueError, match=match):
         make(**kwargs)
+
+
+#: make train's starting gait (configs/forward_ppo.yaml ``init_action``), normalized
+TUNED_SERPENOID = [-0.3082203, -0.21449637, -0.0028660425, 0.81897503]
+
+
+def test_start_of_step_friction_velocity_is_a_deterministic_working_gait():
+    """``friction_velocity="start"`` (plain explicit friction) moves the default gait about as
+    fast as the predicted velocity, keeps no twist history, and repeats per seed."""
+
+    def run(friction_velocity):
+        env = make(friction_velocity=friction_velocity)
+        env.reset(seed=3)
+        action = np.array(TUNED_SERPENOID, dtype=np.float32)
+        v = [env.step(action)[4]["forward_velocity"] for _ in range(40)]
+        history = env.unwrapped.robot._prev_twist
+        env.close()
+        return np.array(v), history
+
+    start, history = run("start")
+    again, _ = run("start")
+    predicted, predicted_history = run("predicted")
+    assert history is None and predicted_history is not None
+    np.testing.assert_array_equal(start, again)
+    cruise, predicted_cruise = start[20:].mean(), predicted[20:].mean()  # after the start-up
+    assert cruise > 0.4
+    assert cruise == pytest.approx(predicted_cruise, rel=0.2)  # +11 % here at 120 Hz
+    assert not np.array_equal(start, predicted)
 
 
 def test_shape_kwargs_bounds_reach_the_family_and_keep_the_action_box():
