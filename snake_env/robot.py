@@ -439,7 +439,8 @@ class SnakeRobot:
         start-of-step velocity -3 %); no choice of this velocity converges every family at
         120 Hz (``benchmarks/friction_schemes.py``, README "Timestep convergence").
         ``friction_velocity="start"`` takes the velocity the step starts with (plain explicit
-        Euler): at 240 Hz it is within 5 % of 960 Hz for every family's scripted gait.
+        Euler): at 240 Hz its mean step speed is within 5 % of 960 Hz for every family's
+        scripted gait (rolling's net travel is 7.5 % short).
         The contacts and their normal forces are those PyBullet solved in the step before; the
         forces act at the contact points and are cleared by the step.
         """
