@@ -17,8 +17,10 @@ four ways (the others patched into the env for the run only):
   rate) solved by Newton's method so that the whole snake's horizontal momentum and vertical
   angular momentum change over the substep by exactly the friction (plus the normal forces'
   horizontal part) at the end-of-substep contact velocities it gives: backward Euler for the
-  friction in the planar momentum balance, which holds to 2 % per substep in PyBullet (the
-  joints' motor forces are internal; gravity and the flat ground's normal forces are vertical).
+  friction in the planar momentum balance (the joints' motor forces are internal; gravity and
+  the flat ground's normal forces are vertical). Checked by hand on the Bezier gait, PyBullet's
+  substeps follow the balance to 2 % (y momentum, yaw) at 960 Hz and 6 % at 120 Hz, the x
+  momentum less well (15 % and 65 % of its change per substep).
   The head's other twist components are taken at the start of the substep;
 - ``trial step``: the velocity a trial substep (with the env's friction) ends with, read from
   PyBullet after the trial, which is then undone (``saveState`` / ``restoreState``): backward
