@@ -118,14 +118,9 @@ def _implicit():
     def apply(self, cid: int, joint_states: list, set_point: list, set_point_rate: list) -> None:
         body = self.body_id
         vel, omega = (np.array(a) for a in pybullet.getBaseVelocity(body, physicsClientId=cid))
-        contacts = [
-            ct
-            for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid)
-            if ct[9] > 0.0 and ct[2] != body
-        ]
+        contacts, table = self._ground_contacts(cid)
         if not contacts:
             return
-        table = np.array([(ct[3], *ct[5], *ct[7], ct[9]) for ct in contacts])
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
         pos = np.array(pos)
         rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
@@ -179,9 +174,7 @@ def _implicit():
             if np.abs(scale * step).max() < 1e-10:
                 break
         residual(u)  # leaves the friction at the solution in ``out``
-        for ct, f in zip(contacts, out.tolist(), strict=True):
-            pybullet.applyExternalForce(body, ct[3], f, ct[5], pybullet.WORLD_FRAME,
-                                        physicsClientId=cid)  # fmt: skip
+        self._push_at_contacts(cid, contacts, out)
 
     return apply
 
@@ -197,14 +190,9 @@ def _trial_step() -> object:
 
     def trial(self, cid: int, joint_states: list, set_point: list, set_point_rate: list) -> None:
         body = self.body_id
-        contacts = [
-            ct
-            for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid)
-            if ct[9] > 0.0 and ct[2] != body
-        ]
+        contacts, table = self._ground_contacts(cid)
         if not contacts:
             return apply(self, cid, joint_states, set_point, set_point_rate)
-        table = np.array([(ct[3], *ct[5], *ct[7], ct[9]) for ct in contacts])
         state = pybullet.saveState(physicsClientId=cid)
         apply(self, cid, joint_states, set_point, set_point_rate)
         twist = self._prev_twist  # the prediction's history, as if the trial had not run
@@ -222,9 +210,7 @@ def _trial_step() -> object:
         pybullet.restoreState(stateId=state, physicsClientId=cid)
         pybullet.removeState(state, physicsClientId=cid)
         self._prev_twist = twist
-        for ct, f in zip(contacts, out.tolist(), strict=True):
-            pybullet.applyExternalForce(body, ct[3], f, ct[5], pybullet.WORLD_FRAME,
-                                        physicsClientId=cid)  # fmt: skip
+        self._push_at_contacts(cid, contacts, out)
 
     return trial
 
@@ -253,9 +239,7 @@ def _velocity_spy(record: list):
             record.append((predicted - actual, start - actual, actual))
         pending.clear()
         apply(self, cid, joint_states, set_point, set_point_rate)  # fills self._segments
-        for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid):
-            if ct[9] <= 0.0 or ct[2] == body:
-                continue
+        for ct in self._ground_contacts(cid)[0]:
             r = (ct[3] + 1) // 2
             offset = np.array(ct[5]) - now[r, 0:3]
             across = np.cross(ct[7], now[r, 3:6])

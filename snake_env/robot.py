@@ -452,14 +452,9 @@ class SnakeRobot:
             prev, self._prev_twist = self._prev_twist, (vel, omega)
             if prev is not None:
                 vel, omega = 2.0 * vel - prev[0], 2.0 * omega - prev[1]
-        contacts = [
-            ct
-            for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid)
-            if ct[9] > 0.0 and ct[2] != body
-        ]
+        contacts, table = self._ground_contacts(cid)
         if not contacts:
             return
-        table = np.array([(ct[3], *ct[5], *ct[7], ct[9]) for ct in contacts])
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
         rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
         q, dq, _ = _joint_arrays(joint_states)
@@ -478,8 +473,27 @@ class SnakeRobot:
             FRICTION_EPS,
             out,
         )
-        frame = pybullet.WORLD_FRAME
-        for ct, f in zip(contacts, out.tolist(), strict=True):
+        self._push_at_contacts(cid, contacts, out)
+
+    def _ground_contacts(self, cid: int) -> tuple[list, ArrayF]:
+        """The contacts the friction acts at, and their rows for the friction kernel.
+
+        PyBullet's contacts from the step before that press (normal force > 0) and are not
+        between the snake's own links; a row of the table is link, point, normal, normal force
+        (:func:`snake_env._kernels.coulomb_friction`).
+        """
+        body = self.body_id
+        contacts = [
+            ct
+            for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid)
+            if ct[9] > 0.0 and ct[2] != body
+        ]
+        return contacts, np.array([(ct[3], *ct[5], *ct[7], ct[9]) for ct in contacts])
+
+    def _push_at_contacts(self, cid: int, contacts: list, forces: ArrayF) -> None:
+        """Apply ``forces`` (world frame, a row per contact) at the contacts for the next step."""
+        body, frame = self.body_id, pybullet.WORLD_FRAME
+        for ct, f in zip(contacts, forces.tolist(), strict=True):
             pybullet.applyExternalForce(body, ct[3], f, ct[5], frame, physicsClientId=cid)
 
     def joint_state(self) -> tuple[ArrayF, ArrayF, ArrayF]:
