@@ -280,28 +280,26 @@ def _velocity_table(shapes: list[str], gaits: dict, seeds: list[int]) -> dict:
 def _held(every: int):
     """The env's friction, recomputed every ``every`` substeps and re-applied in between."""
     apply = robot_module.SnakeRobot._apply_friction
-    state = {"n": 0, "forces": []}
+    state: dict = {"n": 0, "held": None}
 
     def held(self, cid: int, *args: list) -> None:
         if state["n"] % every == 0:
-            forces, real = [], pybullet.applyExternalForce
+            state["held"], push = None, self._push_at_contacts
 
-            def grab(body, link, f, p, frame, physicsClientId):
-                forces.append((link, f, p))
-                real(body, link, f, p, frame, physicsClientId=physicsClientId)
+            def keep(cid: int, contacts: list, forces: np.ndarray) -> None:
+                state["held"] = (contacts, forces.copy())
+                push(cid, contacts, forces)
 
-            pybullet.applyExternalForce = grab
+            self._push_at_contacts = keep  # for this call only
             try:
                 apply(self, cid, *args)
             finally:
-                pybullet.applyExternalForce = real
-            state["forces"] = forces
+                del self._push_at_contacts
         else:  # keep the twist history of the prediction one substep old
             vel, omega = pybullet.getBaseVelocity(self.body_id, physicsClientId=cid)
             self._prev_twist = (np.array(vel), np.array(omega))
-            for link, f, p in state["forces"]:
-                pybullet.applyExternalForce(self.body_id, link, f, p, pybullet.WORLD_FRAME,
-                                            physicsClientId=cid)  # fmt: skip
+            if state["held"] is not None:
+                self._push_at_contacts(cid, *state["held"])
         state["n"] += 1
 
     return held
