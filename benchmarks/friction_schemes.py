@@ -83,8 +83,7 @@ def _planar_momentum(robot: robot_module.SnakeRobot, seg: np.ndarray, cross: np.
     """The snake's momentum (x, y) and angular momentum about the vertical through ``o``."""
     sp = robot.spec
     m, mc = sp.mass, robot_module._CROSS_MASS
-    ixx = 0.5 * m * sp.radius**2
-    iyy = m * (3 * sp.radius**2 + sp.length**2) / 12.0
+    ixx, iyy = sp.principal_inertia()  # the URDF's
     x, w = seg[:, 3:6], seg[:, 9:12]
     iw_z = iyy * w[:, 2] + (ixx - iyy) * x[:, 2] * np.sum(x * w, axis=1)
     d, v = seg[:, 0:3] - o, seg[:, 6:9]

@@ -81,6 +81,14 @@ class ModuleSpec:
     #: position-loop bandwidth (1/s): a position error decays as exp(-bandwidth t)
     tracking_bandwidth: float = 72.0
 
+    def principal_inertia(self) -> tuple[float, float]:
+        """The segment's moments of inertia (kg m^2) about its axis and across it.
+
+        Those of a solid cylinder of the segment's mass, length and radius (the URDF's).
+        """
+        r, ell, m = self.radius, self.length, self.mass
+        return 0.5 * m * r * r, m * (3 * r * r + ell * ell) / 12.0
+
 
 SEA_SNAKE = ModuleSpec()
 
@@ -99,8 +107,7 @@ FRICTION_EPS = 0.01
 def _urdf(n_segments: int, spec: ModuleSpec) -> str:
     r, ell, m = spec.radius, spec.length, spec.mass
     cyl = max(ell - 2 * r, 1e-3)
-    ixx = 0.5 * m * r * r
-    iyy = m * (3 * r * r + ell * ell) / 12.0
+    ixx, iyy = spec.principal_inertia()
     ic = 1e-6
 
     def segment(name: str) -> str:
