@@ -69,7 +69,7 @@ SWEEPS ?= runs/sweeps
 # The scripted gaits are collected before the learning sweeps: families_tuned and families_warm
 # start each family at the gait committed under benchmarks/results/sweeps/scripted/, and
 # families_tuned takes its PPO settings from configs/tuned/ (make tune-configs).
-LEARNING := default_seeds families_tuned families_warm families goal path terrain
+LEARNING := default_seeds families_tuned families_warm families goal path terrain terrain_slope terrain_tuned
 results: $(STAMP)
 	for s in scripted $(LEARNING); do $(VENV)/bin/snake sweep configs/sweeps/$$s.yaml --check > /dev/null || exit 1; done
 	$(VENV)/bin/snake sweep configs/sweeps/scripted.yaml --storage $(SWEEPS) $(SNAKE_SWEEP_ARGS)

@@ -1,0 +1,18 @@
+# Issue 13 item 3: sidewinding with its own tuned PPO settings on every ground. With the default
+# config (terrain.yaml, terrain_slope.yaml) the policy loses the sidewinding gait it starts from
+# on every ground; configs/tuned/sidewinding.yaml (snake tune, issue 12: the default config with
+# log_std_init -3, i.e. less exploration noise) is the one families_tuned learns flat ground
+# with. The same starting gait, budget, seeds and evaluation episodes as terrain.yaml.
+name: terrain_tuned
+grid:
+  seed: [0, 1, 2]
+  env_kwargs.terrain: [rough, slope, stairs, pegs]
+  family:
+    - env_kwargs.shape: sidewinding
+      base: configs/tuned/sidewinding.yaml
+      init_action: benchmarks/results/sweeps/scripted/trials/001_shape=sidewinding/baseline.json
+overrides:
+  total_timesteps: 65536
+  eval_freq: 16384
+  checkpoint_freq: 16384
+episodes: 10
