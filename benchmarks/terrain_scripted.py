@@ -10,6 +10,8 @@ that "did PPO beat the gait it started from on this ground?" compares like with 
 protocol: 3 reset seeds, averaged from the 3rd second.)
 
     .venv/bin/python benchmarks/terrain_scripted.py   # -> results/terrain_scripted.json
+    .venv/bin/python benchmarks/terrain_scripted.py --sweep configs/sweeps/terrain_slope.yaml
+        # -> results/terrain_scripted_slope.json (terrain_NAME.yaml -> terrain_scripted_NAME.json)
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(1, str(Path(__file__).resolve().parents[1]))  # the report's file names
 from physics_convergence import ROOT, run_meta  # a sibling script
 
 from agents.config import resolve_init_action
@@ -30,6 +33,7 @@ from agents.episodes import run_episodes, summarize
 from agents.formatting import write_json
 from agents.seeds import first_eval_seed
 from agents.sweep import load_sweep
+from benchmarks.report.tasks import scripted_file
 
 SWEEP = ROOT.parent / "configs" / "sweeps" / "terrain.yaml"
 
@@ -54,10 +58,12 @@ def main() -> None:
     """Run every trial's starting gait, write the JSON and print the table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sweep", type=Path, default=SWEEP)
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "terrain_scripted.json")
+    ap.add_argument("--out", type=Path, help="default: the file the report reads for the sweep")
     args = ap.parse_args()
+    args.sweep = args.sweep.resolve()
     with contextlib.chdir(ROOT.parent):  # the sweep file's paths are relative to the repository
         sweep = load_sweep(args.sweep, check_envs=False)
+        args.out = args.out or scripted_file(sweep.name)
         trials = {}
         print("| trial | forward m/s (worst episode) | power W |")
         print("|---|---:|---:|")

@@ -236,8 +236,8 @@ def test_a_terrain_policy_is_set_beside_its_starting_gait_on_its_episodes(
         json.dumps({"meta": meta, "trials": {trial.name: gait}}), encoding="utf-8"
     )
     monkeypatch.setattr(tasks, "RESULTS", tmp_path)
-    lines = tasks._terrain_learned(load("terrain", dest))
-    row = next(x for x in lines if x.startswith(f"| {trial.name} | "))
+    lines = tasks._terrain_learned([load("terrain", dest), None])
+    row = next(x for x in lines if x.startswith(f"| terrain | {trial.name} | "))
     ratio = trial.eval["forward_velocity"] / 0.004
     assert f"| {ratio:.2f}\u00d7 |" in row and f"| {fmt(0.004)} (0.010) |" in row
     # a gait that does not go forward gives no ratio (a ratio of two negatives reads as a gain)
@@ -245,5 +245,5 @@ def test_a_terrain_policy_is_set_beside_its_starting_gait_on_its_episodes(
     (tmp_path / "terrain_scripted.json").write_text(
         json.dumps({"meta": meta, "trials": {trial.name: gait}}), encoding="utf-8"
     )
-    row = next(x for x in tasks._terrain_learned(load("terrain", dest)) if trial.name in x)
+    row = next(x for x in tasks._terrain_learned([load("terrain", dest)]) if trial.name in x)
     assert "| n/a |" in row

@@ -24,6 +24,8 @@ SWEEP_FILES = {
     "goal": ROOT / "configs" / "sweeps" / "goal.yaml",
     "path": ROOT / "configs" / "sweeps" / "path.yaml",
     "terrain": ROOT / "configs" / "sweeps" / "terrain.yaml",
+    "terrain_slope": ROOT / "configs" / "sweeps" / "terrain_slope.yaml",
+    "terrain_tuned": ROOT / "configs" / "sweeps" / "terrain_tuned.yaml",
 }
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from benchmarks.report.common import LABEL, LEARN_BAR, RESULTS, X, fmt, read_json, rel, stats
 from benchmarks.report.data import SweepResult
-from benchmarks.report.learning import SEEDS_NEEDED, planned, speed
+from benchmarks.report.learning import SEEDS_NEEDED, config_label, planned, speed, start_label
 from benchmarks.report.scripted import scripted_by_family
 from benchmarks.report.transfer import kept
 
@@ -73,8 +73,13 @@ def _learning(families: SweepResult) -> list[str]:
                 better.append(text)
             else:
                 worse.append(text)
+        same = (
+            "config"
+            if config_label(families) == "one config for every action space"
+            else ("tuning effort")
+        )
         out.append(
-            "- **Shape actions against joint actions (same config, budget and seeds).** "
+            f"- **Shape actions against joint actions (same {same}, budget and seeds).** "
             + (f"Faster than joint space: {', '.join(better)}. " if better else "")
             + (f"**Slower than joint space: {', '.join(worse)}.** " if worse else "")
             + (f"Within the seed spread of joint space: {', '.join(unclear)}." if unclear else "")
@@ -106,8 +111,9 @@ def _scripted(scripted: SweepResult | None, families: SweepResult | None) -> lis
             parts.append(f"{LABEL[f]} {s['mean'] / ref:.2f}{X}")
     if not parts:
         return []
+    start = start_label(families) if families else "from SB3's start"
     return [
-        "- **Learned (from SB3's start) / tuned scripted gait, mean speed:** "
+        f"- **Learned ({start}) / tuned scripted gait, mean speed:** "
         + ", ".join(parts)
         + f". Below 1{X}, a constant gait of the same family that a short CMA-ES search found "
         "beats what PPO learned in the budget."
@@ -133,6 +139,49 @@ def _transfer(families: SweepResult | None) -> list[str]:
     return out
 
 
+def _tuning_budget(families: SweepResult) -> str:
+    """The ``snake tune`` studies behind the trials' tuned configs, from their records."""
+    studies, failed = [], []
+    for f in planned(families)[0]:
+        record = read_json(RESULTS / "tuned" / f"{f}.json")
+        if record:
+            states = [t.get("state") for t in record.get("trials") or []]
+            studies.append((sum(s in ("COMPLETE", "PRUNED") for s in states),
+                            record.get("timesteps_per_trial")))  # fmt: skip
+            if "FAIL" in states:
+                failed.append(f"{LABEL[f]} {states.count('FAIL')}")
+    if not studies:
+        return "`snake tune` studies whose records are not in `benchmarks/results/tuned/`"
+    text = " or ".join(
+        f"{n} finished trials of {steps} env steps" for n, steps in sorted(set(studies))
+    )
+    if failed:
+        text += "; trials that failed and were not counted: " + ", ".join(failed)
+    return f"one `snake tune` study per action space ({text}; `benchmarks/results/tuned/`)"
+
+
+def _fairness(families: SweepResult) -> str:
+    """What the trials share and what each action space was given (config, tuning, start)."""
+    cfg = families.done()[0].config
+    std = (cfg.get("algo_kwargs", {}).get("policy_kwargs") or {}).get("log_std_init")
+    start = start_label(families)
+    if config_label(families) == "one config for every action space":
+        base = families.sweep.get("base")
+        return (
+            f"- **Fairness.** One hyperparameter set for every action space (`{base}`'s "
+            f"{cfg.get('algo')} section, `log_std_init` {std}) {start}; not tuned for any "
+            "family and not re-tuned after seeing results (issue 12's `snake tune` is the tool "
+            "for that). Conclusions are about this budget, not asymptotic performance."
+        )
+    return (
+        "- **Fairness.** Each action space with its own PPO settings, found by "
+        f"{_tuning_budget(families)}: the same search for every action space, run before these "
+        f"trials and not re-run after seeing them; the policies start {start} (joint space has "
+        "none: SB3's initialisation). Conclusions are about this training budget and this "
+        "tuning effort, not asymptotic performance."
+    )
+
+
 def section(
     scripted: SweepResult | None, families: SweepResult | None, goal: SweepResult | None
 ) -> list[str]:
@@ -150,16 +199,7 @@ def section(
             + "."
         )
     if families is not None and families.done():
-        cfg = families.done()[0].config
-        std = (cfg.get("algo_kwargs", {}).get("policy_kwargs") or {}).get("log_std_init")
-        start = "SB3's initial policy" if cfg.get("init_action") is None else "a warm start"
-        base = families.sweep.get("base")
-        out.append(
-            f"- **Fairness.** One hyperparameter set for every action space (`{base}`'s "
-            f"{cfg.get('algo')} section, `log_std_init` {std}) from {start}; not tuned for "
-            "any family and not re-tuned after seeing results (issue 12's `snake tune` is the "
-            "tool for that). Conclusions are about this budget, not asymptotic performance."
-        )
+        out.append(_fairness(families))
     out += [
         "- **Physics.** Anisotropic Coulomb ground friction, 0.3 across the body and 0.03 "
         "along it at any heading (SnakeForward-v4's default, `friction_ratio` 10: like passive "

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 from benchmarks.report.common import (
@@ -12,10 +13,12 @@ from benchmarks.report.common import (
     fmt,
     fmt_stats,
     read_json,
+    rel,
     stats,
 )
 from benchmarks.report.data import SweepResult
 from benchmarks.report.learning import setup_line
+from snake_env.terrain import TERRAINS
 
 
 def _made(meta: Mapping[str, Any]) -> str:
@@ -96,62 +99,97 @@ def _terrain() -> list[str]:
     return out
 
 
-def _terrain_learned(sweep: SweepResult | None) -> list[str]:
-    """The terrain sweep: mean final speed per ground and family, seeds finished."""
-    if sweep is None:
-        return ["The terrain sweep (`configs/sweeps/terrain.yaml`) has not been collected yet.", ""]
-    by: dict[tuple[str, str], list[float]] = {}
-    for t in sweep.done():
-        ground = t.config["env_kwargs"].get("terrain", "flat")
-        by.setdefault((ground, t.family), []).append(t.result["forward_velocity"])
-    grounds = list((sweep.sweep.get("grid") or {}).get("env_kwargs.terrain") or [])
-    families = list(dict.fromkeys(t.family for t in sweep.trials if t.config))
-    steps = (sweep.sweep.get("overrides") or {}).get("total_timesteps")
-    start = (
-        "from each family's flat-tuned scripted gait"
-        if any(t.config.get("init_action") is not None for t in sweep.trials)
-        else "from SB3's start"
-    )
-    out = [
-        f"Learned (sweep `terrain`, {len(sweep.done())} of {len(sweep.trials)} trials finished; "
-        f"the default config's PPO {start}, {steps} steps, {sweep.sweep.get('episodes')} "
-        "evaluation episodes each): forward velocity, m/s, mean ± std over the finished seeds:",
-        "",
-        "| family | " + " | ".join(grounds) + " |",
-        "|---|" + "---:|" * len(grounds),
-    ]
-    for f in families:
+#: The learned-terrain sweeps section 8 merges into one table: ``terrain`` (rough, stairs,
+#: pegs), ``terrain_slope`` (its slope column) and ``terrain_tuned`` (sidewinding's tuned config).
+TERRAIN_SWEEPS = ("terrain", "terrain_slope", "terrain_tuned")
+
+
+def scripted_file(sweep_name: str) -> Path:
+    """Where ``benchmarks/terrain_scripted.py`` writes the starting gaits of a terrain sweep."""
+    suffix = "" if sweep_name == "terrain" else f"_{sweep_name.removeprefix('terrain_')}"
+    return RESULTS / f"terrain_scripted{suffix}.json"
+
+
+def _settings(sweep: SweepResult, family: str) -> str:
+    """The base config a terrain sweep's ``family`` trains with (its case's, else the sweep's)."""
+    for values in (sweep.sweep.get("grid") or {}).values():
+        for case in values:
+            if isinstance(case, Mapping) and case.get("env_kwargs.shape") == family:
+                if case.get("base"):
+                    return str(case["base"])
+    return str(sweep.sweep.get("base"))
+
+
+def _terrain_learned(sweeps: list[SweepResult | None]) -> list[str]:
+    """The terrain sweeps: mean final speed per ground, family and config, seeds finished."""
+    sweeps = [s for s in sweeps if s is not None]
+    if not sweeps:
+        return ["The terrain sweeps (`configs/sweeps/terrain*.yaml`) have not been collected.", ""]
+    by: dict[tuple[str, str, str], list[float]] = {}
+    rows: list[tuple[str, str]] = []
+    grounds: set[str] = set()
+    for sweep in sweeps:
+        grounds.update((sweep.sweep.get("grid") or {}).get("env_kwargs.terrain") or [])
+        for t in sweep.trials:
+            if t.config and (t.family, _settings(sweep, t.family)) not in rows:
+                rows.append((t.family, _settings(sweep, t.family)))
+        for t in sweep.done():
+            ground = t.config["env_kwargs"].get("terrain", "flat")
+            key = (ground, t.family, _settings(sweep, t.family))
+            by.setdefault(key, []).append(t.result["forward_velocity"])
+    order = [g for g in TERRAINS if g in grounds]
+    out = ["Learned, PPO from each family's flat-tuned scripted gait:", ""]
+    for sweep in sweeps:
+        steps = (sweep.sweep.get("overrides") or {}).get("total_timesteps")
         out.append(
-            f"| {LABEL.get(f, f)} | "
-            + " | ".join(fmt_stats(stats(by.get((g, f), []))) for g in grounds)
+            f"- sweep `{sweep.name}` (`configs/sweeps/{sweep.name}.yaml`): "
+            f"{len(sweep.done())} of {len(sweep.trials)} trials finished, "
+            f"{steps} steps, {sweep.sweep.get('episodes')} "
+            "evaluation episodes each;"
+        )
+    out += [
+        "",
+        "Forward velocity, m/s, mean ± std over the finished seeds:",
+        "",
+        "| family | PPO settings | " + " | ".join(order) + " |",
+        "|---|---|" + "---:|" * len(order),
+    ]
+    for family, base in rows:
+        out.append(
+            f"| {LABEL.get(family, family)} | `{base}` | "
+            + " | ".join(fmt_stats(stats(by.get((g, family, base), []))) for g in order)
             + " |"
         )
     out.append("")
-    gaits = read_json(RESULTS / "terrain_scripted.json")
-    if gaits is None or not sweep.done():
+    pairs = []
+    for sweep in sweeps:
+        gaits = read_json(scripted_file(sweep.name))
+        for t in sorted(sweep.done(), key=lambda t: t.name):
+            g = ((gaits or {}).get("trials") or {}).get(t.name)
+            if g is not None:
+                pairs.append((sweep.name, t, g, gaits["meta"]))
+    if not pairs:
         return out
+    made = sorted({_made(meta) for *_, meta in pairs})
+    files = sorted({f"`{rel(scripted_file(name))}`" for name, *_ in pairs})
     out += [
         "Each finished policy against the gait it started from, run as a constant action on the "
-        "same evaluation episodes (`benchmarks/terrain_scripted.py`, "
-        f"`benchmarks/results/terrain_scripted.json`, {_made(gaits['meta'])}): forward "
-        "velocity, "
-        "m/s (worst episode), and the horizontal speed in any direction:",
+        f"same evaluation episodes (`benchmarks/terrain_scripted.py`, {', '.join(files)}; "
+        f"{'; '.join(made)}): forward velocity, m/s (worst episode), and the horizontal speed in "
+        "any direction:",
         "",
-        "| trial | policy | its starting gait | policy / gait (gait > 0) "
+        "| sweep | trial | policy | its starting gait | policy / gait (gait > 0) "
         "| policy's horizontal speed | gait's horizontal speed |",
-        "|---|---:|---:|---:|---:|---:|",
+        "|---|---|---:|---:|---:|---:|---:|",
     ]
-    for t in sorted(sweep.done(), key=lambda t: t.name):
-        g = (gaits.get("trials") or {}).get(t.name)
+    for name, t, g, _ in pairs:
         r = t.result
-        if g is None:
-            continue
         worst_p, worst_g = min(episode_velocities(r)), min(episode_velocities(g))
         # a ratio to a gait that does not go forward says nothing
         ratio = r["forward_velocity"] / g["forward_velocity"] if g["forward_velocity"] > 0 else None
         ratio_text = "n/a" if ratio is None else f"{ratio:.2f}\u00d7"
         out.append(
-            f"| {t.name} | {fmt(r['forward_velocity'])} ({fmt(worst_p)}) "
+            f"| {name} | {t.name} | {fmt(r['forward_velocity'])} ({fmt(worst_p)}) "
             f"| {fmt(g['forward_velocity'])} ({fmt(worst_g)}) | {ratio_text} "
             f"| {fmt((r.get('metrics') or {}).get('horizontal_speed'))} "
             f"| {fmt((g.get('metrics') or {}).get('horizontal_speed'))} |"
@@ -195,13 +233,16 @@ def _pole() -> list[str]:
     return out
 
 
-def section(path: SweepResult | None = None, terrain: SweepResult | None = None) -> list[str]:
-    """Section 8 of the report (``path``, ``terrain``: the collected path and terrain sweeps)."""
+def section(
+    path: SweepResult | None = None, terrain: list[SweepResult | None] | None = None
+) -> list[str]:
+    """Section 8 of the report (``path``: the collected path sweep; ``terrain``: the collected
+    sweeps of :data:`TERRAIN_SWEEPS`, ``None`` for one not collected)."""
     return [
         "## 8. Other tasks and terrain (issue 13)",
         "",
         *_path(path),
         *_terrain(),
-        *_terrain_learned(terrain),
+        *_terrain_learned(terrain or []),
         *_pole(),
     ]
