@@ -120,6 +120,14 @@ def _settings(sweep: SweepResult, family: str) -> str:
     return str(sweep.sweep.get("base"))
 
 
+def _ground(config: Mapping[str, Any]) -> str:
+    """A trial's ground: its terrain and the terrain kwargs it sets (``slope (angle 5)``)."""
+    kwargs = config.get("env_kwargs") or {}
+    extra = ", ".join(f"{k} {v}" for k, v in (kwargs.get("terrain_kwargs") or {}).items())
+    name = str(kwargs.get("terrain", "flat"))
+    return f"{name} ({extra})" if extra else name
+
+
 def _terrain_learned(sweeps: list[SweepResult | None]) -> list[str]:
     """The terrain sweeps: mean final speed per ground, family and config, seeds finished."""
     sweeps = [s for s in sweeps if s is not None]
@@ -129,15 +137,15 @@ def _terrain_learned(sweeps: list[SweepResult | None]) -> list[str]:
     rows: list[tuple[str, str]] = []
     grounds: set[str] = set()
     for sweep in sweeps:
-        grounds.update((sweep.sweep.get("grid") or {}).get("env_kwargs.terrain") or [])
         for t in sweep.trials:
-            if t.config and (t.family, _settings(sweep, t.family)) not in rows:
-                rows.append((t.family, _settings(sweep, t.family)))
+            if t.config:
+                grounds.add(_ground(t.config))
+                if (t.family, _settings(sweep, t.family)) not in rows:
+                    rows.append((t.family, _settings(sweep, t.family)))
         for t in sweep.done():
-            ground = t.config["env_kwargs"].get("terrain", "flat")
-            key = (ground, t.family, _settings(sweep, t.family))
+            key = (_ground(t.config), t.family, _settings(sweep, t.family))
             by.setdefault(key, []).append(t.result["forward_velocity"])
-    order = [g for g in TERRAINS if g in grounds]
+    order = sorted(grounds, key=lambda g: (TERRAINS.index(g.split(" ")[0]), g))
     out = ["Learned, PPO from each family's flat-tuned scripted gait:", ""]
     for sweep in sweeps:
         steps = (sweep.sweep.get("overrides") or {}).get("total_timesteps")

@@ -6,7 +6,11 @@
 name: terrain_tuned
 grid:
   seed: [0, 1, 2]
-  env_kwargs.terrain: [rough, slope, stairs, pegs]
+  ground:  # the grounds of terrain.yaml and terrain_slope.yaml
+    - env_kwargs.terrain: rough
+    - {env_kwargs.terrain: slope, env_kwargs.terrain_kwargs: {angle: 5}}
+    - env_kwargs.terrain: stairs
+    - env_kwargs.terrain: pegs
   family:
     - env_kwargs.shape: sidewinding
       base: configs/tuned/sidewinding.yaml
