@@ -97,7 +97,9 @@ class SnakeEnv(gym.Env, EzPickle):
       success_bonus`` when the head is within ``success_radius`` of the goal, and
       ``reward_energy``; terminates on success.
 
-    ``info`` also has ``forward_velocity`` (m/s), ``body_lengths_per_s``, ``power`` (W),
+    ``info`` also has ``forward_velocity`` (m/s), ``body_lengths_per_s``,
+    ``lateral_velocity`` (the COM's travel across the heading over the step / dt, m/s, to the
+    left; with ``forward_velocity`` it gives the episode's net travel), ``power`` (W),
     ``cost_of_transport`` (``power / (m g |v|)``, ``inf`` when the snake does not move),
     ``horizontal_speed`` (the COM's horizontal travel over the step / dt, m/s),
     ``slip_ratio`` (``horizontal_speed / wave_speed``, with ``wave_speed`` the body-wave speed
@@ -567,6 +569,7 @@ class SnakeEnv(gym.Env, EzPickle):
             **terms,
             "forward_velocity": v,
             "body_lengths_per_s": v / self.body_length,
+            "lateral_velocity": self.task.lateral_velocity(state),
             "power": power,
             "horizontal_speed": speed,
             "cost_of_transport": cost_of_transport(power, self.robot.mass, v),

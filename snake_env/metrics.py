@@ -19,7 +19,10 @@ The env reports per-step values in ``info``; tools (``snake evaluate``, ``snake 
 - **Net travel** (:func:`net_travel`): the COM's horizontal start-to-end displacement over the
   episode's duration (m/s), and its signed angle from the task's heading (deg, counter-clockwise
   positive). Unlike the forward velocity it counts travel in any direction, which is what a
-  gait that goes sideways (sidewinding, rolling) or turns makes.
+  gait that goes sideways (sidewinding, rolling) or turns makes. Per episode (``net_speed``,
+  ``net_body_lengths_per_s``, ``travel_angle_deg``) from the means of the env's
+  ``forward_velocity`` and ``lateral_velocity``: each step's value is its COM displacement along
+  (across) the heading / dt, so their means are the episode's displacement over its duration.
 - **Episode maxima**: for the keys in :data:`MAX_KEYS` (``lateral_error`` of the path task)
   the episode also reports ``<key>_max``, the largest step value.
 - **Completion time** (``completion_time``, s): for a task that reports ``is_success``, the
@@ -101,12 +104,15 @@ def step_means(steps: Mapping[str, list[float]]) -> dict[str, float]:
     return out
 
 
-def episode_metrics(steps: Mapping[str, list[float]], mass: float | None) -> dict[str, float]:
-    """Step means, with the cost of transport and the slip ratio as ratios of episode means.
+def episode_metrics(
+    steps: Mapping[str, list[float]], mass: float | None, body_length: float | None = None
+) -> dict[str, float]:
+    """Step means; the cost of transport, slip ratio and net travel from the episode means.
 
     Args:
         steps: per-step values of each ``info`` key (booleans as 0/1).
         mass: the robot's mass (kg); without it the cost of transport stays the step mean.
+        body_length: the snake's length (m), for ``net_body_lengths_per_s``.
     """
     metrics = step_means(steps)
     for key in MAX_KEYS:
@@ -117,6 +123,11 @@ def episode_metrics(steps: Mapping[str, list[float]], mass: float | None) -> dic
             )
     if "wave_speed" in metrics and "horizontal_speed" in metrics:
         metrics["slip_ratio"] = slip_ratio(metrics["horizontal_speed"], metrics["wave_speed"])
+    if "forward_velocity" in metrics and "lateral_velocity" in metrics:
+        along = (metrics["forward_velocity"], metrics["lateral_velocity"])
+        metrics.update(net_travel(along, 1.0, (1.0, 0.0)))  # per second, in the heading frame
+        if body_length:
+            metrics["net_body_lengths_per_s"] = metrics["net_speed"] / body_length
     if mass is not None and "power" in metrics and "forward_velocity" in metrics:
         metrics["cost_of_transport"] = cost_of_transport(
             metrics["power"], mass, metrics["forward_velocity"]
@@ -165,8 +176,10 @@ def rollout(
         if terminated or truncated:
             break
     base = getattr(env, "unwrapped", env)
-    mass = getattr(getattr(base, "robot", None), "mass", None)
-    metrics = episode_metrics(steps, mass)
+    robot = getattr(base, "robot", None)
+    metrics = episode_metrics(
+        steps, getattr(robot, "mass", None), getattr(robot, "body_length", None)
+    )
     if success is not None:
         dt = float(getattr(base, "dt", math.nan))
         metrics["completion_time"] = length * dt if success else math.nan

@@ -114,6 +114,16 @@ class Task:
         """
         return float(state.step_velocity @ self.heading)
 
+    def lateral_velocity(self, state: SnakeState) -> float:
+        """Centre-of-mass travel across the episode's heading per second (m/s, to the left).
+
+        The COM displacement over the control step along the heading turned 90 deg
+        counter-clockwise / dt. With :meth:`forward_velocity` it gives an episode's net travel
+        in any direction (:func:`snake_env.metrics.episode_metrics`).
+        """
+        left = np.array([-self.heading[1], self.heading[0], 0.0])
+        return float(state.step_velocity @ left)
+
     def reward(self, state: SnakeState) -> tuple[float, dict]:
         """Reward and its terms (each term is also reported in ``info``)."""
         raise NotImplementedError

@@ -12,6 +12,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 import snake_env
 from snake_env.curves import IntegratedCurve
 from snake_env.env import RESET_CLEARANCE
+from snake_env.metrics import episode_metrics
 
 IDS = [f"snake_env:{i}" for i in snake_env.ENV_IDS]
 
@@ -431,4 +432,11 @@ def test_speeds_are_the_distance_travelled_per_second(shape):
     assert all(i["horizontal_speed"] >= abs(i["forward_velocity"]) - 1e-12 for i in infos)
     assert sum(i["horizontal_speed"] for i in infos) * snake.dt >= np.hypot(*moved[:2]) - 1e-9
     assert duration == pytest.approx(3.0)
+    # the lateral velocity is the rest of the displacement: the episode's net travel
+    h = snake.task.heading
+    lateral = sum(i["lateral_velocity"] for i in infos) * snake.dt
+    assert lateral == pytest.approx(float(moved[1] * h[0] - moved[0] * h[1]), abs=1e-9)
+    steps = {k: [i[k] for i in infos] for k in ("forward_velocity", "lateral_velocity")}
+    net = episode_metrics(steps, mass=None)
+    assert net["net_speed"] == pytest.approx(np.hypot(*moved[:2]) / duration, abs=1e-9)
     env.close()

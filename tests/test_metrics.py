@@ -62,6 +62,19 @@ def test_episode_slip_and_cost_of_transport_are_ratios_of_episode_means():
     assert still["cost_of_transport"] == math.inf
 
 
+def test_episode_net_travel_comes_from_the_mean_forward_and_lateral_velocities():
+    # 2 steps: 0.3 m/s ahead then 0.4 m/s to the left -> displacement (0.3, 0.4) dt over 2 dt
+    steps = {"forward_velocity": [0.3, 0.0], "lateral_velocity": [0.0, 0.4]}
+    m = episode_metrics(steps, mass=None, body_length=0.5)
+    assert m["net_speed"] == pytest.approx(0.25)
+    assert m["net_body_lengths_per_s"] == pytest.approx(0.5)
+    assert m["travel_angle_deg"] == pytest.approx(math.degrees(math.atan2(0.4, 0.3)))
+    right = episode_metrics({"forward_velocity": [0.0], "lateral_velocity": [-1.0]}, mass=None)
+    assert right["travel_angle_deg"] == pytest.approx(-90.0)
+    assert "net_body_lengths_per_s" not in right  # no body length given
+    assert "net_speed" not in episode_metrics({"forward_velocity": [1.0]}, mass=None)
+
+
 def test_rollout_is_the_step_means_of_info_and_calls_its_hooks():
     env = gym.make("snake_env:SnakeForward-v4", n_segments=4, max_episode_steps=12)
     action = np.full(env.action_space.shape, 0.3, dtype=np.float32)
