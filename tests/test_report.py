@@ -247,3 +247,22 @@ def test_a_terrain_policy_is_set_beside_its_starting_gait_on_its_episodes(
     )
     row = next(x for x in tasks._terrain_learned([load("terrain", dest)]) if trial.name in x)
     assert "| n/a |" in row
+
+
+def test_learned_net_travel_reruns_a_committed_trial_on_its_episodes(committed, monkeypatch):
+    """``benchmarks/learned_net_travel.py``: the re-run gives the committed speed along the
+    heading, and each episode's net travel in any direction is at least its travel along it."""
+    bench = Path(__file__).resolve().parents[1] / "benchmarks"
+    monkeypatch.syspath_prepend(str(bench))
+    from learned_net_travel import _trial
+
+    _, dest, _ = committed
+    t = load("families_tuned", dest).done()[0]
+    r = _trial(t.folder, 2)
+    assert (
+        r["body_lengths_per_s"] == r["committed_body_lengths_per_s"] == t.eval["body_lengths_per_s"]
+    )
+    along = [e["metrics"]["body_lengths_per_s"] for e in t.eval["per_episode"]]
+    assert r["net_body_lengths_per_s"] >= sum(abs(a) for a in along) / len(along) - 1e-9
+    assert len(r["travel_angle_deg"]) == 2
+    assert all(-180.0 < a <= 180.0 for a in r["travel_angle_deg"])
