@@ -266,3 +266,23 @@ def test_learned_net_travel_reruns_a_committed_trial_on_its_episodes(committed, 
     assert r["net_body_lengths_per_s"] >= sum(abs(a) for a in along) / len(along) - 1e-9
     assert len(r["travel_angle_deg"]) == 2
     assert all(-180.0 < a <= 180.0 for a in r["travel_angle_deg"])
+
+
+def test_the_per_seed_table_says_how_far_a_rerun_reproduced_it(committed):
+    """Section 3: with a re-run of the sweep's policies, the text counts the rows it gives to the
+    last digit and names the largest difference; without one it claims nothing."""
+    from benchmarks.report.learning import _reproduced
+
+    _, dest, _ = committed
+    fam = load("families_tuned", dest)
+    a, b = fam.done()[:2]
+    meta = {"sweep": fam.name, "date": "2026-12-17T20:00:00", "commit": "abc"}
+    trials = {
+        a.name: {"body_lengths_per_s": a.result["body_lengths_per_s"]},
+        b.name: {"body_lengths_per_s": b.result["body_lengths_per_s"] + 0.25},
+    }
+    (text,) = _reproduced(fam, {"meta": meta, "trials": trials})
+    assert "1 of 2 policies give their row to the last digit" in text
+    assert f"differ by up to {fmt(0.25)} BL/s ({b.name})" in text
+    (plain,) = _reproduced(fam, None)
+    assert "Re-run" not in plain and "last digit" not in plain

@@ -12,13 +12,37 @@ from benchmarks.report.transfer import kept
 #: default physics and on a finer timestep (``--physics-hz 480``).
 ROLLING_FREQUENCY = RESULTS / "rolling_frequency.json"
 ROLLING_FREQUENCY_FINE = RESULTS / "rolling_frequency_480hz.json"
+#: The learning sweep's policies re-run for their net travel (``benchmarks/learned_net_travel.py``).
+NET_TRAVEL = RESULTS / "learned_net_travel.json"
+
+
+def _net_travel(families: SweepResult, missed: list[str]) -> list[str]:
+    """Item 3 measured along each policy's own direction of travel, for the families that miss
+    the bar along the heading."""
+    data = read_json(NET_TRAVEL)
+    if not data or data["meta"].get("sweep") != families.name or not missed:
+        return []
+    parts = []
+    for f in missed:
+        s = (data.get("families") or {}).get(f)
+        if s:
+            at_bar = f"{s['seeds_at_bar']} of {s['n']} seeds at the bar"
+            parts.append(f"{LABEL[f]} {fmt(s['mean'])} BL/s ({at_bar})")
+    if not parts:
+        return []
+    meta = data["meta"]
+    return [
+        "- **Along their own direction of travel** (the net travel in any direction, start to end "
+        f"over the duration; `{rel(NET_TRAVEL)}`, {str(meta.get('date'))[:10]}, "
+        f"{meta.get('commit')}): " + ", ".join(parts) + "."
+    ]
 
 
 def _learning(families: SweepResult) -> list[str]:
     names, seeds = planned(families)
     by = families.by_family()
     out = []
-    met, failed, open_ = [], [], []
+    met, failed, open_, missed = [], [], [], []
     for f in names:
         trials = by.get(f, [])
         ok = sum((speed(t) or 0) >= LEARN_BAR for t in trials)
@@ -31,6 +55,7 @@ def _learning(families: SweepResult) -> list[str]:
             met.append(text)
         elif ok + len(seeds) - len(trials) < SEEDS_NEEDED:
             failed.append(text)
+            missed += [f] if f != "joint" else []
         else:
             open_.append(text)
     out.append(
@@ -40,6 +65,7 @@ def _learning(families: SweepResult) -> list[str]:
         + (f"**Not met: {', '.join(failed)}.** " if failed else "")
         + (f"Still open (seeds to run): {', '.join(open_)}." if open_ else "")
     )
+    out += _net_travel(families, missed)
     coarse, fine = read_json(ROLLING_FREQUENCY), read_json(ROLLING_FREQUENCY_FINE)
     if "rolling" in names and coarse and fine:
         along = max(coarse["rows"], key=lambda r: r["body_lengths_per_s"])

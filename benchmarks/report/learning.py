@@ -16,6 +16,7 @@ from benchmarks.report.common import (
     FAMILIES,
     LABEL,
     LEARN_BAR,
+    RESULTS,
     fmt,
     fmt_stats,
     minutes,
@@ -116,6 +117,53 @@ def _gif_table(fig_dir: Path) -> list[str]:
     return out
 
 
+def _reproduced(families: SweepResult, rerun: dict | None) -> list[str]:
+    """What the per-seed table is, and how far a later re-run of its policies reproduced it."""
+    text = (
+        "Per seed (every policy is committed: `snake evaluate FOLDER --episodes 10` runs its "
+        "evaluation again; s.e. = standard error of the mean forward velocity over the episodes)."
+    )
+    if rerun is None:
+        return [text]
+    same, diffs = 0, []
+    for t in families.done():
+        again = (rerun.get("trials") or {}).get(t.name)
+        if again is None:
+            continue
+        if again["body_lengths_per_s"] == t.result["body_lengths_per_s"]:
+            same += 1
+        else:
+            diffs.append((abs(again["body_lengths_per_s"] - t.result["body_lengths_per_s"]), t))
+    meta = rerun["meta"]
+    text += (
+        f" Re-run by `benchmarks/learned_net_travel.py` ({str(meta.get('date'))[:10]}, "
+        f"{meta.get('commit')}, `benchmarks/results/learned_net_travel.json`), which also "
+        "measures each policy's net travel in any direction (start to end over the duration; "
+        "angle from the heading, counter-clockwise positive): "
+        f"{same} of {same + len(diffs)} policies give their row to the last digit."
+    )
+    if diffs:
+        worst = max(diffs, key=lambda d: d[0])
+
+        def when(trials: list[TrialResult]) -> str:
+            dates = sorted(str((t.result.get("provenance") or {}).get("date", "?")) for t in trials)
+            return f"{dates[0][:16]} to {dates[-1][:16]} UTC"
+
+        differing = {d[1].name for d in diffs}
+        same_trials = [
+            t for t in families.done() if t.name not in differing and t.name in rerun["trials"]
+        ]
+        text += (
+            f" The other {len(diffs)} differ by up to {fmt(worst[0])} BL/s ({worst[1].name}); "
+            f"they were evaluated from {when([d[1] for d in diffs])}"
+            + (f", the identical ones from {when(same_trials)}" if same_trials else "")
+            + ". Repeated runs on one machine agree to the last digit; the likely cause is "
+            "another CPU's floating point (the compiled kernels are built for the host CPU), "
+            "which the contact dynamics amplify."
+        )
+    return [text]
+
+
 def setup_line(sweep: SweepResult) -> str:
     """What the sweep ran: base config, overrides, evaluation episodes."""
     s = sweep.sweep
@@ -196,14 +244,16 @@ def section(
     if not by_family:
         return [*out, "", "No trial has finished yet.", ""]
     out += ["", *_gif_table(fig_dir)]
+    rerun = read_json(RESULTS / "learned_net_travel.json")
+    if rerun is None or rerun["meta"].get("sweep") != families.name:
+        rerun = None
+    runs = (rerun or {}).get("trials") or {}
+    out += ["", *_reproduced(families, rerun), ""]
     out += [
-        "",
-        "Per seed (every policy is committed: `snake evaluate FOLDER --episodes 10` reproduces "
-        "its row; s.e. = standard error of the mean forward velocity over the episodes):",
-        "",
         "| trial | return | speed (BL/s) | speed (m/s) | s.e. (m/s) | worst episode (m/s) "
-        "| power (W) | slip ratio | training wall time | policy folder |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|",
+        "| power (W) | slip ratio | training wall time | policy folder |"
+        + (" re-run: speed (BL/s) | re-run: net travel (BL/s, angle) |" if rerun else ""),
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|" + ("---:|---:|" if rerun else ""),
     ]
     for family in names:
         for t in by_family.get(family, []):
@@ -211,11 +261,20 @@ def section(
             per_ep = [e["metrics"].get("forward_velocity") for e in r.get("per_episode") or []]
             se = stats(per_ep)
             se_val = se["std"] / max(se["n"] - 1, 1) ** 0.5 if se else None
+            again = runs.get(t.name)
+            extra = ""
+            if rerun:
+                extra = (
+                    f" {fmt(again['body_lengths_per_s'])} | {fmt(again['net_body_lengths_per_s'])}"
+                    f" ({sum(again['travel_angle_deg']) / len(again['travel_angle_deg']):+.0f}°) |"
+                    if again
+                    else " not run | not run |"
+                )
             out.append(
                 f"| {t.name} | {fmt(r['mean_return'])} | {fmt(r['body_lengths_per_s'])} "
                 f"| {fmt(r['forward_velocity'])} | {fmt(se_val)} | {fmt(se and se['min'])} "
                 f"| {fmt(r['power'])} | {fmt(r.get('slip_ratio'))} "
-                f"| {minutes(t.state.get('wall_time_s'))} | `{rel(t.folder)}` |"
+                f"| {minutes(t.state.get('wall_time_s'))} | `{rel(t.folder)}` |" + extra
             )
     out.append("")
     pending = [t.name for t in families.trials if not t.done]
