@@ -214,6 +214,10 @@ class SnakeEnv(gym.Env, EzPickle):
       velocity. ``rolling``'s roll frequency is bounded by +-1.5 Hz (v3: +-1 Hz, below its
       fastest constant gaits, ``benchmarks/rolling_limit.py``). Spaces are unchanged (a
       rolling action now means 1.5x the frequency); v3 ids are no longer registered.
+      Later additions that leave the dynamics, spaces and rewards as they are (so the id
+      stays v4): the ``friction_velocity`` kwarg (default ``"predicted"``, v4's law) and
+      ``info["lateral_velocity"]`` (2026-12-17), from which tools take an episode's net
+      travel.
     - v3 (2026-12-16): ground friction is the env's anisotropic Coulomb law (``friction=
       "coulomb"``; see "Physics"), the same in every direction, instead of PyBullet's, whose
       friction depended on the heading relative to the world axes (one reset seed of the
