@@ -183,8 +183,8 @@ def _terrain_learned(sweeps: list[SweepResult | None]) -> list[str]:
     out += [
         "Each finished policy against the gait it started from, run as a constant action on the "
         f"same evaluation episodes (`benchmarks/terrain_scripted.py`, {', '.join(files)}; "
-        f"{'; '.join(made)}): forward velocity, m/s (worst episode), and the horizontal speed in "
-        "any direction:",
+        f"{'; '.join(made)}): forward velocity, m/s (worst episode), and the horizontal speed "
+        "(`info` `horizontal_speed`: the COM's path length per second, whatever its direction):",
         "",
         "| sweep | trial | policy | its starting gait | policy / gait (gait > 0) "
         "| policy's horizontal speed | gait's horizontal speed |",
