@@ -32,6 +32,10 @@ HEADLINE_METRICS: tuple[str, ...] = (
 
 #: Task metrics shown after the headline ones when the episodes have them (per-episode values
 #: averaged over episodes: ``lateral_error_max`` is the mean of the episodes' maxima).
+#: Printed by ``snake evaluate`` after the headline: the episode's net travel in any direction
+#: (:mod:`snake_env.metrics`), which a sideways gait needs.
+TRAVEL_METRICS: tuple[str, ...] = ("net_speed", "net_body_lengths_per_s", "travel_angle_deg")
+
 TASK_METRICS: tuple[str, ...] = (
     "distance_to_goal",
     "path_progress",

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.episodes import HEADLINE_METRICS, TASK_METRICS
+from agents.episodes import HEADLINE_METRICS, TASK_METRICS, TRAVEL_METRICS
 
 
 def json_ready(value: Any) -> Any:
@@ -57,7 +57,7 @@ def format_table(result: Mapping[str, Any], title: str) -> str:
     for key in HEADLINE_METRICS:
         std = result.get("metrics_std", {}).get(key)
         rows.append((key, fmt(result.get(key)), fmt(std) if key in result["metrics"] else ""))
-    for key in (k for k in TASK_METRICS if k in result["metrics"]):
+    for key in (k for k in (*TRAVEL_METRICS, *TASK_METRICS) if k in result["metrics"]):
         std = result.get("metrics_std", {}).get(key)
         rows.append((key, fmt(result["metrics"][key]), fmt(std)))
     if result.get("success_rate") is not None:

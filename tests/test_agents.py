@@ -320,7 +320,10 @@ def test_evaluate_writes_json_with_the_schema(trained_run, tmp_path, capsys):
     assert run_cli("evaluate", trained_run, "--episodes", "2", "--json", out) == 0
     printed = capsys.readouterr().out
     assert "forward_velocity" in printed and "return" in printed
+    assert "net_body_lengths_per_s" in printed and "travel_angle_deg" in printed
     data = json.loads(out.read_text())
+    net = data["metrics"]["net_body_lengths_per_s"]
+    assert net >= abs(data["body_lengths_per_s"]) - 1e-9  # travel in any direction >= along
     assert EVAL_KEYS <= set(data)
     assert data["episodes"] == 2 and len(data["returns"]) == 2
     assert data["episode_lengths"] == [EPISODE_STEPS, EPISODE_STEPS]
