@@ -1,0 +1,55 @@
+env_id: snake_env:SnakeForward-v4
+env_kwargs:
+  shape: sidewinding
+  n_segments: 8
+  terrain: stairs
+algo: PPO
+policy: MlpPolicy
+algo_kwargs:
+  n_steps: 512
+  batch_size: 128
+  n_epochs: 10
+  learning_rate: 0.001
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 1.0e-08
+  policy_kwargs:
+    net_arch:
+      pi:
+      - 64
+      - 64
+      vf:
+      - 64
+      - 64
+    activation_fn: tanh
+    log_std_init: -3.0
+n_envs: 2
+vec_env: dummy
+total_timesteps: 65536
+seed: 2
+critic_warmup: 0
+eval_freq: 16384
+eval_episodes: 3
+checkpoint_freq: 16384
+normalize:
+  norm_obs: true
+  norm_reward: true
+  clip_obs: 10.0
+device: cpu
+torch_threads: 1
+baseline:
+  budget: 128
+  popsize: 8
+  sigma0: 0.5
+  episode_steps: 200
+  episodes_per_candidate: 2
+  eval_episodes: 10
+  n_workers: 2
+  x0: family
+init_action:
+- -0.9988422393798828
+- 0.07229720801115036
+- -0.012884480878710747
+- -0.8307738900184631
+- -0.8223575949668884
