@@ -117,8 +117,31 @@ def _frame(env: gym.Env) -> np.ndarray:
     return frame
 
 
+def cpu_name() -> str:
+    """The CPU a result was computed on: its model name and LLVM's name for it.
+
+    LLVM's name (``znver3``) is what numba compiles the kernels for. Floating point, and so a
+    rollout of the contact dynamics, can differ between CPUs, so a result that does not repeat
+    on another machine can be told from a code change.
+    """
+    model = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text(encoding="utf-8").splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    try:
+        import llvmlite.binding as llvm
+
+        return f"{model} ({llvm.get_host_cpu_name()})"
+    except (ImportError, RuntimeError, OSError):
+        return model
+
+
 def provenance() -> dict[str, Any]:
-    """What made a result: date (UTC), snake_env's commit (``git``, if a checkout) and version."""
+    """What made a result: date (UTC), commit (``git``, if a checkout), version and CPU."""
     import datetime as dt
     import subprocess
     from importlib.metadata import PackageNotFoundError, version
@@ -139,7 +162,7 @@ def provenance() -> dict[str, Any]:
     except PackageNotFoundError:
         pkg = "unknown"
     now = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
-    return {"date": now, "commit": commit, "snake_env": pkg}
+    return {"date": now, "commit": commit, "snake_env": pkg, "cpu": cpu_name()}
 
 
 def summarize(

@@ -42,6 +42,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
+from agents.episodes import cpu_name
 from snake_env.env import SnakeEnv
 from snake_env.metrics import net_travel
 
@@ -198,12 +199,13 @@ def commit() -> str:
 
 
 def run_meta(**fields: object) -> dict[str, object]:
-    """What made a benchmark result: commit, UTC date, Python, machine, then ``fields``."""
+    """What made a benchmark result: commit, UTC date, Python, machine, CPU, then ``fields``."""
     return {
         "commit": commit(),
         "date": datetime.now(UTC).isoformat(timespec="seconds"),
         "python": platform.python_version(),
         "machine": platform.machine(),
+        "cpu": cpu_name(),
         **fields,
     }
 

@@ -562,6 +562,7 @@ def test_baseline_from_a_tuned_file_reevaluates_without_searching(tmp_path, caps
     assert b["returns"] == a["returns"]  # the same gait on the same seeds
     assert b["tuned_action"] == a["tuned_action"] and b["search_time_s"] == 0.0
     assert b["provenance"]["commit"] and b["tuned_provenance"] == a["provenance"]
+    assert b["provenance"]["cpu"] and b["provenance"]["cpu"] != "unknown"  # the machine's CPU
     # a gait tuned for another family is refused in one line
     other = write_config(
         tmp_path / "o.yaml", tiny_config(env_kwargs={"shape": "rolling", "n_segments": 3})
