@@ -8,6 +8,7 @@ true, or ``None`` for tasks that report no success.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -30,12 +31,12 @@ HEADLINE_METRICS: tuple[str, ...] = (
 )
 
 
-#: Task metrics shown after the headline ones when the episodes have them (per-episode values
-#: averaged over episodes: ``lateral_error_max`` is the mean of the episodes' maxima).
 #: Printed by ``snake evaluate`` after the headline: the episode's net travel in any direction
 #: (:mod:`snake_env.metrics`), which a sideways gait needs.
 TRAVEL_METRICS: tuple[str, ...] = ("net_speed", "net_body_lengths_per_s", "travel_angle_deg")
 
+#: Task metrics shown after the headline ones when the episodes have them (per-episode values
+#: averaged over episodes: ``lateral_error_max`` is the mean of the episodes' maxima).
 TASK_METRICS: tuple[str, ...] = (
     "distance_to_goal",
     "path_progress",
@@ -117,6 +118,7 @@ def _frame(env: gym.Env) -> np.ndarray:
     return frame
 
 
+@functools.cache
 def cpu_name() -> str:
     """The CPU a result was computed on: its model name and LLVM's name for it.
 

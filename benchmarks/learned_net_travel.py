@@ -15,7 +15,6 @@ in body lengths/s, and its angle from the heading (:func:`snake_env.metrics.epis
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -27,21 +26,20 @@ from physics_convergence import ROOT, run_meta  # a sibling script
 
 from agents.evaluate import evaluate_run
 from agents.formatting import write_json
-from benchmarks.report.data import load
+from benchmarks.report.data import TrialResult, load
 
 #: Issue 11 item 3's bar (body lengths/s).
 BAR = 0.3
 
 
-def _trial(folder: Path, episodes: int) -> dict:
+def _trial(t: TrialResult, episodes: int) -> dict:
     """The trial's policy on its evaluation episodes: along the heading and net, per episode."""
-    result = evaluate_run(folder, episodes=episodes)
+    result = evaluate_run(t.folder, episodes=episodes)
     per = [e["metrics"] for e in result["per_episode"]]
-    committed = json.loads((folder / "eval.json").read_text(encoding="utf-8"))
     return {
         "body_lengths_per_s": result["body_lengths_per_s"],
-        "committed_body_lengths_per_s": committed["body_lengths_per_s"],
-        "net_body_lengths_per_s": float(np.mean([m["net_body_lengths_per_s"] for m in per])),
+        "committed_body_lengths_per_s": t.eval["body_lengths_per_s"],
+        "net_body_lengths_per_s": result["metrics"]["net_body_lengths_per_s"],
         "net_body_lengths_per_s_min": float(min(m["net_body_lengths_per_s"] for m in per)),
         "travel_angle_deg": [float(m["travel_angle_deg"]) for m in per],
         "first_seed": result["first_seed"],
@@ -66,7 +64,7 @@ def main() -> None:
     for t in sorted(sweep.done(), key=lambda t: (t.family, t.seed)):
         if args.families and t.family not in args.families:
             continue
-        r = {"family": t.family, "seed": t.seed, **_trial(t.folder, episodes)}
+        r = {"family": t.family, "seed": t.seed, **_trial(t, episodes)}
         trials[t.name] = r
         a = r["travel_angle_deg"]
         print(

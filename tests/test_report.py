@@ -258,7 +258,7 @@ def test_learned_net_travel_reruns_a_committed_trial_on_its_episodes(committed, 
 
     _, dest, _ = committed
     t = load("families_tuned", dest).done()[0]
-    r = _trial(t.folder, 2)
+    r = _trial(t, 2)
     assert (
         r["body_lengths_per_s"] == r["committed_body_lengths_per_s"] == t.eval["body_lengths_per_s"]
     )

@@ -4,7 +4,15 @@ from __future__ import annotations
 
 from benchmarks.report.common import LABEL, LEARN_BAR, RESULTS, X, fmt, read_json, rel, stats
 from benchmarks.report.data import SweepResult
-from benchmarks.report.learning import SEEDS_NEEDED, config_label, planned, speed, start_label
+from benchmarks.report.learning import (
+    NET_TRAVEL,
+    SEEDS_NEEDED,
+    one_config,
+    planned,
+    rerun_of,
+    speed,
+    start_label,
+)
 from benchmarks.report.scripted import scripted_by_family
 from benchmarks.report.transfer import kept
 
@@ -12,15 +20,13 @@ from benchmarks.report.transfer import kept
 #: default physics and on a finer timestep (``--physics-hz 480``).
 ROLLING_FREQUENCY = RESULTS / "rolling_frequency.json"
 ROLLING_FREQUENCY_FINE = RESULTS / "rolling_frequency_480hz.json"
-#: The learning sweep's policies re-run for their net travel (``benchmarks/learned_net_travel.py``).
-NET_TRAVEL = RESULTS / "learned_net_travel.json"
 
 
 def _net_travel(families: SweepResult, missed: list[str]) -> list[str]:
     """Item 3 measured along each policy's own direction of travel, for the families that miss
     the bar along the heading."""
-    data = read_json(NET_TRAVEL)
-    if not data or data["meta"].get("sweep") != families.name or not missed:
+    data = rerun_of(families)
+    if not data or not missed:
         return []
     parts = []
     for f in missed:
@@ -99,11 +105,7 @@ def _learning(families: SweepResult) -> list[str]:
                 better.append(text)
             else:
                 worse.append(text)
-        same = (
-            "config"
-            if config_label(families) == "one config for every action space"
-            else ("tuning effort")
-        )
+        same = "config" if one_config(families) else "tuning effort"
         out.append(
             f"- **Shape actions against joint actions (same {same}, budget and seeds).** "
             + (f"Faster than joint space: {', '.join(better)}. " if better else "")
@@ -191,7 +193,7 @@ def _fairness(families: SweepResult) -> str:
     cfg = families.done()[0].config
     std = (cfg.get("algo_kwargs", {}).get("policy_kwargs") or {}).get("log_std_init")
     start = start_label(families)
-    if config_label(families) == "one config for every action space":
+    if one_config(families):
         base = families.sweep.get("base")
         return (
             f"- **Fairness.** One hyperparameter set for every action space (`{base}`'s "

@@ -43,17 +43,22 @@ def planned(sweep: SweepResult) -> tuple[list[str], list[int]]:
 
 def start_label(sweep: SweepResult) -> str:
     """Where the sweep's policies start: SB3's initialisation or the family's scripted gait."""
-    warm = any(c.get("init_action") is not None for c in _cases(sweep.sweep))
+    warm = any(c.get("init_action") is not None for c in cases(sweep.sweep))
     warm = warm or (sweep.sweep.get("overrides") or {}).get("init_action") is not None
     if warm or any((t.config or {}).get("init_action") is not None for t in sweep.done()):
         return "from each family's scripted gait where it has one"
     return "from SB3's start"
 
 
-def _cases(spec: dict) -> list[dict]:
+def cases(spec: dict) -> list[dict]:
     """Every case of the sweep file ``spec``'s case axes (grid values that are mappings)."""
     grid = spec.get("grid") or {}
     return [v for values in grid.values() for v in values if isinstance(v, dict)]
+
+
+def one_config(sweep: SweepResult) -> bool:
+    """Whether every trial of the sweep trains with the sweep's one base config."""
+    return _own_bases(sweep.sweep) is None
 
 
 def config_label(sweep: SweepResult) -> str:
@@ -72,7 +77,7 @@ def _own_bases(spec: dict) -> list[str | None] | None:
     grid = spec.get("grid") or {}
     if isinstance(grid.get("base"), list):
         return [str(b) for b in grid["base"]]
-    own = [c.get("base") for c in _cases(spec)]
+    own = [c.get("base") for c in cases(spec)]
     return own if any(b is not None for b in own) else None
 
 
@@ -117,6 +122,16 @@ def _gif_table(fig_dir: Path) -> list[str]:
     return out
 
 
+#: The learning sweep's policies re-run for their net travel (``benchmarks/learned_net_travel.py``).
+NET_TRAVEL = RESULTS / "learned_net_travel.json"
+
+
+def rerun_of(sweep: SweepResult) -> dict | None:
+    """``learned_net_travel.json`` when it re-ran ``sweep``'s policies, else ``None``."""
+    data = read_json(NET_TRAVEL)
+    return data if data and data["meta"].get("sweep") == sweep.name else None
+
+
 def _reproduced(families: SweepResult, rerun: dict | None) -> list[str]:
     """What the per-seed table is, and how far a later re-run of its policies reproduced it."""
     text = (
@@ -137,7 +152,7 @@ def _reproduced(families: SweepResult, rerun: dict | None) -> list[str]:
     meta = rerun["meta"]
     text += (
         f" Re-run by `benchmarks/learned_net_travel.py` ({str(meta.get('date'))[:10]}, "
-        f"{meta.get('commit')}, `benchmarks/results/learned_net_travel.json`), which also "
+        f"{meta.get('commit')}, `{rel(NET_TRAVEL)}`), which also "
         "measures each policy's net travel in any direction (start to end over the duration; "
         "angle from the heading, counter-clockwise positive): "
         f"{same} of {same + len(diffs)} policies give their row to the last digit."
@@ -244,9 +259,7 @@ def section(
     if not by_family:
         return [*out, "", "No trial has finished yet.", ""]
     out += ["", *_gif_table(fig_dir)]
-    rerun = read_json(RESULTS / "learned_net_travel.json")
-    if rerun is None or rerun["meta"].get("sweep") != families.name:
-        rerun = None
+    rerun = rerun_of(families)
     runs = (rerun or {}).get("trials") or {}
     out += ["", *_reproduced(families, rerun), ""]
     out += [

@@ -17,7 +17,7 @@ from benchmarks.report.common import (
     stats,
 )
 from benchmarks.report.data import SweepResult
-from benchmarks.report.learning import setup_line
+from benchmarks.report.learning import cases, setup_line
 from snake_env.terrain import TERRAINS
 
 
@@ -112,11 +112,9 @@ def scripted_file(sweep_name: str) -> Path:
 
 def _settings(sweep: SweepResult, family: str) -> str:
     """The base config a terrain sweep's ``family`` trains with (its case's, else the sweep's)."""
-    for values in (sweep.sweep.get("grid") or {}).values():
-        for case in values:
-            if isinstance(case, Mapping) and case.get("env_kwargs.shape") == family:
-                if case.get("base"):
-                    return str(case["base"])
+    for case in cases(sweep.sweep):
+        if case.get("env_kwargs.shape") == family and case.get("base"):
+            return str(case["base"])
     return str(sweep.sweep.get("base"))
 
 
