@@ -47,12 +47,11 @@ The patches are diagnostic, scoped to this script (restored after each run).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
+from friction_timestep import patched
 from physics_convergence import (  # siblings
     ENV_ID,
     FAMILIES,
@@ -302,18 +301,6 @@ def _held(every: int):
         state["n"] += 1
 
     return held
-
-
-@contextlib.contextmanager
-def patched(apply) -> Iterator[None]:
-    """``SnakeRobot._apply_friction`` replaced by ``apply`` (None: left as it is)."""
-    original = robot_module.SnakeRobot._apply_friction
-    try:
-        if apply is not None:
-            robot_module.SnakeRobot._apply_friction = apply
-        yield
-    finally:
-        robot_module.SnakeRobot._apply_friction = original
 
 
 def _cell(run: dict) -> dict[str, float]:

@@ -38,6 +38,18 @@ RATES = ((120.0, 50), (960.0, 100))
 
 
 @contextlib.contextmanager
+def patched(apply: object) -> Iterator[None]:
+    """``SnakeRobot._apply_friction`` replaced by ``apply`` (None: left as it is)."""
+    original = robot_module.SnakeRobot._apply_friction
+    try:
+        if apply is not None:
+            robot_module.SnakeRobot._apply_friction = apply
+        yield
+    finally:
+        robot_module.SnakeRobot._apply_friction = original
+
+
+@contextlib.contextmanager
 def variant(name: str) -> Iterator[dict[str, str]]:
     """Patch the friction for ``name``; yield the env kwargs it needs."""
     eps, apply = robot_module.FRICTION_EPS, robot_module.SnakeRobot._apply_friction
@@ -52,17 +64,14 @@ def variant(name: str) -> Iterator[dict[str, str]]:
         self._kp_rate = 0.0  # aim = the "set-point rate" passed: the measured joint rates
         return apply(self, cid, states, [s[0] for s in states], [s[1] for s in states])
 
+    swap = {"no twist extrapolation": without_extrapolation, "measured joint rates": measured_rates}
     try:
         if name.startswith("smoothing "):
             robot_module.FRICTION_EPS = float(name.split()[1])
-        elif name == "no twist extrapolation":
-            robot_module.SnakeRobot._apply_friction = without_extrapolation
-        elif name == "measured joint rates":
-            robot_module.SnakeRobot._apply_friction = measured_rates
-        yield {"friction": "pybullet"} if name == "pybullet friction" else {}
+        with patched(swap.get(name)):
+            yield {"friction": "pybullet"} if name == "pybullet friction" else {}
     finally:
         robot_module.FRICTION_EPS = eps
-        robot_module.SnakeRobot._apply_friction = apply
 
 
 def main() -> None:
