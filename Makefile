@@ -4,12 +4,13 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 PIP    := $(PY) -m pip
 STAMP  := $(VENV)/.installed-dev
+DOCS_STAMP := $(VENV)/.installed-docs
 # torch must be pinned and installed first: an unpinned torch pulls a multi-GB CUDA build.
 TORCH  := torch==2.13.0
 # The scripted gait make train compares with: tuned once by CMA-ES (make tune-gait), committed.
 GAIT   := benchmarks/results/scripted/forward_serpenoid.json
 
-.PHONY: venv install test lint format train tune-gait tune-configs results clean fig2 fig-shapes bench
+.PHONY: venv install test lint format docs train tune-gait tune-configs results clean fig2 fig-shapes bench
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -35,6 +36,14 @@ format: $(STAMP)
 # -n auto: one pytest worker per core (pytest-xdist); plain `pytest -q` runs serially.
 test: lint
 	$(VENV)/bin/pytest -q -n auto
+
+# The docs site into site/: strict, so a broken link, anchor or API reference fails (CI runs it).
+$(DOCS_STAMP): $(STAMP)
+	$(PIP) install -e ".[docs]"
+	touch $(DOCS_STAMP)
+
+docs: $(DOCS_STAMP)
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --site-dir site
 
 test-slow: $(STAMP)
 	$(VENV)/bin/pytest -m slow
@@ -91,4 +100,4 @@ bench: $(STAMP)
 	$(PY) benchmarks/env_overhead.py
 
 clean:
-	rm -rf $(VENV) build *.egg-info .pytest_cache .ruff_cache
+	rm -rf $(VENV) build site *.egg-info .pytest_cache .ruff_cache
