@@ -61,7 +61,17 @@ plugins:
 
 nav:
   - Home: index.md
-  - Results: RESULTS.md
+  - Guide:
+      - Environments: environments.md
+      - Shape families: shapes.md
+      - Plugins: plugins.md
+      - The discretizer: discretizer.md
+      - Physics: physics.md
+      - Tasks and terrain: tasks.md
+      - Training, sweeps and tuning: training.md
+  - Results:
+      - Report (RESULTS.md): RESULTS.md
+      - Learning findings: learning.md
   - Version history: version-history.md
   - API reference:
       - api/index.md
