@@ -38,7 +38,8 @@ test: lint
 	$(VENV)/bin/pytest -q -n auto
 
 # The docs site into site/: strict, so a broken link, anchor or API reference fails (CI runs it).
-$(DOCS_STAMP): $(STAMP)
+# mkdocstrings reads the sources without importing them: the docs extra needs no torch.
+$(DOCS_STAMP): $(PY) pyproject.toml
 	$(PIP) install -e ".[docs]"
 	touch $(DOCS_STAMP)
 
