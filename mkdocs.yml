@@ -5,6 +5,7 @@ site_description: Gymnasium snake-robot environments driven by curve-shape primi
 docs_dir: docs
 site_dir: site
 strict: true
+use_directory_urls: false  # site/index.html works opened from disk
 
 theme:
   name: material
