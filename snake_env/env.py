@@ -262,6 +262,7 @@ class SnakeEnv(gym.Env, EzPickle):
         friction_velocity: str = "predicted",
         control_hz: float = 10.0,
         physics_hz: float = 120.0,
+        friction_hold: int = 1,
         solver_iterations: int = 50,
         solver: str = "dantzig",
         setpoints: str = "continuous",
@@ -286,6 +287,7 @@ class SnakeEnv(gym.Env, EzPickle):
             friction_velocity=friction_velocity,
             control_hz=control_hz,
             physics_hz=physics_hz,
+            friction_hold=friction_hold,
             solver_iterations=solver_iterations,
             solver=solver,
             setpoints=setpoints,
@@ -344,6 +346,16 @@ class SnakeEnv(gym.Env, EzPickle):
         self.terrain_bodies: list[int] = []
         self.task_name, self.shape = task, shape
         self.frame_skip = round(frame_skip)
+        if (
+            int(friction_hold) != friction_hold
+            or isinstance(friction_hold, bool)
+            or not (1 <= friction_hold and self.frame_skip % int(friction_hold) == 0)
+        ):
+            raise ValueError(
+                f"friction_hold must be an integer >= 1 that divides physics_hz / control_hz "
+                f"= {self.frame_skip}, got {friction_hold!r}"
+            )
+        self.friction_hold = int(friction_hold)
         self.control_hz, self.physics_hz = float(control_hz), float(physics_hz)
         self.solver_iterations = int(solver_iterations)
         self.solver = solver
@@ -376,7 +388,10 @@ class SnakeEnv(gym.Env, EzPickle):
             gait_rate=setpoints == "continuous",
         )
         self.interp = TargetInterpolator(
-            self.frame_skip, 1.0 / self.physics_hz, robot.spec.max_speed, setpoints
+            self.frame_skip // self.friction_hold,
+            self.friction_hold / self.physics_hz,
+            robot.spec.max_speed,
+            setpoints,
         )
         k = self.controller.action_dim
         self.action_space = spaces.Box(-1.0, 1.0, (k,), np.float32)
@@ -401,10 +416,19 @@ class SnakeEnv(gym.Env, EzPickle):
         c = self.client
         c.resetSimulation()
         c.setGravity(*self.terrain.gravity(GRAVITY))
-        c.setTimeStep(1.0 / self.physics_hz)
+        # one stepSimulation call per friction update: ``friction_hold`` solver steps of
+        # 1 / physics_hz each (PyBullet's numSubSteps), the forces and motor command held
+        c.setTimeStep(self.friction_hold / self.physics_hz)
         c.setPhysicsEngineParameter(
-            deterministicOverlappingPairs=1, numSolverIterations=self.solver_iterations
+            deterministicOverlappingPairs=1,
+            numSolverIterations=self.solver_iterations,
+            numSubSteps=self.friction_hold if self.friction_hold > 1 else 0,
         )
+        if self.friction == "coulomb":
+            # the contacts carry no friction of PyBullet's (ours is applied as forces), so its
+            # cone-friction rows solve for nothing: off, the rollout is the same to the last
+            # bit and a solver step is cheaper
+            c.setPhysicsEngineParameter(enableConeFriction=0)
         if SOLVERS[self.solver] is not None:
             with quiet_stdout():  # PyBullet prints a line when the solver is switched
                 c.setPhysicsEngineParameter(

@@ -61,7 +61,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from snake_env._kernels import chain_com_state, chain_kinematics, coulomb_friction
+from snake_env._kernels import chain_com_state, ground_friction
 from snake_env.bullet import BulletClient, pybullet
 
 ArrayF = np.ndarray
@@ -99,7 +99,9 @@ _CROSS_MASS = 0.01
 FRICTION_MODELS = ("coulomb", "pybullet")
 #: ``friction_velocity`` argument of :class:`SnakeRobot`: the contact velocity the explicit
 #: Coulomb friction is computed for (see :meth:`SnakeRobot._apply_friction`).
-FRICTION_VELOCITIES = ("predicted", "start")
+FRICTION_VELOCITIES = ("predicted", "start", "midpoint", "relaxed")
+#: how far into a friction update each ``friction_velocity`` takes the contact velocity
+_AHEAD = {"predicted": 1.0, "start": 0.0, "midpoint": 0.5, "relaxed": 1.0}
 #: Velocity (m/s) over which the Coulomb friction's sign is smoothed (see :class:`SnakeRobot`).
 FRICTION_EPS = 0.01
 
@@ -214,8 +216,14 @@ class SnakeRobot:
             np.full(self.n_joints, -spec.joint_limit),
             np.full(self.n_joints, spec.joint_limit),
         )
-        #: physics rate (Hz), read from the client so the gains match the step it takes
-        self.physics_hz = 1.0 / client.getPhysicsEngineParameters()["fixedTimeStep"]
+        # physics rate (Hz) of the solver's own steps, read from the client so the gains match
+        # the step it takes: a stepSimulation call advances ``fixedTimeStep`` in ``numSubSteps``
+        # solver steps (0: one), holding the external forces and the motor command throughout
+        params = client.getPhysicsEngineParameters()
+        #: solver steps per stepSimulation call (PyBullet's ``numSubSteps``, at least 1)
+        self.hold_substeps = max(1, int(params["numSubSteps"]))
+        #: physics rate (Hz): solver steps per second
+        self.physics_hz = self.hold_substeps / params["fixedTimeStep"]
         # PyBullet's motor aims each solver step at the joint rate
         #   positionGain * (q_d - q) / dt + q' + velocityGain * (v_d - q'),
         # so velocityGain = 1 gives v_d + positionGain / dt * (q_d - q): over one step the error
@@ -234,7 +242,14 @@ class SnakeRobot:
         self._segments = np.empty((self.n_segments, 12))
         self._cross = np.empty((self.n_segments - 1, 6))
         self._kp_rate = gain * self.physics_hz  # position loop: joint rate per rad of error
-        self._prev_twist: tuple[ArrayF, ArrayF] | None = None  # head twist, step before
+        # the friction kernel's inputs: the head's pose and twist, and the twist of the update
+        # before with a flag (the "predicted" velocity's history)
+        self._base = np.empty(13)
+        self._twist_prev = np.zeros(7)
+        #: interval (s) the "relaxed" friction averages over (0: the law at the velocity)
+        self._relax_time = (
+            self.hold_substeps / self.physics_hz if self.friction_velocity == "relaxed" else 0.0
+        )
 
     # -- construction ---------------------------------------------------------------------
     def _build(self) -> int:
@@ -315,7 +330,7 @@ class SnakeRobot:
             self.body_id, (np.asarray(base_position) + rot @ com_local).tolist(), quat
         )
         c.resetBaseVelocity(self.body_id, [0, 0, 0], [0, 0, 0])
-        self._prev_twist = None
+        self._twist_prev[:] = 0.0
         for j, q in zip(self.joint_indices, joint_positions, strict=True):
             c.resetJointState(self.body_id, j, float(q), 0.0)
 
@@ -401,10 +416,14 @@ class SnakeRobot:
         forces, kp, kd = self._forces, self._kp, self._kd
         own_friction = self.friction == "coulomb"
         energy = 0.0
-        states = None
+        n = self.n_joints
+        joints = np.empty((2, n))
         if own_friction:
             states = pybullet.getJointStates(body, idx, physicsClientId=cid)
-        for row, rate in zip(set_points.tolist(), set_point_rates.tolist(), strict=True):
+            joints[0], joints[1] = [s[0] for s in states], [s[1] for s in states]
+        for i, (row, rate) in enumerate(
+            zip(set_points.tolist(), set_point_rates.tolist(), strict=True)
+        ):
             pybullet.setJointMotorControlArray(
                 body,
                 idx,
@@ -417,19 +436,16 @@ class SnakeRobot:
                 physicsClientId=cid,
             )
             if own_friction:
-                self._apply_friction(cid, states, row, rate)
+                self._apply_friction(cid, joints, set_points[i], set_point_rates[i])
             pybullet.stepSimulation(physicsClientId=cid)
             states = pybullet.getJointStates(body, idx, physicsClientId=cid)
             for s in states:
                 energy += abs(s[1] * s[3])
-        if states is None:
-            q, dq, _ = self.joint_state()
-            return 0.0, q, dq
-        q, dq, _ = _joint_arrays(states)
-        return energy / len(set_points), q, dq
+            joints[0], joints[1] = [s[0] for s in states], [s[1] for s in states]
+        return energy / len(set_points), joints[0].copy(), joints[1].copy()
 
     def _apply_friction(
-        self, cid: int, joint_states: list, set_point: list, set_point_rate: list
+        self, cid: int, joints: ArrayF, set_point: ArrayF, set_point_rate: ArrayF
     ) -> None:
         """Push the Coulomb friction of the current contacts for the next physics step.
 
@@ -452,35 +468,48 @@ class SnakeRobot:
         forces act at the contact points and are cleared by the step.
         """
         body = self.body_id
-        predicted = self.friction_velocity == "predicted"
+        contacts = [
+            ct
+            for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid)
+            if ct[9] > 0.0 and ct[2] != body
+        ]
+        ahead = _AHEAD[self.friction_velocity]
         vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
-        vel, omega = np.array(vel), np.array(omega)
-        if predicted:
-            prev, self._prev_twist = self._prev_twist, (vel, omega)
-            if prev is not None:
-                vel, omega = 2.0 * vel - prev[0], 2.0 * omega - prev[1]
-        contacts, table = self._ground_contacts(cid)
         if not contacts:
+            if ahead > 0.0:  # the twist history goes on without contacts
+                self._twist_prev[:3], self._twist_prev[3:6], self._twist_prev[6] = vel, omega, 1.0
             return
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
-        rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
-        q, dq, _ = _joint_arrays(joint_states)
-        if predicted:
-            aim = np.asarray(set_point_rate) + self._kp_rate * (np.asarray(set_point) - q)
-            dq = np.clip(aim, -self.spec.max_speed, self.spec.max_speed)
-        chain_kinematics(
-            np.array(pos), rot, vel, omega, q, dq, self.spec.length, self._segments, self._cross
-        )
+        base = self._base
+        base[0:3], base[3:7], base[7:10], base[10:13] = pos, quat, vel, omega
+        # PyBullet reports a contact's normal force as its impulse over the whole
+        # stepSimulation call (``fixedTimeStep``), but the impulse is the last solver step's:
+        # the force is ``hold_substeps`` times the figure
+        k = float(self.hold_substeps)
+        table = np.array([(ct[3], *ct[5], *ct[7], k * ct[9]) for ct in contacts])
         out = np.empty((len(contacts), 3))
-        coulomb_friction(
+        ground_friction(
+            base,
+            self._twist_prev,
+            ahead,
+            joints,
+            set_point,
+            set_point_rate,
+            self._kp_rate,
+            self.spec.max_speed,
+            self.spec.length,
             table,
             self._segments,
+            self._cross,
             self.mu_lateral / self.friction_ratio,
             self.mu_lateral,
             FRICTION_EPS,
+            self._relax_time,
             out,
         )
-        self._push_at_contacts(cid, contacts, out)
+        frame = pybullet.WORLD_FRAME
+        for ct, f in zip(contacts, out.tolist(), strict=True):
+            pybullet.applyExternalForce(body, ct[3], f, ct[5], frame, physicsClientId=cid)
 
     def _ground_contacts(self, cid: int) -> tuple[list, ArrayF]:
         """The contacts the friction acts at, and their rows for the friction kernel.

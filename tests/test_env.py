@@ -280,14 +280,14 @@ def test_start_of_step_friction_velocity_is_a_deterministic_working_gait():
         env.reset(seed=3)
         action = np.array(TUNED_SERPENOID, dtype=np.float32)
         v = [env.step(action)[4]["forward_velocity"] for _ in range(40)]
-        history = env.unwrapped.robot._prev_twist
+        history = bool(env.unwrapped.robot._twist_prev[6])
         env.close()
         return np.array(v), history
 
     start, history = run("start")
     again, _ = run("start")
     predicted, predicted_history = run("predicted")
-    assert history is None and predicted_history is not None
+    assert not history and predicted_history
     np.testing.assert_array_equal(start, again)
     cruise, predicted_cruise = start[20:].mean(), predicted[20:].mean()  # after the start-up
     assert cruise > 0.4
