@@ -491,13 +491,13 @@ def register_task(
     from gymnasium.envs.registration import register, registry
 
     name = check_plugin(cls, Task, TASKS, overwrite)
+    old = registry.get(id) if id is not None else None
+    if old is not None and not overwrite:  # checked before anything is registered
+        if old.kwargs.get("task") != name or old.entry_point != ENTRY_POINT:
+            raise ValueError(f"env id {id!r} is already registered for something else")
     TASKS[name] = cls
     if id is not None:
         spec_kwargs = {**(kwargs or {}), "task": name}
-        old = registry.get(id)
-        if old is not None and not overwrite:
-            if old.kwargs.get("task") != name or old.entry_point != ENTRY_POINT:
-                raise ValueError(f"env id {id!r} is already registered for something else")
         if old is None or overwrite:
             if old is not None:
                 del registry[id]

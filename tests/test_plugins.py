@@ -223,7 +223,7 @@ def test_registration_errors_are_one_line_and_change_nothing():
         register_task(type("Clash", (Task,), {"name": "forward"}))
     with pytest.raises(ValueError, match="already registered for something else"):
         register_task(type("Other", (Task,), {"name": "other_task"}), id="SnakeForward-v4")
-    TASKS.pop("other_task", None)
+    assert "other_task" not in TASKS  # the id clash registered nothing
     register_task(ForwardTask, id="SnakeForward-v4", max_episode_steps=200)  # same: a no-op
     assert FAMILIES == before_f and TASKS == before_t
     assert tuple(snake_env.ENV_IDS) == (
