@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import ctypes.util
 import os
 import sys
 from collections.abc import Iterator
@@ -54,10 +55,65 @@ with quiet_stdout():
     from pybullet_utils.bullet_client import BulletClient
 
 
+def _x_display_opens(name: str) -> bool | None:
+    """Whether the X display ``name`` accepts a connection; None if libX11 is not loadable."""
+    library = ctypes.util.find_library("X11")
+    if library is None:
+        return None
+    try:
+        x11 = ctypes.CDLL(library)
+    except OSError:
+        return None
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    display = x11.XOpenDisplay(name.encode())
+    if not display:
+        return False
+    x11.XCloseDisplay(display)
+    return True
+
+
+def check_display() -> None:
+    """Raise unless PyBullet's GUI can open a window here.
+
+    On Linux the GUI needs an X display; without one PyBullet ends the whole process (exit code
+    1, its message lost), so this is checked first. Other systems are not checked.
+
+    Raises:
+        RuntimeError: ``$DISPLAY`` is unset, or names a display that refuses the connection;
+            the message names the ways out (``xvfb-run``, ``render_mode="rgb_array"``).
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    ways_out = (
+        "run under a virtual display (xvfb-run -a python ...) or render headless frames with "
+        'render_mode="rgb_array"'
+    )
+    name = os.environ.get("DISPLAY", "")
+    if not name:
+        raise RuntimeError(
+            f'render_mode="human" opens a PyBullet GUI window, but $DISPLAY is unset (no X '
+            f"display): {ways_out}"
+        )
+    if _x_display_opens(name) is False:
+        raise RuntimeError(
+            f'render_mode="human" opens a PyBullet GUI window, but the X display '
+            f"$DISPLAY={name!r} refuses the connection: {ways_out}"
+        )
+
+
 def connect(mode: int = pybullet.DIRECT) -> BulletClient:
-    """A new :class:`BulletClient` (``pybullet.DIRECT`` or ``pybullet.GUI``), quietly."""
+    """A new :class:`BulletClient` (``pybullet.DIRECT`` or ``pybullet.GUI``), quietly.
+
+    Raises:
+        RuntimeError: ``pybullet.GUI`` without a display (:func:`check_display`), raised here
+            instead of PyBullet ending the process.
+    """
+    if mode == pybullet.GUI:
+        check_display()
     with quiet_stdout():
         return BulletClient(connection_mode=mode)
 
 
-__all__ = ["BulletClient", "connect", "pybullet", "quiet_stdout"]
+__all__ = ["BulletClient", "check_display", "connect", "pybullet", "quiet_stdout"]

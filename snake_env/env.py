@@ -25,7 +25,13 @@ from snake_env import render as look
 from snake_env.bullet import connect, pybullet, quiet_stdout
 from snake_env.control import SETPOINTS, TargetInterpolator, make_controller
 from snake_env.metrics import GRAVITY, cost_of_transport, slip_ratio
-from snake_env.robot import FRICTION_MODELS, FRICTION_VELOCITIES, SEA_SNAKE, SnakeRobot
+from snake_env.robot import (
+    FRICTION_MODELS,
+    FRICTION_VELOCITIES,
+    SEA_SNAKE,
+    SnakeRobot,
+    check_segments,
+)
 from snake_env.shapes import resolve_family
 from snake_env.tasks import SnakeState, resolve_task
 from snake_env.terrain import GROUND_FRICTION, make_terrain
@@ -309,6 +315,7 @@ class SnakeEnv(gym.Env, EzPickle):
             )
         if camera not in look.CAMERAS:
             raise ValueError(f"unknown camera {camera!r}; choose from {list(look.CAMERAS)}")
+        n_segments = check_segments(n_segments)  # before int() would turn 2.5 into 2, True into 1
         for name, size in (("render_width", render_width), ("render_height", render_height)):
             if int(size) != size or not 16 <= size <= 4096:
                 raise ValueError(f"{name} must be an integer in [16, 4096], got {size!r}")
@@ -334,10 +341,8 @@ class SnakeEnv(gym.Env, EzPickle):
             raise ValueError(
                 f"physics_hz / control_hz must be a whole number, got {physics_hz}/{control_hz}"
             )
-        if fixed_obs_segments is not None and (
-            int(fixed_obs_segments) != fixed_obs_segments or fixed_obs_segments < 2
-        ):
-            raise ValueError("fixed_obs_segments must be an integer >= 2")
+        if fixed_obs_segments is not None:
+            fixed_obs_segments = check_segments(fixed_obs_segments, "fixed_obs_segments")
         if fixed_obs_segments is not None and shape == "joint" and fixed_obs_segments != n_segments:
             raise ValueError("shape 'joint' cannot resample: its action is one target per joint")
         self.terrain = make_terrain(terrain, **(terrain_kwargs or {}))

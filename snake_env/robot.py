@@ -54,6 +54,7 @@ lateral undulation is slow; isotropic friction (ratio 1) cannot propel a planar 
 from __future__ import annotations
 
 import math
+import numbers
 import os
 import tempfile
 from collections.abc import Callable
@@ -154,6 +155,28 @@ def _joint_arrays(states) -> tuple[ArrayF, ArrayF, ArrayF]:
     return arr[:, 0], arr[:, 1], arr[:, 2]
 
 
+def check_segments(value: object, name: str = "n_segments") -> int:
+    """``value`` as a number of segments: an integer >= 2 (``8`` or ``8.0``).
+
+    Args:
+        value: the number given.
+        name: the argument's name, for the error.
+
+    Returns:
+        ``value`` as an ``int``.
+
+    Raises:
+        ValueError: ``value`` is a bool, a string, a non-whole number or below 2; the message
+            shows the value as given.
+    """
+    whole = isinstance(value, numbers.Integral) or (
+        isinstance(value, numbers.Real) and float(value).is_integer()
+    )
+    if isinstance(value, bool) or not whole or value < 2:  # type: ignore[operator]
+        raise ValueError(f"{name} must be an integer >= 2, got {value!r}")
+    return int(value)  # type: ignore[call-overload]
+
+
 class SnakeRobot:
     """A snake of ``n_segments`` segments in one :class:`BulletClient`.
 
@@ -186,8 +209,7 @@ class SnakeRobot:
         friction: str = "coulomb",
         friction_velocity: str = "predicted",
     ) -> None:
-        if int(n_segments) != n_segments or n_segments < 2:
-            raise ValueError(f"n_segments must be an integer >= 2, got {n_segments!r}")
+        n_segments = check_segments(n_segments)
         if not friction_ratio >= 1.0:
             raise ValueError(f"friction_ratio must be >= 1, got {friction_ratio!r}")
         if friction not in FRICTION_MODELS:

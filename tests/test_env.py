@@ -242,6 +242,10 @@ def test_rgb_array_render():
         ({"shape": "spiral"}, "unknown shape"),
         ({"task": "swim"}, "unknown task"),
         ({"n_segments": 1}, "n_segments"),
+        ({"n_segments": 2.5}, r"n_segments must be an integer >= 2, got 2\.5$"),
+        ({"n_segments": "8"}, "n_segments must be an integer >= 2, got '8'$"),
+        ({"n_segments": True}, "n_segments must be an integer >= 2, got True$"),
+        ({"fixed_obs_segments": 4.5}, r"fixed_obs_segments must be an integer >= 2, got 4\.5$"),
         ({"friction_ratio": 0.5}, "friction_ratio"),
         ({"control_hz": 7.0}, "whole number"),
         pytest.param(

@@ -91,6 +91,46 @@ def test_rendering_does_not_change_the_rollout(env_id):
     np.testing.assert_array_equal(obs[0], obs[1])
 
 
+#: Gymnasium's plain env checker, render check included: it makes the env with
+#: render_mode="human", which without a display ended the process (exit 1, no message).
+HEADLESS_CHECK = """
+import gymnasium as gym
+from gymnasium.utils.env_checker import check_env
+
+import snake_env  # noqa: F401
+
+try:
+    check_env(gym.make("snake_env:SnakeForward-v4", n_segments=4))
+except RuntimeError as err:
+    print("error:", err)
+"""
+
+
+@pytest.mark.parametrize("display", [None, ":987"])
+def test_human_render_without_a_display_is_a_python_error(display):
+    import ctypes.util
+    import os
+    import subprocess
+    import sys
+
+    if display is not None and ctypes.util.find_library("X11") is None:
+        pytest.skip("libX11 is not installed: a display that refuses is left to PyBullet")
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    if display is not None:
+        env["DISPLAY"] = display  # set, but no X server there
+    done = subprocess.run(
+        [sys.executable, "-W", "ignore", "-c", HEADLESS_CHECK],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]  # the process survived
+    (line,) = [x for x in done.stdout.splitlines() if x.startswith("error:")]
+    assert "$DISPLAY" in line and "xvfb-run" in line and 'render_mode="rgb_array"' in line
+    assert ("is unset" if display is None else repr(display)) in line
+
+
 @pytest.mark.parametrize("camera", look.CAMERAS)
 def test_every_camera_sees_the_snake(camera):
     env = _env(render_mode="rgb_array", camera=camera, render_width=160, render_height=120)
