@@ -16,18 +16,23 @@ one frozen body shape, which cannot move the snake, so there is no scripted base
 
 from __future__ import annotations
 
+import argparse
+import json
 import math
 import multiprocessing
 import time
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
+from agents.arguments import apply_overrides, load_cfg, nonnegative_int, positive_int
 from agents.envs import _ignore_termination_signals, make_env
 from agents.episodes import run_episodes, summarize
 from agents.errors import SnakeCLIError
+from agents.formatting import format_physical, format_table, write_json
 from agents.seeds import first_eval_seed
 
 #: Seed offset of the search episodes (distinct from the evaluation episodes).
@@ -370,3 +375,106 @@ def evaluate_tuned(
         }
     )
     return result
+
+
+# -- the snake baseline command -------------------------------------------------------------------
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add ``snake baseline`` to the ``snake`` command's subparsers ``sub``."""
+    parser = sub.add_parser(
+        "baseline",
+        help="tune a scripted gait (constant action) with CMA-ES and evaluate it",
+        description=(
+            "For the shape families the action is the normalized shape parameter vector and "
+            "the env advances the gait phase, so a constant action is a scripted gait. CMA-ES "
+            "searches the constant action in [-1,1]^k that maximizes the return of episodes, "
+            "within a budget of objective evaluations (the start is scored besides); the best "
+            "one is then evaluated like 'snake evaluate'. Joint space and the static forms "
+            "(shape_kwargs travelling: false) have no scripted gait (exit code 2)."
+        ),
+    )
+    parser.add_argument(
+        "config",
+        nargs="?",
+        type=Path,
+        help="YAML config (default: the embedded configs/forward_ppo.yaml)",
+    )
+    parser.add_argument("--json", type=Path, metavar="OUT", help="write the results as JSON")
+    parser.add_argument(
+        "--budget",
+        type=positive_int,
+        metavar="N",
+        help="CMA-ES objective evaluations (overrides baseline.budget; the start is scored "
+        "once besides)",
+    )
+    parser.add_argument(
+        "--episodes",
+        type=positive_int,
+        metavar="K",
+        help="evaluation episodes of the tuned gait (overrides baseline.eval_episodes)",
+    )
+    parser.add_argument(
+        "--workers",
+        type=positive_int,
+        metavar="W",
+        help="parallel search processes (overrides baseline.n_workers)",
+    )
+    parser.add_argument("--seed", type=nonnegative_int, help="random seed (overrides seed)")
+    parser.add_argument(
+        "--from",
+        dest="tuned",
+        type=Path,
+        metavar="JSON",
+        help="skip the search: re-evaluate the gait tuned in this 'snake baseline --json' file",
+    )
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        dest="settings",
+        metavar="KEY=VALUE",
+        help="set a config key (dotted, e.g. env_kwargs.shape=modes or baseline.sigma0=0.3; "
+        "the value is YAML); repeatable, applied after CONFIG",
+    )
+    parser.add_argument("-q", "--quiet", action="store_true", help="no per-generation lines")
+    parser.set_defaults(run=run_command)
+    return parser
+
+
+def run_command(args: argparse.Namespace, command: Sequence[str]) -> int:
+    """Run ``snake baseline`` with the parsed ``args`` (``command``: the command line)."""
+    cfg, _ = load_cfg(args.config, args.settings)
+    cfg = apply_overrides(cfg, seed=args.seed)
+    if args.tuned is not None:
+        if not args.tuned.is_file():
+            raise SnakeCLIError(f"--from: file not found: {args.tuned}")
+        try:
+            tuned = json.loads(args.tuned.read_text(encoding="utf-8"))
+        except json.JSONDecodeError as exc:
+            raise SnakeCLIError(f"--from: {args.tuned} is not JSON ({exc.msg})") from None
+        result = evaluate_tuned(cfg, tuned, episodes=args.episodes)
+        result["tuned_from"] = str(args.tuned)
+    else:
+        result = run_baseline(
+            cfg,
+            budget=args.budget,
+            episodes=args.episodes,
+            n_workers=args.workers,
+            verbose=not args.quiet,
+        )
+    budget = result.get("budget") or {}
+    how = "search" if args.tuned is None else f"re-evaluated from {args.tuned}, tuned with"
+    title = (
+        f"scripted baseline on {result['env_id']} {result['env_kwargs']}: CMA-ES {how} "
+        f"{budget.get('evaluations_used')}/{budget.get('max_evaluations')} evaluations; "
+        f"{result['episodes']} deterministic episodes"
+    )
+    print(format_table(result, title))
+    params = ", ".join(f"{p:.3f}" for p in result["tuned_parameters"])
+    print(f"tuned parameters (normalized): [{params}]")
+    physical = result.get("tuned_physical_parameters")
+    if physical:
+        print(f"tuned parameters (physical): {format_physical(physical)}")
+    if args.json is not None:
+        write_json(result, args.json)
+        print(f"snake baseline: wrote {args.json}")
+    return 0

@@ -14,6 +14,7 @@ Every panel runs its own env on the same reset seed with the same camera, carrie
 
 from __future__ import annotations
 
+import argparse
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -22,10 +23,12 @@ from typing import Any
 
 import numpy as np
 
+from agents.arguments import frame_size, nonnegative_int, positive_int
 from agents.envs import make_env
 from agents.episodes import Policy, run_episodes
 from agents.errors import SnakeCLIError
 from agents.evaluate import load_model, make_policy
+from agents.formatting import write_json
 from agents.run import RunDir
 from agents.video import check_video_path, side_by_side, titled, write_video
 
@@ -174,3 +177,71 @@ def compare(
         still.parent.mkdir(parents=True, exist_ok=True)
         Image.fromarray(frames[n // 2]).save(still)
     return {"video": str(video), "writer": writer, "frames": n, "seed": seed, "panels": summary}
+
+
+# -- the snake compare command --------------------------------------------------------------------
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add ``snake compare`` to the ``snake`` command's subparsers ``sub``."""
+    parser = sub.add_parser(
+        "compare",
+        help="run several policies on the same seed, side by side in one video",
+        description=(
+            "Run each item on the same reset seed and write one video with a titled panel "
+            "per item, each carrying its time, speed (BL/s) and power. An item is a run "
+            "folder (its trained model), a 'snake baseline --json' file (its scripted gait) "
+            "or a config YAML (a scripted gait tuned now by CMA-ES)."
+        ),
+    )
+    parser.add_argument("items", nargs="+", metavar="RUN_OR_CONFIG", help="panels, in order")
+    parser.add_argument(
+        "--video", type=Path, required=True, metavar="OUT", help="output .gif or .mp4"
+    )
+    parser.add_argument(
+        "--seed", type=nonnegative_int, default=10_000, help="reset seed (default 10000)"
+    )
+    parser.add_argument("--camera", choices=("follow", "top", "side"), default="follow")
+    parser.add_argument("--fps", type=float, help="frames per second (default: real time)")
+    parser.add_argument(
+        "--size",
+        type=frame_size,
+        default=(400, 300),
+        metavar="WxH",
+        help="panel size in pixels (default 400x300)",
+    )
+    parser.add_argument("--still", type=Path, metavar="PNG", help="also save the middle frame")
+    parser.add_argument(
+        "--stride",
+        type=positive_int,
+        default=1,
+        metavar="K",
+        help="keep every K-th frame (smaller files; playback stays real time)",
+    )
+    parser.add_argument("--json", type=Path, metavar="OUT", help="write the panels' metrics")
+    parser.set_defaults(run=run_command)
+    return parser
+
+
+def run_command(args: argparse.Namespace, command: Sequence[str]) -> int:
+    """Run ``snake compare`` with the parsed ``args`` (``command``: the command line)."""
+    result = compare(
+        args.items,
+        args.video,
+        seed=args.seed,
+        camera=args.camera,
+        fps=args.fps,
+        width=args.size[0],
+        height=args.size[1],
+        still=args.still,
+        stride=args.stride,
+    )
+    for panel in result["panels"]:
+        m = panel["metrics"]
+        print(
+            f"{panel['title']}: {panel['length']} steps, "
+            f"{m.get('body_lengths_per_s', float('nan')):.3f} BL/s, "
+            f"{m.get('power', float('nan')):.2f} W"
+        )
+    if args.json is not None:
+        write_json(result, args.json)
+    print(f"snake compare: wrote {args.video} ({result['frames']} frames, seed {args.seed})")
+    return 0

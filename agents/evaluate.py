@@ -8,19 +8,22 @@ true, or ``None`` for tasks that report no success.
 
 from __future__ import annotations
 
+import argparse
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
+from agents.arguments import frame_size, nonnegative_int, positive_int
 from agents.config import algo_class
 from agents.envs import make_env
 from agents.episodes import Policy, run_episodes, summarize
 from agents.errors import LengthTransferError, SnakeCLIError
+from agents.formatting import format_table, write_json
 from agents.run import RunDir
 from agents.seeds import first_eval_seed
 from agents.video import check_video_path, write_video
@@ -198,3 +201,92 @@ def evaluate_run(
     finally:
         env.close()
     return result
+
+
+# -- the snake evaluate command -------------------------------------------------------------------
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add ``snake evaluate`` to the ``snake`` command's subparsers ``sub``."""
+    parser = sub.add_parser(
+        "evaluate",
+        help="run deterministic episodes of a trained policy and report metrics",
+        description=(
+            "Load RUN_DIR/model.zip and RUN_DIR/vecnormalize.pkl (training=False, "
+            "norm_reward=False), run deterministic episodes and print a table. Metrics are "
+            "per-episode means of the env's info values, then means over episodes."
+        ),
+    )
+    parser.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="run folder")
+    parser.add_argument(
+        "--episodes", type=positive_int, default=5, metavar="K", help="episodes (default 5)"
+    )
+    parser.add_argument("--json", type=Path, metavar="OUT", help="write the results as JSON")
+    parser.add_argument(
+        "--video",
+        type=Path,
+        metavar="OUT",
+        help="record the first episode to OUT (.gif with Pillow, .mp4 with imageio-ffmpeg)",
+    )
+    parser.add_argument(
+        "--camera",
+        choices=("follow", "top", "side"),
+        help="camera of the video (default: the env's, 'follow')",
+    )
+    parser.add_argument(
+        "--fps",
+        type=float,
+        help="frames per second of the video (default: real time, the env's control rate)",
+    )
+    parser.add_argument(
+        "--size",
+        type=frame_size,
+        metavar="WxH",
+        help="frame size of the video (default: the env's)",
+    )
+    parser.add_argument(
+        "--stride",
+        type=positive_int,
+        default=1,
+        metavar="K",
+        help="keep every K-th frame of the video (still real time; a smaller file)",
+    )
+    parser.add_argument(
+        "--n-segments",
+        type=positive_int,
+        metavar="M",
+        help="run the policy on a snake with M segments (shape families only, not 'joint')",
+    )
+    parser.add_argument("--shape", help="override the shape family of the env")
+    parser.add_argument(
+        "--seed",
+        type=nonnegative_int,
+        help="seed of the first episode (default: config seed + 10000)",
+    )
+    parser.set_defaults(run=run_command)
+    return parser
+
+
+def run_command(args: argparse.Namespace, command: Sequence[str]) -> int:
+    """Run ``snake evaluate`` with the parsed ``args`` (``command``: the command line)."""
+    result = evaluate_run(
+        args.run_dir,
+        episodes=args.episodes,
+        seed=args.seed,
+        n_segments=args.n_segments,
+        shape=args.shape,
+        video=args.video,
+        camera=args.camera,
+        fps=args.fps,
+        size=args.size,
+        stride=args.stride,
+    )
+    title = (
+        f"{result['algo']} policy of {args.run_dir} on {result['env_id']} "
+        f"{result['env_kwargs']}, {result['episodes']} deterministic episodes"
+    )
+    print(format_table(result, title))
+    if args.json is not None:
+        write_json(result, args.json)
+        print(f"snake evaluate: wrote {args.json}")
+    if args.video is not None:
+        print(f"snake evaluate: wrote {args.video} ({result['video']['frames']} frames)")
+    return 0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import datetime as _dt
 import json
 from collections.abc import Mapping, Sequence
@@ -249,3 +250,27 @@ def _baseline_note(baseline: Mapping[str, Any]) -> str:
         f"evaluated on {baseline.get('episodes')} full episodes. "
         f"Tuned normalized parameters: [{params_text}]."
     )
+
+
+# -- the snake report command ---------------------------------------------------------------------
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add ``snake report`` to the ``snake`` command's subparsers ``sub``."""
+    parser = sub.add_parser(
+        "report",
+        help="(re)write RUN_DIR/report.md and learning_curve.png",
+        description=(
+            "Write RUN_DIR/report.md: final metrics of RUN_DIR/eval.json against the scripted "
+            "baseline in RUN_DIR/baseline.json (when present), the learning curve and the "
+            "config."
+        ),
+    )
+    parser.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="run folder")
+    parser.set_defaults(run=run_command)
+    return parser
+
+
+def run_command(args: argparse.Namespace, command: Sequence[str]) -> int:
+    """Run ``snake report`` with the parsed ``args`` (``command``: the command line)."""
+    path = write_report(args.run_dir)
+    print(f"snake report: wrote {path}")
+    return 0

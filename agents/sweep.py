@@ -53,6 +53,7 @@ sweep file is a one-line error.
 
 from __future__ import annotations
 
+import argparse
 import copy
 import csv
 import itertools
@@ -67,6 +68,7 @@ from typing import Any
 
 import yaml
 
+from agents.arguments import positive_int
 from agents.config import (
     DEFAULT_CONFIG,
     dump_config,
@@ -618,3 +620,78 @@ def run_sweep(
     rows = trial_rows(sweep, storage, errors)
     write_results(sweep, storage, rows)
     return rows
+
+
+# -- the snake sweep command ----------------------------------------------------------------------
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add ``snake sweep`` to the ``snake`` command's subparsers ``sub``."""
+    parser = sub.add_parser(
+        "sweep",
+        help="run a grid of training runs (a sweep file) as Ray Tune trials",
+        description=(
+            "Run every grid point of SWEEP.yaml as one Ray Tune trial (1 CPU each): the same "
+            "training as 'snake train' into STORAGE/NAME/trials/TRIAL/, then a final "
+            "evaluation. Results: STORAGE/NAME/results.csv and results.json. Running the sweep "
+            "again skips finished trials and resumes interrupted ones. Needs the 'sweep' extra "
+            "(ray[tune])."
+        ),
+    )
+    parser.add_argument("sweep_file", type=Path, metavar="SWEEP.yaml", help="the sweep file")
+    parser.add_argument(
+        "--address",
+        metavar="ADDR",
+        help="Ray cluster to run on ('auto', 'ray://host:10001'); default: Ray inside this "
+        "process on this machine",
+    )
+    parser.add_argument(
+        "--storage",
+        type=Path,
+        default=Path("runs/sweeps"),
+        metavar="DIR",
+        help="folder of the sweep's folder (default: runs/sweeps; on a cluster, one every node "
+        "sees)",
+    )
+    parser.add_argument(
+        "--max-concurrent",
+        type=positive_int,
+        metavar="K",
+        help="at most K trials at once (default: one per CPU)",
+    )
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue a sweep started before in STORAGE (an error if there is none)",
+    )
+    parser.add_argument(
+        "--check", action="store_true", help="validate the sweep file and list its trials; run none"
+    )
+    parser.set_defaults(run=run_command)
+    return parser
+
+
+def run_command(args: argparse.Namespace, command: Sequence[str]) -> int:
+    """Run ``snake sweep`` with the parsed ``args`` (``command``: the command line)."""
+    sweep = load_sweep(args.sweep_file)
+    folder = sweep.folder(args.storage)
+    print(f"snake sweep: {sweep.name}: {len(sweep.trials)} trial(s) in {folder}")
+    if args.check:
+        for t in sweep.trials:
+            print(f"  {t.name}")
+        return 0
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        raise SnakeCLIError(
+            "Ray Tune is not installed; install the 'sweep' extra: pip install 'snake_env[sweep]'"
+        ) from None
+    rows = run_sweep(
+        sweep, args.storage, address=args.address, max_concurrent=args.max_concurrent,
+        resume=args.resume,
+    )  # fmt: skip
+    for r in rows:
+        ret = r.get("mean_return")
+        shown = "n/a" if ret is None else f"{ret:.4g}"
+        print(f"  {r['trial']}: {r['status']}, mean return {shown}")
+    print(f"snake sweep: results in {folder / 'results.csv'}")
+    failed = [r for r in rows if r["status"] not in ("completed",)]
+    return 1 if failed else 0

@@ -9,8 +9,10 @@ counter, optimizer state, normalization statistics and TensorBoard run.
 
 from __future__ import annotations
 
+import argparse
 import platform
 import shlex
+import sys
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -18,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.arguments import apply_overrides, load_cfg, nonnegative_int, positive_int
 from agents.callbacks import (
     OFF_POLICY,
     EvalHook,
@@ -33,6 +36,7 @@ from agents.config import (
     build_algo_kwargs,
     dump_config,
     resolve_init_action,
+    validate_config,
     vecnormalize_kwargs,
 )
 from agents.envs import check_env, make_vec_env
@@ -372,3 +376,108 @@ def _load_for_resume(
             f"expected {latest.num_timesteps}"
         )
     return model
+
+
+# -- the snake train command ----------------------------------------------------------------------
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add ``snake train`` to the ``snake`` command's subparsers ``sub``."""
+    parser = sub.add_parser(
+        "train",
+        help="train an agent from a YAML config into a run folder, or resume a run",
+        description=(
+            "Train a stable-baselines3 agent. Writes RUN_DIR/config.yaml (resolved config), "
+            "command.txt, model.zip, vecnormalize.pkl, checkpoints/, tb/ (TensorBoard), "
+            "evaluations.npz/.csv and learning_curve.png. SIGINT/SIGTERM saves a checkpoint "
+            "and exits with code 130; continue with 'snake train --resume RUN_DIR'."
+        ),
+    )
+    parser.add_argument(
+        "config",
+        nargs="?",
+        type=Path,
+        help="YAML config (default: the embedded configs/forward_ppo.yaml)",
+    )
+    parser.add_argument(
+        "--run-dir", type=Path, help="run folder (default: runs/<config file stem>)"
+    )
+    parser.add_argument(
+        "--resume",
+        type=Path,
+        metavar="RUN_DIR",
+        help="continue this run from its newest model or checkpoint (same timestep counter, "
+        "optimizer state, VecNormalize stats and TensorBoard run)",
+    )
+    parser.add_argument(
+        "--timesteps",
+        type=positive_int,
+        metavar="N",
+        help="total timesteps (overrides total_timesteps; with --resume: the new total)",
+    )
+    parser.add_argument("--seed", type=nonnegative_int, help="random seed (overrides seed)")
+    parser.add_argument(
+        "--n-envs", type=positive_int, metavar="K", help="parallel environments (overrides n_envs)"
+    )
+    parser.add_argument(
+        "--init-action",
+        metavar="GAIT",
+        help="start the policy at the tuned_action of this snake baseline JSON, or 'none' for "
+        "stable-baselines3's initialisation (overrides init_action)",
+    )
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        dest="settings",
+        metavar="KEY=VALUE",
+        help="set a config key (dotted, e.g. algo_kwargs.learning_rate=3e-4 or "
+        "env_kwargs.shape=bezier; the value is YAML); repeatable, applied after CONFIG",
+    )
+    parser.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="delete the artifacts of a previous run in RUN_DIR and start over",
+    )
+    parser.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="no progress bar (it is also off when stdout is not a terminal)",
+    )
+    parser.add_argument(
+        "-v", "--verbose", action="store_true", help="print stable-baselines3 training logs"
+    )
+    parser.set_defaults(run=run_command)
+    return parser
+
+
+def run_command(args: argparse.Namespace, command: Sequence[str]) -> int:
+    """Run ``snake train`` with the parsed ``args`` (``command``: the command line)."""
+    progress = not args.no_progress and sys.stdout.isatty()
+    if progress and not progress_bar_available():
+        progress = False
+    verbose = 1 if args.verbose else 0
+    if args.resume is not None:
+        for flag, value in (
+            ("CONFIG", args.config),
+            ("--run-dir", args.run_dir),
+            ("--seed", args.seed),
+            ("--n-envs", args.n_envs),
+            ("--init-action", args.init_action),
+            ("--set", args.settings or None),
+            ("--overwrite", args.overwrite or None),
+        ):
+            if value is not None:
+                raise SnakeCLIError(
+                    f"--resume continues a run with its saved config; {flag} cannot be given"
+                )
+        return resume(
+            args.resume, command, timesteps=args.timesteps, progress=progress, verbose=verbose
+        )
+    cfg, name = load_cfg(args.config, args.settings)
+    cfg = apply_overrides(cfg, total_timesteps=args.timesteps, seed=args.seed, n_envs=args.n_envs)
+    if args.init_action is not None:
+        start = None if args.init_action.strip().lower() == "none" else args.init_action
+        cfg = validate_config({**cfg, "init_action": start}, source="command line")
+    run_dir = args.run_dir if args.run_dir is not None else Path("runs") / name
+    return train(
+        cfg, run_dir, command, overwrite=args.overwrite, progress=progress, verbose=verbose
+    )

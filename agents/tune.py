@@ -39,6 +39,7 @@ finished trials.
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import copy
 import json
@@ -46,10 +47,11 @@ import math
 import os
 import socket
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from agents.arguments import apply_overrides, load_cfg, nonnegative_int, positive_int
 from agents.config import dump_config, validate_config
 from agents.errors import ConfigError, SnakeCLIError
 from agents.formatting import json_ready
@@ -423,3 +425,64 @@ def format_summary(summary: Mapping[str, Any]) -> str:
     if best is not None:
         lines.append(f"best: trial {best['number']}, mean return {best['value']:.4g}")
     return "\n".join(lines)
+
+
+# -- the snake tune command -----------------------------------------------------------------------
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add ``snake tune`` to the ``snake`` command's subparsers ``sub``."""
+    parser = sub.add_parser(
+        "tune",
+        help="search PPO hyperparameters of a config with Optuna (TPE, median pruning)",
+        description=(
+            "Run N Optuna trials: each samples learning rate, n_steps, batch size, gamma, GAE "
+            "lambda, entropy coefficient, network width and log_std_init into CONFIG, trains "
+            "it into RUN_DIR/trials/NUMBER/ (pruned when its evaluation curve falls below the "
+            "median), and scores it by its final evaluation. Writes RUN_DIR/best.yaml (a "
+            "config for 'snake train') and RUN_DIR/study.json. Processes given the same "
+            "--storage and --study-name share one study. Needs the 'sweep' extra (optuna)."
+        ),
+    )
+    parser.add_argument(
+        "config", nargs="?", type=Path, help="YAML config (default: the embedded forward_ppo)"
+    )
+    parser.add_argument(
+        "--trials", type=positive_int, required=True, metavar="N", help="trials this process runs"
+    )
+    parser.add_argument(
+        "--storage",
+        metavar="URL",
+        help="Optuna storage: sqlite:///FILE, postgresql://..., mysql://... "
+        "(default: sqlite:///RUN_DIR/study.db)",
+    )
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        dest="settings",
+        metavar="KEY=VALUE",
+        help="set a key of the base config (dotted, the value is YAML; e.g. "
+        "env_kwargs.shape=bezier init_action=GAIT.json); repeatable",
+    )
+    parser.add_argument("--study-name", metavar="S", help="study name (default: RUN_DIR's name)")
+    parser.add_argument("--timesteps", type=positive_int, metavar="T", help="timesteps per trial")
+    parser.add_argument("--run-dir", type=Path, help="default: runs/tune/<config file stem>")
+    parser.add_argument(
+        "--seed", type=nonnegative_int, help="sampler seed (default: config seed + process id)"
+    )
+    parser.set_defaults(run=run_command)
+    return parser
+
+
+def run_command(args: argparse.Namespace, command: Sequence[str]) -> int:
+    """Run ``snake tune`` with the parsed ``args`` (``command``: the command line)."""
+    cfg, name = load_cfg(args.config, args.settings)
+    cfg = apply_overrides(cfg, total_timesteps=args.timesteps)
+    run_dir = args.run_dir if args.run_dir is not None else Path("runs") / "tune" / name
+    summary = tune(
+        cfg, run_dir, trials=args.trials, storage=args.storage, study_name=args.study_name,
+        seed=args.seed,
+    )  # fmt: skip
+    print(format_summary(summary))
+    if summary["best"] is not None:
+        print(f"snake tune: best config in {run_dir / 'best.yaml'}")
+    return 0
