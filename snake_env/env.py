@@ -13,7 +13,9 @@ and the termination.
 from __future__ import annotations
 
 import math
+import numbers
 from collections import deque
+from collections.abc import Mapping
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -47,6 +49,31 @@ RESET_CLEARANCE = 0.002  # m, gap between the ground and the body's lowest point
 GLOBAL_CFM = 1e-6
 #: ``solver`` argument -> PyBullet ``constraintSolverType`` (``None``: PyBullet's default).
 SOLVERS = {"dantzig": pybullet.CONSTRAINT_SOLVER_LCP_DANTZIG, "pgs": None}
+
+
+#: The options :meth:`SnakeEnv.reset` takes.
+RESET_OPTIONS = ("phase", "joint_noise")
+
+
+def _reset_options(options: Any) -> dict[str, float]:
+    """``reset``'s ``options`` checked: known keys, finite numbers (``joint_noise`` >= 0)."""
+    if options is None:
+        return {}
+    if not isinstance(options, Mapping):
+        raise ValueError(f"reset options must be a dict, got {type(options).__name__}")
+    unknown = sorted(map(str, set(options) - set(RESET_OPTIONS)))
+    if unknown:
+        raise ValueError(f"unknown reset options {unknown}; SnakeEnv takes {list(RESET_OPTIONS)}")
+    out = {}
+    for key, value in options.items():
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise ValueError(f"reset option {key!r} must be a number, got {value!r}")
+        if not math.isfinite(value):
+            raise ValueError(f"reset option {key!r} must be finite, got {value!r}")
+        if key == "joint_noise" and value < 0:
+            raise ValueError(f"reset option 'joint_noise' must be >= 0, got {value!r}")
+        out[key] = float(value)
+    return out
 
 
 class SnakeEnv(gym.Env, EzPickle):
@@ -492,13 +519,15 @@ class SnakeEnv(gym.Env, EzPickle):
         the ground), and the body is lowered or lifted until its lowest point is 2 mm above the
         ground; the head's heading (its -x on the ground) is world -x.
 
-        ``options`` may give ``"phase"`` (rad) and ``"joint_noise"`` (rad, default 0.05).
+        ``options`` may give ``"phase"`` (rad, a finite number) and ``"joint_noise"`` (rad,
+        a number >= 0, default 0.05); any other key is a ``ValueError`` (a misspelt option would
+        otherwise be ignored), raised before anything changes, the seed included.
         """
-        super().reset(seed=seed)
         self._check_open()
-        options = options or {}
+        options = _reset_options(options)
+        super().reset(seed=seed)
         self._build_world()
-        noise = float(options.get("joint_noise", 0.05))
+        noise = options.get("joint_noise", 0.05)
         phase = float(options.get("phase", self.np_random.uniform(0.0, 2.0 * np.pi)))
         targets = self.controller.reset(phase)
         q0 = targets + self.np_random.uniform(-noise, noise, targets.shape)

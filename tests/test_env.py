@@ -96,26 +96,88 @@ def test_fixed_obs_segments_keeps_the_observation_size():
         make(shape="joint", n_segments=14, fixed_obs_segments=8)
 
 
-@pytest.mark.parametrize(
-    "bad, match",
-    [
-        (np.array([np.nan, 0, 0, 0], np.float32), "non-finite"),
-        (np.array([0, np.inf, 0, 0], np.float32), "non-finite"),
-        (np.zeros(3, np.float32), "shape"),
-        (np.zeros((1, 4), np.float32), "shape"),
+#: Every task id with its usual family, and the joint-space family.
+BAD_INPUT_CASES = [
+    *((env_id, "helix" if env_id == "snake_env:SnakePole-v4" else "serpenoid") for env_id in IDS),
+    ("snake_env:SnakeForward-v4", "joint"),
+]
+
+
+def _bad_actions(k: int) -> list[tuple[object, str]]:
+    nan, inf = np.zeros(k, np.float32), np.zeros(k, np.float32)
+    nan[0], inf[-1] = np.nan, np.inf
+    return [
+        (nan, "non-finite"),
+        (inf, "non-finite"),
+        (np.zeros(k - 1, np.float32), "shape"),
+        (np.zeros((1, k), np.float32), "shape"),
         ("fast", "numeric"),
-    ],
-)
-def test_bad_actions_raise_and_leave_the_state_untouched(bad, match):
-    env, twin = make(), make()
-    env.reset(seed=5)
-    twin.reset(seed=5)
-    a = np.full(4, 0.3, np.float32)
+    ]
+
+
+def _twins(env_id, shape, seed=5):
+    """Two envs of ``env_id`` reset on the same seed and stepped once with the same action."""
+    env, twin = make(env_id, shape=shape, n_segments=6), make(env_id, shape=shape, n_segments=6)
+    env.reset(seed=seed)
+    twin.reset(seed=seed)
+    a = np.full(env.action_space.shape, 0.3, np.float32)
     env.step(a)
     twin.step(a)
-    with pytest.raises(ValueError, match=match):
-        env.step(bad)
-    np.testing.assert_array_equal(env.step(a)[0], twin.step(a)[0])
+    return env, twin, a
+
+
+def _assert_same_step(env, twin, a):
+    """The next step of ``env`` is ``twin``'s: observation, reward, flags and info."""
+    np.testing.assert_equal(env.step(a), twin.step(a))
+
+
+@pytest.mark.parametrize(("env_id", "shape"), BAD_INPUT_CASES)
+def test_bad_actions_raise_and_leave_the_state_untouched(env_id, shape):
+    env, twin, a = _twins(env_id, shape)
+    try:
+        for bad, match in _bad_actions(env.action_space.shape[0]):
+            with pytest.raises(ValueError, match=match):
+                env.step(bad)
+        _assert_same_step(env, twin, a)
+    finally:
+        env.close()
+        twin.close()
+
+
+@pytest.mark.parametrize(
+    ("options", "match"),
+    [
+        (
+            {"phse": 1.0},
+            r"unknown reset options \['phse'\]; SnakeEnv takes \['phase', 'joint_noise'\]",
+        ),
+        ({"phase": "1"}, "reset option 'phase' must be a number, got '1'"),
+        ({"phase": float("nan")}, "reset option 'phase' must be finite"),
+        ({"joint_noise": -0.1}, "reset option 'joint_noise' must be >= 0, got -0.1"),
+        ({"joint_noise": True}, "must be a number, got True"),
+        ([("phase", 1.0)], "reset options must be a dict, got list"),
+    ],
+)
+def test_bad_reset_options_raise_and_leave_the_state_untouched(options, match):
+    env, twin, a = _twins("snake_env:SnakeForward-v4", "serpenoid")
+    try:
+        with pytest.raises(ValueError, match=match):
+            env.reset(seed=9, options=options)  # the seed is not taken either
+        _assert_same_step(env, twin, a)
+    finally:
+        env.close()
+        twin.close()
+
+
+def test_step_before_reset_is_a_clear_error():
+    env = make()
+    try:
+        with pytest.raises(gym.error.ResetNeeded, match=r"before calling env\.reset"):
+            env.step(env.action_space.sample())  # through gym.make: Gymnasium's order check
+        with pytest.raises(RuntimeError, match=r"call reset\(\) before step\(\)"):
+            env.unwrapped.step(env.action_space.sample())  # the env itself
+    finally:
+        env.close()
 
 
 def test_out_of_range_actions_are_clipped():

@@ -3,13 +3,15 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from gaits import committed_gait
 
 from snake_env.metrics import rollout
 from snake_env.paths import PlanarPath, random_path
 
 ID = "snake_env:SnakePath-v4"
-#: The make-train scripted serpenoid (amplitude 0.37 rad, 1.09 waves, 1.27 Hz), turn 0.
-GAIT = np.array([-0.407, -0.213, 0.0, 0.847])
+#: The make-train scripted serpenoid as committed (amplitude 0.41 rad, 1.09 waves, 1.23 Hz,
+#: turn -0.004 rad), read from its JSON.
+GAIT = committed_gait()
 
 
 def test_random_paths_are_seeded_smooth_and_as_long_as_asked():

@@ -4,8 +4,9 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-import snake_env  # noqa: F401  (registers the ids)
+import snake_env
 from snake_env import render as look
+from snake_env.terrain import TERRAINS
 
 SERPENOID = np.array([0.0, -0.3, 0.0, 0.6], np.float32)
 
@@ -73,22 +74,37 @@ def test_goal_marker_is_drawn_where_the_goal_is():
     assert red > green + 60 and red > blue + 60, patch.mean(axis=0)
 
 
-@pytest.mark.parametrize("env_id", ["SnakeForward-v4", "SnakeGoal-v4"])
-def test_rendering_does_not_change_the_rollout(env_id):
-    obs = []
+#: Every task on every terrain it runs on: SnakePole (helix family) has its pole, the others
+#: every other terrain. Rendering adds visual bodies (terrain, markers, the head's colour).
+TASK_TERRAINS = [
+    *(
+        (env_id, terrain)
+        for env_id in snake_env.ENV_IDS
+        if env_id != "SnakePole-v4"
+        for terrain in TERRAINS
+        if terrain != "pole"
+    ),
+    ("SnakePole-v4", "pole"),
+]
+
+
+@pytest.mark.parametrize(("env_id", "terrain"), TASK_TERRAINS)
+def test_rendering_does_not_change_the_rollout(env_id, terrain):
+    kwargs = {} if terrain == "pole" else {"terrain": terrain}
+    runs = []
     for mode in (None, "rgb_array"):
-        env = _env(env_id, render_mode=mode)
-        o, _ = env.reset(seed=4)
-        run = [o]
-        rng = np.random.default_rng(0)
-        for _ in range(15):
-            o, r, *_ = env.step(rng.uniform(-1, 1, env.action_space.shape).astype(np.float32))
-            run.append(np.append(o, r))
-            if mode:
-                env.render()
-        obs.append(np.concatenate(run))
-        env.close()
-    np.testing.assert_array_equal(obs[0], obs[1])
+        env = _env(env_id, render_mode=mode, render_width=32, render_height=24, **kwargs)
+        try:
+            run = [env.reset(seed=4)]
+            rng = np.random.default_rng(0)
+            for _ in range(8):
+                run.append(env.step(rng.uniform(-1, 1, env.action_space.shape).astype(np.float32)))
+                if mode:
+                    env.render()
+        finally:
+            env.close()
+        runs.append(run)
+    np.testing.assert_equal(runs[0], runs[1])  # observations, rewards, flags and infos
 
 
 #: Gymnasium's plain env checker, render check included: it makes the env with

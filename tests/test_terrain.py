@@ -4,12 +4,13 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from checkers import assert_both_checkers_pass
+from gaits import committed_gait
 
 from snake_env.terrain import TERRAINS, make_terrain
 
 ID = "snake_env:SnakeForward-v4"
 POLE_ID = "snake_env:SnakePole-v4"  # the pole needs a coiled body: SnakePole's helix family
-GAIT = np.array([-0.407, -0.213, 0.0, 0.847])  # the tuned scripted serpenoid, turn 0
+GAIT = committed_gait()  # the make-train scripted serpenoid, read from its committed JSON
 COIL = np.array([-0.9, -0.7, 0.2])  # a tight helix rolling slowly
 
 
