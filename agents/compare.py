@@ -116,6 +116,9 @@ def compare(
 ) -> dict[str, Any]:
     """Run every item on reset seed ``seed`` and write the side-by-side video.
 
+    A run folder's ``model.zip`` and ``vecnormalize.pkl`` are pickles, which run code as they
+    load: compare only run folders you made or trust.
+
     Args:
         specs: Run folders, baseline JSON files or config YAML files (at least one).
         video: Output ``.gif`` / ``.mp4``.
@@ -189,7 +192,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
             "Run each item on the same reset seed and write one video with a titled panel "
             "per item, each carrying its time, speed (BL/s) and power. An item is a run "
             "folder (its trained model), a 'snake baseline --json' file (its scripted gait) "
-            "or a config YAML (a scripted gait tuned now by CMA-ES)."
+            "or a config YAML (a scripted gait tuned now by CMA-ES). A run folder is code: "
+            "its model.zip and vecnormalize.pkl are pickles, which run code as they load; "
+            "compare only run folders you made or trust."
         ),
     )
     parser.add_argument("items", nargs="+", metavar="RUN_OR_CONFIG", help="panels, in order")

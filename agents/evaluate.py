@@ -4,6 +4,9 @@ Metrics are computed the same way for a trained policy and for the scripted base
 numeric ``info`` value is averaged over the steps of an episode (NaNs ignored), then over
 episodes. ``success_rate`` is the fraction of episodes whose last ``info`` has ``is_success``
 true, or ``None`` for tasks that report no success.
+
+A run folder is code: ``model.zip`` and ``vecnormalize.pkl`` are pickles, which run code as they
+load. Evaluate only run folders you made or trust.
 """
 
 from __future__ import annotations
@@ -97,7 +100,7 @@ def _check_spaces(env: gym.Env, model: Any, env_kwargs: Mapping[str, Any]) -> No
 
 
 def load_model(run: RunDir, cfg: Mapping[str, Any]) -> Any:
-    """Load the run's final ``model.zip`` on the CPU."""
+    """Load the run's final ``model.zip`` on the CPU (a pickle: load only your own runs)."""
     if not run.model.is_file():
         raise SnakeCLIError(f"{run.root}: no model.zip (has training finished or been stopped?)")
     return algo_class(cfg["algo"]).load(str(run.model), device="cpu")
@@ -140,6 +143,9 @@ def evaluate_run(
     stride: int = 1,
 ) -> dict[str, Any]:
     """Evaluate a run's final model on deterministic episodes.
+
+    The run's ``model.zip`` and ``vecnormalize.pkl`` are pickles, which run code as they load:
+    evaluate only run folders you made or trust.
 
     Args:
         run_dir: The run folder.
@@ -212,7 +218,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         description=(
             "Load RUN_DIR/model.zip and RUN_DIR/vecnormalize.pkl (training=False, "
             "norm_reward=False), run deterministic episodes and print a table. Metrics are "
-            "per-episode means of the env's info values, then means over episodes."
+            "per-episode means of the env's info values, then means over episodes. "
+            "A run folder is code: model.zip and vecnormalize.pkl are pickles, which run code "
+            "as they load; evaluate only run folders you made or trust."
         ),
     )
     parser.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="run folder")

@@ -298,6 +298,9 @@ def resume(
 ) -> int:
     """Continue a run from its newest saved model (final model or latest checkpoint).
 
+    The saved model, replay buffer and VecNormalize statistics are pickles, which run code as
+    they load: resume only run folders you made or trust.
+
     Args:
         run_dir: The run folder.
         command: The command line, appended to ``command.txt``.

@@ -735,6 +735,15 @@ def test_help_lists_the_options(command, options, capsys):
         assert option in out, option
 
 
+@pytest.mark.parametrize("command", ["evaluate", "compare"])
+def test_help_says_a_run_folder_is_code(command, capsys):
+    with pytest.raises(SystemExit):
+        cli.main([command, "--help"])
+    out = " ".join(capsys.readouterr().out.split())  # argparse wraps the description
+    assert "A run folder is code" in out and "pickles" in out
+    assert "only run folders you made or trust" in out
+
+
 def test_baseline_starts_at_the_familys_starting_gait_or_the_configs(tmp_path, capsys):
     kwargs = {"shape": "modes", "n_segments": N_SEGMENTS, "max_episode_steps": 20}
     cfg = validate_config(tiny_config(env_kwargs=kwargs, baseline={"episode_steps": 20}))
