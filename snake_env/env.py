@@ -13,7 +13,9 @@ and the termination.
 from __future__ import annotations
 
 import math
+import numbers
 from collections import deque
+from collections.abc import Mapping
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -25,7 +27,13 @@ from snake_env import render as look
 from snake_env.bullet import connect, pybullet, quiet_stdout
 from snake_env.control import SETPOINTS, TargetInterpolator, make_controller
 from snake_env.metrics import GRAVITY, cost_of_transport, slip_ratio
-from snake_env.robot import FRICTION_MODELS, FRICTION_VELOCITIES, SEA_SNAKE, SnakeRobot
+from snake_env.robot import (
+    FRICTION_MODELS,
+    FRICTION_VELOCITIES,
+    SEA_SNAKE,
+    SnakeRobot,
+    check_segments,
+)
 from snake_env.shapes import resolve_family
 from snake_env.tasks import SnakeState, resolve_task
 from snake_env.terrain import GROUND_FRICTION, make_terrain
@@ -41,6 +49,31 @@ RESET_CLEARANCE = 0.002  # m, gap between the ground and the body's lowest point
 GLOBAL_CFM = 1e-6
 #: ``solver`` argument -> PyBullet ``constraintSolverType`` (``None``: PyBullet's default).
 SOLVERS = {"dantzig": pybullet.CONSTRAINT_SOLVER_LCP_DANTZIG, "pgs": None}
+
+
+#: The options :meth:`SnakeEnv.reset` takes.
+RESET_OPTIONS = ("phase", "joint_noise")
+
+
+def _reset_options(options: Any) -> dict[str, float]:
+    """``reset``'s ``options`` checked: known keys, finite numbers (``joint_noise`` >= 0)."""
+    if options is None:
+        return {}
+    if not isinstance(options, Mapping):
+        raise ValueError(f"reset options must be a dict, got {type(options).__name__}")
+    unknown = sorted(map(str, set(options) - set(RESET_OPTIONS)))
+    if unknown:
+        raise ValueError(f"unknown reset options {unknown}; SnakeEnv takes {list(RESET_OPTIONS)}")
+    out = {}
+    for key, value in options.items():
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise ValueError(f"reset option {key!r} must be a number, got {value!r}")
+        if not math.isfinite(value):
+            raise ValueError(f"reset option {key!r} must be finite, got {value!r}")
+        if key == "joint_noise" and value < 0:
+            raise ValueError(f"reset option 'joint_noise' must be >= 0, got {value!r}")
+        out[key] = float(value)
+    return out
 
 
 class SnakeEnv(gym.Env, EzPickle):
@@ -311,6 +344,7 @@ class SnakeEnv(gym.Env, EzPickle):
             )
         if camera not in look.CAMERAS:
             raise ValueError(f"unknown camera {camera!r}; choose from {list(look.CAMERAS)}")
+        n_segments = check_segments(n_segments)  # before int() would turn 2.5 into 2, True into 1
         for name, size in (("render_width", render_width), ("render_height", render_height)):
             if int(size) != size or not 16 <= size <= 4096:
                 raise ValueError(f"{name} must be an integer in [16, 4096], got {size!r}")
@@ -336,10 +370,8 @@ class SnakeEnv(gym.Env, EzPickle):
             raise ValueError(
                 f"physics_hz / control_hz must be a whole number, got {physics_hz}/{control_hz}"
             )
-        if fixed_obs_segments is not None and (
-            int(fixed_obs_segments) != fixed_obs_segments or fixed_obs_segments < 2
-        ):
-            raise ValueError("fixed_obs_segments must be an integer >= 2")
+        if fixed_obs_segments is not None:
+            fixed_obs_segments = check_segments(fixed_obs_segments, "fixed_obs_segments")
         if fixed_obs_segments is not None and shape == "joint" and fixed_obs_segments != n_segments:
             raise ValueError("shape 'joint' cannot resample: its action is one target per joint")
         self.terrain = make_terrain(terrain, **(terrain_kwargs or {}))
@@ -511,13 +543,15 @@ class SnakeEnv(gym.Env, EzPickle):
         the ground), and the body is lowered or lifted until its lowest point is 2 mm above the
         ground; the head's heading (its -x on the ground) is world -x.
 
-        ``options`` may give ``"phase"`` (rad) and ``"joint_noise"`` (rad, default 0.05).
+        ``options`` may give ``"phase"`` (rad, a finite number) and ``"joint_noise"`` (rad,
+        a number >= 0, default 0.05); any other key is a ``ValueError`` (a misspelt option would
+        otherwise be ignored), raised before anything changes, the seed included.
         """
-        super().reset(seed=seed)
         self._check_open()
-        options = options or {}
+        options = _reset_options(options)
+        super().reset(seed=seed)
         self._build_world()
-        noise = float(options.get("joint_noise", 0.05))
+        noise = options.get("joint_noise", 0.05)
         phase = float(options.get("phase", self.np_random.uniform(0.0, 2.0 * np.pi)))
         targets = self.controller.reset(phase)
         q0 = targets + self.np_random.uniform(-noise, noise, targets.shape)
