@@ -143,7 +143,13 @@ def cpu_name() -> str:
 
 
 def provenance() -> dict[str, Any]:
-    """What made a result: date (UTC), commit (``git``, if a checkout), version and CPU."""
+    """What made a result: date (UTC), commit, version and CPU.
+
+    The one provenance of the project's results (training runs, sweeps, benchmarks through
+    :func:`run_meta`). The commit is ``git describe --always --dirty --exclude=*`` of the
+    checkout: the abbreviated commit, with ``-dirty`` when tracked files had local changes
+    (tags are left out, so it is always a commit); ``"unknown"`` outside a checkout.
+    """
     import datetime as dt
     import subprocess
     from importlib.metadata import PackageNotFoundError, version
@@ -151,7 +157,7 @@ def provenance() -> dict[str, Any]:
     root = Path(__file__).resolve().parents[1]
     try:
         commit = subprocess.run(
-            ["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
+            ["git", "-C", str(root), "describe", "--always", "--dirty", "--exclude=*"],
             capture_output=True,
             text=True,
             timeout=5,
@@ -165,6 +171,29 @@ def provenance() -> dict[str, Any]:
         pkg = "unknown"
     now = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
     return {"date": now, "commit": commit, "snake_env": pkg, "cpu": cpu_name()}
+
+
+def run_meta(**fields: Any) -> dict[str, Any]:
+    """A benchmark's or tuning record's ``meta``: :func:`provenance` with Python and machine.
+
+    Args:
+        **fields: what else made the result (env id, seeds, steps, ...), appended.
+
+    Returns:
+        ``commit``, ``date``, ``python``, ``machine``, ``cpu``, ``snake_env``, then ``fields``.
+    """
+    import platform
+
+    made = provenance()
+    return {
+        "commit": made["commit"],
+        "date": made["date"],
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "cpu": made["cpu"],
+        "snake_env": made["snake_env"],
+        **fields,
+    }
 
 
 def summarize(
