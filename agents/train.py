@@ -145,7 +145,17 @@ def _set_threads(cfg: Mapping[str, Any]) -> None:
         torch.set_num_threads(int(cfg["torch_threads"]))
 
 
-def _wrap_normalize(venv: Any, cfg: Mapping[str, Any], stats: Path | None) -> Any:
+def wrap_normalize(venv: Any, cfg: Mapping[str, Any], stats: Path | None) -> Any:
+    """``venv`` wrapped in SB3's ``VecNormalize`` as ``cfg`` asks (as training wraps it).
+
+    Args:
+        venv: the vectorized env.
+        cfg: a run config (its ``normalize`` settings, :func:`agents.config.vecnormalize_kwargs`).
+        stats: a saved ``vecnormalize.pkl`` to continue from (training mode), or ``None``.
+
+    Returns:
+        ``venv`` itself when the config does not normalize, else the wrapped env.
+    """
     from stable_baselines3.common.vec_env import VecNormalize
 
     norm = vecnormalize_kwargs(cfg)
@@ -246,7 +256,7 @@ def train(
             cfg["env_id"], cfg["env_kwargs"], cfg["n_envs"], run.monitor, vec_env=cfg["vec_env"]
         )
         try:
-            venv = _wrap_normalize(venv, cfg, None)
+            venv = wrap_normalize(venv, cfg, None)
             model = cls(
                 cfg["policy"],
                 venv,
@@ -339,7 +349,7 @@ def resume(
             monitor_append=True,
             vec_env=cfg["vec_env"],
         )
-        venv = _wrap_normalize(venv, cfg, latest.vecnormalize)
+        venv = wrap_normalize(venv, cfg, latest.vecnormalize)
         model = _load_for_resume(cls, latest, venv, cfg, run)
         if cfg["seed"] is not None:
             model.set_random_seed(cfg["seed"] + latest.num_timesteps)

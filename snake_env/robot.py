@@ -43,7 +43,7 @@ acts across the segment and ``mu_lateral / friction_ratio`` along it, each axis 
 ``-N mu sat(v)`` with the sign smoothed over :data:`FRICTION_EPS` = 0.01 m/s (a wheel or a scale
 that grips sideways whatever the speed along it; :func:`snake_env._kernels.coulomb_friction`), with
 the normal forces ``N`` of the step before and the velocity the step is predicted to end with
-(:meth:`SnakeRobot._apply_friction`). ``friction="pybullet"`` uses PyBullet's anisotropic friction
+(:meth:`SnakeRobot.apply_friction`). ``friction="pybullet"`` uses PyBullet's anisotropic friction
 instead, which scales two friction directions fixed to the world's x and y axes: the same gait is
 then faster or slower depending on its heading (``benchmarks/friction_heading.py``). The default
 ratio 10 stands for a snake on passive wheels (as Hirose's ACM robots) or a skin with strongly
@@ -53,11 +53,13 @@ lateral undulation is slow; isotropic friction (ratio 1) cannot propel a planar 
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -93,12 +95,12 @@ class ModuleSpec:
 SEA_SNAKE = ModuleSpec()
 
 #: Mass of the (massless in the model) cross link between the pitch and yaw joint of a pair.
-_CROSS_MASS = 0.01
+CROSS_MASS = 0.01
 
 #: ``friction`` argument of :class:`SnakeRobot`: how the ground's friction is computed.
 FRICTION_MODELS = ("coulomb", "pybullet")
 #: ``friction_velocity`` argument of :class:`SnakeRobot`: the contact velocity the explicit
-#: Coulomb friction is computed for (see :meth:`SnakeRobot._apply_friction`).
+#: Coulomb friction is computed for (see :meth:`SnakeRobot.apply_friction`).
 FRICTION_VELOCITIES = ("predicted", "start")
 #: Velocity (m/s) over which the Coulomb friction's sign is smoothed (see :class:`SnakeRobot`).
 FRICTION_EPS = 0.01
@@ -128,7 +130,7 @@ def _urdf(n_segments: int, spec: ModuleSpec) -> str:
         parts.append(
             f"""
   <link name="cross{k}">
-    <inertial><origin xyz="0 0 0"/><mass value="{_CROSS_MASS}"/>
+    <inertial><origin xyz="0 0 0"/><mass value="{CROSS_MASS}"/>
       <inertia ixx="{ic}" iyy="{ic}" izz="{ic}" ixy="0" ixz="0" iyz="0"/></inertial>
   </link>
   <joint name="pitch{k}" type="revolute"><parent link="seg{k}"/><child link="cross{k}"/>
@@ -148,10 +150,34 @@ def _urdf(n_segments: int, spec: ModuleSpec) -> str:
     return "\n".join(parts)
 
 
-def _joint_arrays(states) -> tuple[ArrayF, ArrayF, ArrayF]:
+def joint_arrays(states: Sequence[Sequence]) -> tuple[ArrayF, ArrayF, ArrayF]:
     """Positions, velocities and applied torques from PyBullet's ``getJointStates`` tuples."""
     arr = np.array([(s[0], s[1], s[3]) for s in states])
     return arr[:, 0], arr[:, 1], arr[:, 2]
+
+
+#: A friction strategy (:attr:`SnakeRobot.friction_hook`):
+#: ``hook(robot, cid, joint_states, set_point, set_point_rate)``.
+FrictionHook = Callable[["SnakeRobot", int, list, list, list], object]
+
+
+@contextlib.contextmanager
+def use_friction(hook: FrictionHook | None) -> Iterator[None]:
+    """Run every :class:`SnakeRobot`'s friction through ``hook`` inside the block.
+
+    Sets :attr:`SnakeRobot.friction_hook` and restores the one before on leaving (also on an
+    error); ``None`` leaves the built-in friction (:meth:`SnakeRobot.apply_friction`). A hook
+    may call ``robot.apply_friction`` itself, e.g. with another ``eps``.
+
+    Args:
+        hook: the friction strategy, or ``None``.
+    """
+    before = SnakeRobot.friction_hook
+    SnakeRobot.friction_hook = hook
+    try:
+        yield
+    finally:
+        SnakeRobot.friction_hook = before
 
 
 class SnakeRobot:
@@ -170,11 +196,19 @@ class SnakeRobot:
             :meth:`run`) or ``"pybullet"`` (PyBullet's anisotropic friction; heading-dependent).
         friction_velocity: the velocity the Coulomb law is computed for: ``"predicted"`` (the
             joints at their motors' aim, the head's twist extrapolated) or ``"start"`` (the
-            velocity the physics step starts with); see :meth:`_apply_friction`.
+            velocity the physics step starts with); see :meth:`apply_friction`.
 
     The PyBullet motor gains are derived from ``spec.tracking_bandwidth`` and the client's
     time step, which must therefore be set (``setTimeStep``) before the robot is built.
     """
+
+    #: A friction strategy run by :meth:`run` before every physics substep in place of
+    #: :meth:`apply_friction` (``friction="coulomb"`` only), called as
+    #: ``hook(robot, cid, joint_states, set_point, set_point_rate)``; ``None`` (the default):
+    #: :meth:`apply_friction`. Class-wide, so it holds for the robots an env builds on reset;
+    #: set it with :func:`use_friction`. For diagnostics (``benchmarks/``): the env's
+    #: dynamics are those of :meth:`apply_friction`.
+    friction_hook: ClassVar[FrictionHook | None] = None
 
     def __init__(
         self,
@@ -209,7 +243,7 @@ class SnakeRobot:
         self.link_lengths = np.zeros(2 * self.n_segments - 1)
         self.link_lengths[0::2] = spec.length
         self.body_length = self.n_segments * spec.length
-        self.mass = self.n_segments * spec.mass + (self.n_segments - 1) * _CROSS_MASS
+        self.mass = self.n_segments * spec.mass + (self.n_segments - 1) * CROSS_MASS
         self.joint_limits = (
             np.full(self.n_joints, -spec.joint_limit),
             np.full(self.n_joints, spec.joint_limit),
@@ -230,11 +264,15 @@ class SnakeRobot:
         self._kd = [1.0] * self.n_joints
         self._forces = [spec.max_torque] * self.n_joints
         self.body_id = self._build()
-        # chain-kinematics buffers of the friction model (per segment / per cross link)
-        self._segments = np.empty((self.n_segments, 12))
-        self._cross = np.empty((self.n_segments - 1, 6))
-        self._kp_rate = gain * self.physics_hz  # position loop: joint rate per rad of error
-        self._prev_twist: tuple[ArrayF, ArrayF] | None = None  # head twist, step before
+        #: the chain kinematics (per segment / per cross link) the last :meth:`apply_friction`
+        #: computed the friction for (:func:`snake_env._kernels.chain_kinematics`' layout)
+        self.segment_kinematics = np.empty((self.n_segments, 12))
+        self.cross_kinematics = np.empty((self.n_segments - 1, 6))
+        #: the position loop's gain: joint rate (rad/s) per rad of tracking error
+        self.kp_rate = gain * self.physics_hz
+        #: the head's twist (linear, angular velocity) at the substep before, which the
+        #: predicted friction extrapolates from; ``None`` after a reset
+        self.prev_twist: tuple[ArrayF, ArrayF] | None = None
 
     # -- construction ---------------------------------------------------------------------
     def _build(self) -> int:
@@ -315,7 +353,7 @@ class SnakeRobot:
             self.body_id, (np.asarray(base_position) + rot @ com_local).tolist(), quat
         )
         c.resetBaseVelocity(self.body_id, [0, 0, 0], [0, 0, 0])
-        self._prev_twist = None
+        self.prev_twist = None
         for j, q in zip(self.joint_indices, joint_positions, strict=True):
             c.resetJointState(self.body_id, j, float(q), 0.0)
 
@@ -400,6 +438,7 @@ class SnakeRobot:
         cid, body, idx = self.client._client, self.body_id, self.joint_indices
         forces, kp, kd = self._forces, self._kp, self._kd
         own_friction = self.friction == "coulomb"
+        hook = SnakeRobot.friction_hook
         energy = 0.0
         states = None
         if own_friction:
@@ -417,7 +456,10 @@ class SnakeRobot:
                 physicsClientId=cid,
             )
             if own_friction:
-                self._apply_friction(cid, states, row, rate)
+                if hook is None:
+                    self.apply_friction(cid, states, row, rate)
+                else:
+                    hook(self, cid, states, row, rate)
             pybullet.stepSimulation(physicsClientId=cid)
             states = pybullet.getJointStates(body, idx, physicsClientId=cid)
             for s in states:
@@ -425,13 +467,32 @@ class SnakeRobot:
         if states is None:
             q, dq, _ = self.joint_state()
             return 0.0, q, dq
-        q, dq, _ = _joint_arrays(states)
+        q, dq, _ = joint_arrays(states)
         return energy / len(set_points), q, dq
 
-    def _apply_friction(
-        self, cid: int, joint_states: list, set_point: list, set_point_rate: list
-    ) -> None:
+    def apply_friction(
+        self,
+        cid: int,
+        joint_states: list,
+        set_point: list,
+        set_point_rate: list,
+        eps: float = FRICTION_EPS,
+    ) -> tuple[list, ArrayF] | None:
         """Push the Coulomb friction of the current contacts for the next physics step.
+
+        :meth:`run` calls it before every physics substep (``friction="coulomb"``) unless a
+        :attr:`friction_hook` is set (:func:`use_friction`).
+
+        Args:
+            cid: the PyBullet client id.
+            joint_states: PyBullet's ``getJointStates`` of the joints at the substep's start.
+            set_point: the joints' position targets of the substep (rad).
+            set_point_rate: their rates (rad/s).
+            eps: the velocity (m/s) the Coulomb law's sign is smoothed over.
+
+        Returns:
+            The contacts (PyBullet's ``getContactPoints`` tuples) and the friction forces
+            (world frame, a row per contact) pushed at them; ``None`` without a contact.
 
         Friction is explicit (PyBullet's implicit friction is biased by the world axes, see the
         module docstring), so it is computed for the velocity the step will end with rather
@@ -456,33 +517,42 @@ class SnakeRobot:
         vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
         vel, omega = np.array(vel), np.array(omega)
         if predicted:
-            prev, self._prev_twist = self._prev_twist, (vel, omega)
+            prev, self.prev_twist = self.prev_twist, (vel, omega)
             if prev is not None:
                 vel, omega = 2.0 * vel - prev[0], 2.0 * omega - prev[1]
-        contacts, table = self._ground_contacts(cid)
+        contacts, table = self.ground_contacts(cid)
         if not contacts:
-            return
+            return None
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
         rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
-        q, dq, _ = _joint_arrays(joint_states)
+        q, dq, _ = joint_arrays(joint_states)
         if predicted:
-            aim = np.asarray(set_point_rate) + self._kp_rate * (np.asarray(set_point) - q)
+            aim = np.asarray(set_point_rate) + self.kp_rate * (np.asarray(set_point) - q)
             dq = np.clip(aim, -self.spec.max_speed, self.spec.max_speed)
         chain_kinematics(
-            np.array(pos), rot, vel, omega, q, dq, self.spec.length, self._segments, self._cross
+            np.array(pos),
+            rot,
+            vel,
+            omega,
+            q,
+            dq,
+            self.spec.length,
+            self.segment_kinematics,
+            self.cross_kinematics,
         )
         out = np.empty((len(contacts), 3))
         coulomb_friction(
             table,
-            self._segments,
+            self.segment_kinematics,
             self.mu_lateral / self.friction_ratio,
             self.mu_lateral,
-            FRICTION_EPS,
+            eps,
             out,
         )
-        self._push_at_contacts(cid, contacts, out)
+        self.push_at_contacts(cid, contacts, out)
+        return contacts, out
 
-    def _ground_contacts(self, cid: int) -> tuple[list, ArrayF]:
+    def ground_contacts(self, cid: int) -> tuple[list, ArrayF]:
         """The contacts the friction acts at, and their rows for the friction kernel.
 
         PyBullet's contacts from the step before that press (normal force > 0) and are not
@@ -497,7 +567,7 @@ class SnakeRobot:
         ]
         return contacts, np.array([(ct[3], *ct[5], *ct[7], ct[9]) for ct in contacts])
 
-    def _push_at_contacts(self, cid: int, contacts: list, forces: ArrayF) -> None:
+    def push_at_contacts(self, cid: int, contacts: list, forces: ArrayF) -> None:
         """Apply ``forces`` (world frame, a row per contact) at the contacts for the next step."""
         body, frame = self.body_id, pybullet.WORLD_FRAME
         for ct, f in zip(contacts, forces.tolist(), strict=True):
@@ -505,7 +575,7 @@ class SnakeRobot:
 
     def joint_state(self) -> tuple[ArrayF, ArrayF, ArrayF]:
         """Joint positions, velocities and applied motor torques."""
-        return _joint_arrays(self.client.getJointStates(self.body_id, self.joint_indices))
+        return joint_arrays(self.client.getJointStates(self.body_id, self.joint_indices))
 
     def base_pose(self) -> tuple[ArrayF, ArrayF]:
         """Head inertial-frame position and rotation matrix (one PyBullet query)."""

@@ -280,7 +280,7 @@ def test_start_of_step_friction_velocity_is_a_deterministic_working_gait():
         env.reset(seed=3)
         action = np.array(TUNED_SERPENOID, dtype=np.float32)
         v = [env.step(action)[4]["forward_velocity"] for _ in range(40)]
-        history = env.unwrapped.robot._prev_twist
+        history = env.unwrapped.robot.prev_twist
         env.close()
         return np.array(v), history
 

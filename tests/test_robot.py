@@ -201,3 +201,35 @@ def test_position_loop_bandwidth_is_physical_not_per_step(physics_hz):
     expected = q0 * np.exp(-robot.spec.tracking_bandwidth * t)
     # the gains reproduce the continuous decay at every step (v0's 0.3 per step at 960 Hz: 0)
     np.testing.assert_allclose(err, expected, rtol=0.01)
+
+
+def test_a_friction_hook_runs_in_place_of_the_friction_and_only_inside_its_block():
+    """``use_friction`` (the benchmarks' public hook): a hook that calls the built-in friction
+    gives the env's rollout to the last bit, another friction another rollout, and the env's own
+    friction is back after the block."""
+    from snake_env.robot import use_friction
+
+    def rollout():
+        env = gym.make("snake_env:SnakeForward-v4", shape="serpenoid")
+        env.reset(seed=3)
+        action = np.array([-0.26, -0.32, 0.0, 0.83], dtype=np.float32)
+        obs = [env.step(action)[0] for _ in range(15)]
+        env.close()
+        return np.array(obs)
+
+    calls = []
+
+    def same(robot, *args):
+        calls.append(robot.apply_friction(*args))
+        return calls[-1]
+
+    default = rollout()
+    with use_friction(same):
+        hooked = rollout()
+    assert calls and np.array_equal(hooked, default)
+    contacts, forces = next(c for c in calls if c is not None)  # what it pushed
+    assert forces.shape == (len(contacts), 3)
+    with use_friction(lambda robot, *args: robot.apply_friction(*args, eps=0.1)):
+        smoother = rollout()
+    assert not np.array_equal(smoother, default)
+    assert SnakeRobot.friction_hook is None and np.array_equal(rollout(), default)
