@@ -59,7 +59,7 @@ tune-gait: $(STAMP)
 # 32 768 steps, from the scripted gaits of the collected scripted sweep; about 2.5 h on 2
 # cores) and write configs/tuned/. Resumable: a study is joined, and runs what it lacks.
 tune-configs: $(STAMP)
-	$(PY) benchmarks/tune_families.py
+	$(PY) -m agents.tune_families
 
 # The experiment suite as sweep files (about two days of CPU on 2 cores; not part of CI), then
 # docs/RESULTS.md from their results. Resumable: running it again skips finished trials and
@@ -85,10 +85,10 @@ fig-shapes: $(STAMP)
 	$(PY) -m snake_env.figures shapes --out docs/figures/shape_gallery.png
 
 bench: $(STAMP)
-	$(PY) benchmarks/discretization.py
-	$(PY) benchmarks/physics_convergence.py --scan --spread
-	$(PY) benchmarks/env_throughput.py
-	$(PY) benchmarks/env_overhead.py
+	$(PY) -m benchmarks.geometry.discretization
+	$(PY) -m benchmarks.physics.convergence --scan --spread
+	$(PY) -m benchmarks.physics.env_throughput
+	$(PY) -m benchmarks.physics.env_overhead
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache .ruff_cache

@@ -1,23 +1,44 @@
-"""Every benchmark script imports (a moved name broke ``make results`` once, unnoticed)."""
+"""Every benchmark module imports (a moved name broke ``make results`` once, unnoticed)."""
 
-import importlib.util
+import importlib
 import json
-import sys
+import pkgutil
+import re
 from pathlib import Path
 
 import pytest
 
-BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
+import benchmarks
+
+BENCHMARKS = Path(benchmarks.__file__).resolve().parent
+#: The groups of runnable benchmarks (``python -m benchmarks.<group>.<name>``).
+GROUPS = ("physics", "gaits", "learning", "geometry")
+MODULES = sorted(m.name for m in pkgutil.walk_packages([str(BENCHMARKS)], "benchmarks."))
 
 
-@pytest.mark.parametrize("path", sorted(BENCHMARKS.glob("*.py")), ids=lambda p: p.name)
-def test_benchmark_script_imports(path, monkeypatch):
-    monkeypatch.syspath_prepend(str(BENCHMARKS))  # the scripts import their siblings
-    spec = importlib.util.spec_from_file_location(f"_bench_{path.stem}", path)
-    module = importlib.util.module_from_spec(spec)
-    monkeypatch.setitem(sys.modules, spec.name, module)
-    spec.loader.exec_module(module)  # runs the imports and definitions, not main()
-    assert callable(getattr(module, "main", None))
+def test_the_benchmarks_are_a_package_of_groups():
+    scripts = {p.parent.name for p in BENCHMARKS.glob("*/*.py") if p.parent.name != "report"}
+    assert scripts == set(GROUPS)
+    assert not [
+        p.name for p in BENCHMARKS.glob("*.py") if p.name not in ("__init__.py", "common.py")
+    ]
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_every_benchmarks_module_imports(name):
+    module = importlib.import_module(name)  # the imports and definitions, not main()
+    parts = name.split(".")
+    if len(parts) == 3 and parts[1] in GROUPS:  # a benchmark: runs as a module, says how
+        assert callable(getattr(module, "main", None)), name
+        assert f"python -m {name}" in module.__doc__, f"{name}: no run command in its docstring"
+
+
+@pytest.mark.parametrize("name", [m for m in MODULES if not m.startswith("benchmarks.report")])
+def test_no_benchmark_reaches_around_the_package(name):
+    """No ``sys.path`` edits, no env id of its own (:data:`benchmarks.common.ENV_ID`)."""
+    text = Path(importlib.import_module(name).__file__).read_text(encoding="utf-8")
+    assert "sys.path" not in text
+    assert name == "benchmarks.common" or not re.search(r"[\"']snake_env:Snake", text)
 
 
 def test_the_report_package_runs_as_a_command(tmp_path):
@@ -31,10 +52,8 @@ def test_the_report_package_runs_as_a_command(tmp_path):
 
 
 def test_a_tuned_config_is_the_base_with_the_best_trials_settings(tmp_path, monkeypatch):
-    """``benchmarks/tune_families.py`` writes configs/tuned/ from each family's Optuna study."""
-    monkeypatch.syspath_prepend(str(BENCHMARKS))
-    import tune_families
-
+    """``agents/tune_families.py`` writes configs/tuned/ from each family's Optuna study."""
+    from agents import tune_families
     from agents.config import load_config
     from agents.tune import SEARCH_SPACE
 
@@ -93,9 +112,7 @@ def test_a_tuned_config_is_the_base_with_the_best_trials_settings(tmp_path, monk
 
 
 def test_a_familys_study_starts_at_its_scripted_gait(tmp_path, monkeypatch):
-    monkeypatch.syspath_prepend(str(BENCHMARKS))
-    import tune_families
-
+    from agents import tune_families
     from agents.config import apply_settings, load_config
 
     gait = tmp_path / "003_shape=bezier" / "baseline.json"
@@ -110,10 +127,10 @@ def test_a_familys_study_starts_at_its_scripted_gait(tmp_path, monkeypatch):
         tune_families.base_of("modes")  # not collected
 
 
-def test_every_study_starts_with_the_base_and_the_quieter_base(tmp_path, monkeypatch):
-    monkeypatch.syspath_prepend(str(BENCHMARKS))
+def test_every_study_starts_with_the_base_and_the_quieter_base(tmp_path):
     import optuna
-    import tune_families
+
+    from agents import tune_families
 
     setup = tune_families._setup("joint", 32768)
     tune_families.queue_fixed_trials("joint", tmp_path, setup)
@@ -127,11 +144,10 @@ def test_every_study_starts_with_the_base_and_the_quieter_base(tmp_path, monkeyp
     assert quiet == {**base, "log_std_init": -1.0 - tune_families.QUIETER}
 
 
-def test_a_constant_gaits_net_travel_bounds_its_speed_along_the_heading(monkeypatch):
+def test_a_constant_gaits_net_travel_bounds_its_speed_along_the_heading():
     """``gait_runs`` (rolling_frequency, sidewinding_frequency): the COM's net travel in any
     direction is at least its travel along the heading, and the angle says how far off it went."""
-    monkeypatch.syspath_prepend(str(BENCHMARKS))
-    from rolling_frequency import gait_runs
+    from benchmarks.gaits.rolling_frequency import gait_runs
 
     cell = gait_runs("sidewinding", [0.3, 0.3, 1.2, -2.5, -2.0], [10000], {"frequency": (-3, 3)})
     assert set(cell) >= {"body_lengths_per_s", "travel_body_lengths_per_s", "travel_angle_deg"}
@@ -142,42 +158,51 @@ def test_a_constant_gaits_net_travel_bounds_its_speed_along_the_heading(monkeypa
         gait_runs("sidewinding", [0.3, 0.3, 1.2, -2.5, -2.5], [10000], {})
 
 
-def test_friction_timestep_variants_patch_the_friction_and_restore_it(monkeypatch):
-    """``benchmarks/friction_timestep.py``'s diagnostic patches hold inside their block only."""
-    monkeypatch.syspath_prepend(str(BENCHMARKS))
-    from friction_timestep import variant
+def test_friction_timestep_variants_hold_inside_their_block_only():
+    """``friction_timestep``'s variants run through the robot's public friction hook, and the
+    env's own friction is back after each block (also after an error)."""
+    from benchmarks.physics.friction_timestep import VARIANTS, variant
+    from snake_env.robot import SnakeRobot
 
-    import snake_env.robot as robot_module
-
-    eps, apply = robot_module.FRICTION_EPS, robot_module.SnakeRobot._apply_friction
-    with variant("smoothing 0.03") as kwargs:
-        assert robot_module.FRICTION_EPS == 0.03 and kwargs == {}
-    with variant("smoothing 0.1"):
-        assert robot_module.FRICTION_EPS == 0.1
-    for name in ("no twist extrapolation", "measured joint rates"):
-        with variant(name):
-            assert robot_module.SnakeRobot._apply_friction is not apply
-    with variant("pybullet friction") as kwargs:
-        assert kwargs == {"friction": "pybullet"}
-    assert robot_module.FRICTION_EPS == eps
-    assert robot_module.SnakeRobot._apply_friction is apply
+    for name in VARIANTS:
+        with variant(name) as kwargs:
+            hook = SnakeRobot.friction_hook
+            assert (hook is None) == (name in ("default", "pybullet friction")), name
+            assert kwargs == ({"friction": "pybullet"} if name == "pybullet friction" else {})
+        assert SnakeRobot.friction_hook is None
+    with variant("smoothing 0.03"):
+        assert SnakeRobot.friction_hook.keywords == {"eps": 0.03}
+    with pytest.raises(RuntimeError), variant("measured joint rates"):
+        raise RuntimeError
+    assert SnakeRobot.friction_hook is None
 
 
-def test_physics_convergence_runs_every_familys_committed_gait(monkeypatch):
+def test_physics_convergence_runs_every_familys_committed_gait():
     """``scripted_gaits``: each family's committed scripted gait, by its parameter names, and
     ``gait_action`` maps it back to the committed normalised action."""
-    monkeypatch.syspath_prepend(str(BENCHMARKS))
     import gymnasium as gym
     import numpy as np
-    from physics_convergence import FAMILIES, gait_action, scripted_gaits
-    from tune_families import scripted_gait
+
+    from benchmarks.common import ENV_ID, FAMILIES, gait_action, scripted_gait, scripted_gaits
 
     gaits = scripted_gaits()
     assert tuple(gaits) == FAMILIES
-    env = gym.make("snake_env:SnakeForward-v4", shape="rolling")
+    env = gym.make(ENV_ID, shape="rolling")
     try:
         assert list(gaits["rolling"]) == [p.name for p in env.unwrapped.controller.family.params]
         action = gait_action(env, gaits["rolling"])
         np.testing.assert_allclose(action, scripted_gait("rolling"), atol=1e-6)
     finally:
         env.close()
+
+
+def test_benchmark_meta_is_the_projects_provenance():
+    """``run_meta`` is :func:`agents.episodes.provenance` (one git description) and then the
+    benchmark's own fields."""
+    from agents.episodes import provenance
+    from benchmarks.common import ENV_ID, run_meta
+
+    meta, made = run_meta(env_id=ENV_ID, seeds=[0]), provenance()
+    assert {"commit", "date", "cpu", "python", "machine"} <= set(meta)
+    assert meta["commit"] == made["commit"] and meta["cpu"] == made["cpu"]
+    assert list(meta)[-2:] == ["env_id", "seeds"] and meta["env_id"] == "snake_env:SnakeForward-v4"

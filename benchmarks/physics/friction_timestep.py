@@ -1,6 +1,6 @@
 """Where does the timestep error of the Bezier gait come from? Friction variants at 120 / 960 Hz.
 
-``benchmarks/physics_convergence.py`` finds the committed scripted Bezier gait 16-22 % slower at
+``benchmarks/physics/convergence.py`` finds the committed scripted Bezier gait 16-22 % slower at
 the default 120 Hz than at 960 Hz on ``SnakeForward-v4``, where the serpenoid is within 1 %.
 This script runs that gait (2 reset seeds, 150 steps) at both rates with one part of the env's
 explicit Coulomb friction changed at a time, to see which part carries the error:
@@ -17,61 +17,70 @@ explicit Coulomb friction changed at a time, to see which part carries the error
 - ``pybullet friction``: PyBullet's own contact friction (``friction="pybullet"``, implicit in
   its contact solve) instead of the env's.
 
-The patches are diagnostic, scoped to this script (restored after each run).
+The variants are friction strategies run through the robot's public hook
+(:func:`snake_env.robot.use_friction`), for the run only; the env's own friction is untouched.
 
-    .venv/bin/python benchmarks/friction_timestep.py   # -> results/friction_timestep.json
+    .venv/bin/python -m benchmarks.physics.friction_timestep   # -> results/friction_timestep.json
+    (``--seeds 1 --steps 20`` for a short run)
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 from collections.abc import Iterator
 from pathlib import Path
 
-from physics_convergence import ENV_ID, ROOT, run_gait, run_meta, scripted_gaits  # siblings
-
-import snake_env.robot as robot_module
 from agents.formatting import write_json
+from benchmarks.common import ENV_ID, RESULTS, run_meta, scripted_gaits
+from benchmarks.physics.convergence import run_gait
+from snake_env.robot import FrictionHook, SnakeRobot, use_friction
 
 RATES = ((120.0, 50), (960.0, 100))
+#: The variants, in the table's order.
+VARIANTS = (
+    "default",
+    "smoothing 0.03",
+    "smoothing 0.1",
+    "no twist extrapolation",
+    "measured joint rates",
+    "pybullet friction",
+)
 
 
-@contextlib.contextmanager
-def patched(apply: object) -> Iterator[None]:
-    """``SnakeRobot._apply_friction`` replaced by ``apply`` (None: left as it is)."""
-    original = robot_module.SnakeRobot._apply_friction
-    try:
-        if apply is not None:
-            robot_module.SnakeRobot._apply_friction = apply
-        yield
-    finally:
-        robot_module.SnakeRobot._apply_friction = original
+def smoothed(robot: SnakeRobot, *args: list, eps: float) -> object:
+    """The env's friction with its sign smoothed over ``eps`` (m/s)."""
+    return robot.apply_friction(*args, eps=eps)
+
+
+def without_extrapolation(robot: SnakeRobot, *args: list) -> object:
+    """The env's friction for the head's twist at the substep's start (no extrapolation)."""
+    robot.prev_twist = None
+    return robot.apply_friction(*args)
+
+
+def measured_rates(robot: SnakeRobot, cid: int, states: list, _set: list, _rate: list) -> object:
+    """The env's friction with the joints at their measured start-of-substep rates."""
+    robot.kp_rate = 0.0  # aim = the "set-point rate" passed: the measured joint rates
+    return robot.apply_friction(cid, states, [s[0] for s in states], [s[1] for s in states])
+
+
+def hook(name: str) -> FrictionHook | None:
+    """The friction strategy of variant ``name`` (``None``: the env's own friction)."""
+    if name.startswith("smoothing "):
+        return functools.partial(smoothed, eps=float(name.split()[1]))
+    return {
+        "no twist extrapolation": without_extrapolation,
+        "measured joint rates": measured_rates,
+    }.get(name)
 
 
 @contextlib.contextmanager
 def variant(name: str) -> Iterator[dict[str, str]]:
-    """Patch the friction for ``name``; yield the env kwargs it needs."""
-    eps, apply = robot_module.FRICTION_EPS, robot_module.SnakeRobot._apply_friction
-
-    def without_extrapolation(self: robot_module.SnakeRobot, *args: object) -> None:
-        self._prev_twist = None
-        return apply(self, *args)
-
-    def measured_rates(
-        self: robot_module.SnakeRobot, cid: int, states: list, _set: list, _rate: list
-    ) -> None:
-        self._kp_rate = 0.0  # aim = the "set-point rate" passed: the measured joint rates
-        return apply(self, cid, states, [s[0] for s in states], [s[1] for s in states])
-
-    swap = {"no twist extrapolation": without_extrapolation, "measured joint rates": measured_rates}
-    try:
-        if name.startswith("smoothing "):
-            robot_module.FRICTION_EPS = float(name.split()[1])
-        with patched(swap.get(name)):
-            yield {"friction": "pybullet"} if name == "pybullet friction" else {}
-    finally:
-        robot_module.FRICTION_EPS = eps
+    """Run the friction of variant ``name`` inside the block; yield the env kwargs it needs."""
+    with use_friction(hook(name)):
+        yield {"friction": "pybullet"} if name == "pybullet friction" else {}
 
 
 def main() -> None:
@@ -80,18 +89,11 @@ def main() -> None:
     ap.add_argument("--shape", default="bezier")
     ap.add_argument("--seeds", type=int, default=2)
     ap.add_argument("--steps", type=int, default=150)
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "friction_timestep.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "friction_timestep.json")
     args = ap.parse_args()
     seeds = list(range(args.seeds))
     gait = scripted_gaits((args.shape,))[args.shape]
-    names = (
-        "default",
-        "smoothing 0.03",
-        "smoothing 0.1",
-        "no twist extrapolation",
-        "measured joint rates",
-        "pybullet friction",
-    )
+    names = VARIANTS
     rows = []
     print("| variant | net speed 120 Hz | net speed 960 Hz | error | power 120 / 960 Hz |")
     print("|---|---:|---:|---:|---:|")

@@ -13,28 +13,27 @@ the heading -- to see whether a faster wave is a faster gait, and in which direc
 the policies' own; the default 120 Hz does not converge sidewinding's direction of travel:
 README "Timestep convergence").
 
-    .venv/bin/python benchmarks/sidewinding_frequency.py   # -> results/sidewinding_frequency.json
+    .venv/bin/python -m benchmarks.gaits.sidewinding_frequency
+        # -> results/sidewinding_frequency.json
+    .venv/bin/python -m benchmarks.gaits.sidewinding_frequency --physics-hz 480 \
+        --out benchmarks/results/sidewinding_frequency_480hz.json
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 import yaml
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from physics_convergence import ROOT, run_meta  # sibling scripts
-from rolling_frequency import ENV_ID, gait_runs
-from tune_families import scripted_shape
-
 import snake_env  # noqa: F401  (registers the ids)
 from agents.evaluate import load_model, make_policy
 from agents.formatting import write_json
 from agents.run import RunDir
+from benchmarks.common import ENV_ID, RESULTS, run_meta, scripted_shape
+from benchmarks.gaits.rolling_frequency import gait_runs
 from snake_env.metrics import rollout
 from snake_env.shapes import make_family
 
@@ -43,7 +42,7 @@ BOUNDS = {"frequency": (-3.0, 3.0)}
 #: Wave frequencies (Hz), in the sense each gait already runs.
 FREQUENCIES = (1.0, 1.4, 1.7, 2.0, 2.5, 3.0)
 #: The committed learned sidewinding policies whose mean shape is run.
-TRIALS = ROOT / "results" / "sweeps" / "families_tuned" / "trials"
+TRIALS = RESULTS / "sweeps" / "families_tuned" / "trials"
 
 
 def learned_shape(trial: Path, episodes: int = 10) -> list[float]:
@@ -75,7 +74,7 @@ def main() -> None:
     ap.add_argument(
         "--physics-hz", type=float, default=None, help="physics rate (default: the env's)"
     )
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "sidewinding_frequency.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "sidewinding_frequency.json")
     args = ap.parse_args()
     physics = {} if args.physics_hz is None else {"physics_hz": args.physics_hz}
     seeds = [10000 + i for i in range(args.seeds)]

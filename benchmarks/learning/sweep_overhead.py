@@ -13,7 +13,7 @@ starting Ray. Reported (medians over the rounds): the wall times, the speed-up `
 (issue 12's target: >= 1.8x) and Ray's cost per trial ``(x1 - direct) / 4`` (start-up
 included, spread over the trials).
 
-Usage: ``python benchmarks/sweep_overhead.py [--rounds N] [--out FILE]``
+Usage: ``python -m benchmarks.learning.sweep_overhead [--rounds N] [--out FILE]``
 """
 
 from __future__ import annotations
@@ -28,12 +28,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from physics_convergence import run_meta  # a sibling script (benchmarks/)
-
 from agents.sweep import load_sweep, run_trial
+from benchmarks.common import REPO, RESULTS, run_meta
 
-ROOT = Path(__file__).resolve().parent
-REPO = ROOT.parent
 SWEEP = REPO / "configs" / "sweeps" / "smoke.yaml"
 
 
@@ -60,7 +57,7 @@ def main() -> None:
     """Run the rounds and write the JSON."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "sweep_overhead.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "sweep_overhead.json")
     args = ap.parse_args()
     times: dict[str, list[float]] = {"direct": [], "sweep_x1": [], "sweep_x2": []}
     order = [("direct", None), ("sweep_x1", 1), ("sweep_x2", 2)]

@@ -9,23 +9,21 @@ the speed along the heading (which must equal the committed ``eval.json``: the e
 deterministic) and the episode's net travel: the start-to-end displacement over the duration,
 in body lengths/s, and its angle from the heading (:func:`snake_env.metrics.episode_metrics`).
 
-    .venv/bin/python benchmarks/learned_net_travel.py   # -> results/learned_net_travel.json
+    .venv/bin/python -m benchmarks.learning.learned_net_travel
+        # -> results/learned_net_travel.json
+    (``--families rolling`` for a shorter run)
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-sys.path.insert(1, str(Path(__file__).resolve().parents[1]))  # the report's sweep reader
-from physics_convergence import ROOT, run_meta  # a sibling script
-
 from agents.evaluate import evaluate_run
 from agents.formatting import write_json
+from benchmarks.common import RESULTS, run_meta
 from benchmarks.report.data import TrialResult, load
 
 #: Issue 11 item 3's bar (body lengths/s).
@@ -52,7 +50,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sweep", default="families_tuned", help="a committed sweep's name")
     ap.add_argument("--families", nargs="*", help="only these action spaces (default: all)")
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "learned_net_travel.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "learned_net_travel.json")
     args = ap.parse_args()
     sweep = load(args.sweep)
     if sweep is None:

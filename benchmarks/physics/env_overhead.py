@@ -27,14 +27,13 @@ moving ones (sidewinding, M = 6, same states: 2.54 ms held vs 2.80 ms moving per
 ``restoreState`` before each timing evicts caches (M = 6 serpenoid env step 3.9 ms right after
 one vs 3.4 ms in a consecutive run), so it overstated the overhead by a few per cent.
 
-Usage: ``python benchmarks/env_overhead.py [--quick] [--segments 6 10 16 32] [--out FILE]``
+Usage: ``python -m benchmarks.physics.env_overhead [--quick] [--segments 6 10 16 32] [--out FILE]``
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import platform
 import time
 import types
 from pathlib import Path
@@ -45,8 +44,8 @@ import pybullet
 
 import snake_env
 import snake_env.robot as robot_module
+from benchmarks.common import ENV_ID, RESULTS, run_meta
 
-ROOT = Path(__file__).resolve().parent
 MOVING = ("serpenoid", "sidewinding", "rolling")
 
 
@@ -106,7 +105,7 @@ def hook_cost(n: int = 50000) -> float:
 
 def measure(shape: str, n_segments: int, steps: int) -> dict:
     """Median per-env-step times of env.step, of its physics and of its robot.run."""
-    env = gym.make("snake_env:SnakeForward-v4", shape=shape, n_segments=n_segments)
+    env = gym.make(ENV_ID, shape=shape, n_segments=n_segments)
     env.reset(seed=0)
     u = env.unwrapped
     a = gait_action(env)
@@ -173,7 +172,7 @@ def main() -> None:
     ap.add_argument("--segments", type=int, nargs="+", default=[6, 10, 16, 32])
     ap.add_argument("--shapes", nargs="+", default=list(snake_env.SHAPES))
     ap.add_argument("--quick", action="store_true", help="fewer steps")
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "env_overhead.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "env_overhead.json")
     args = ap.parse_args()
     steps = 60 if args.quick else 200
     rows = []
@@ -197,14 +196,11 @@ def main() -> None:
     print(f"timing hook: {hook:.1f} us per env step (inside env and floor)")
     print(f"target glue <= 0.10 met in {met} of {len(rows)} rows")
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    meta = {
-        "env_id": "snake_env:SnakeForward-v4",
-        "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-        "python": platform.python_version(),
-        "machine": platform.machine(),
-        "steps": steps,
-        "method": "in situ: the physics timed inside each env step of a consecutive run",
-    }
+    meta = run_meta(
+        env_id=ENV_ID,
+        steps=steps,
+        method="in situ: the physics timed inside each env step of a consecutive run",
+    )
     args.out.write_text(json.dumps({"meta": meta, "rows": rows}, indent=2))
     print(f"wrote {args.out}")
 

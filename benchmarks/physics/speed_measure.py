@@ -13,29 +13,24 @@ rolling also at 20 and 40 Hz control (a sampling artefact would change with the 
 the instantaneous velocity after each of the 12 substeps of a step, averaged over an episode
 (the solver's velocities alternate from substep to substep).
 
-    .venv/bin/python benchmarks/speed_measure.py   # -> results/speed_measure.json
+    .venv/bin/python -m benchmarks.physics.speed_measure   # -> results/speed_measure.json
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from physics_convergence import ROOT, run_meta  # a sibling script
-
 import snake_env.robot as robot_module
 from agents.formatting import write_json
+from benchmarks.common import ENV_ID, FORWARD_GAIT, REPO, RESULTS, forward_gait, run_meta
 
-ENV_ID = "snake_env:SnakeForward-v4"
 SECONDS = 20.0
-SERPENOID = ROOT / "results" / "scripted" / "forward_serpenoid.json"
+SERPENOID = FORWARD_GAIT
 #: v3's tuned rolling gait (physical: bend rad, frequency Hz).
 ROLLING = (1.08, -0.998)
 
@@ -98,10 +93,10 @@ def main() -> None:
     """Run both gaits, write the JSON and print a table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3)
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "speed_measure.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "speed_measure.json")
     args = ap.parse_args()
     seeds = list(range(args.seeds))
-    serp = np.asarray(json.loads(SERPENOID.read_text())["tuned_action"], dtype=np.float32)
+    serp = forward_gait()
     probe = gym.make(ENV_ID, shape="rolling")
     roll = probe.unwrapped.controller.family.to_normalized(np.array(ROLLING)).astype(np.float32)
     probe.close()
@@ -118,7 +113,7 @@ def main() -> None:
     print("rolling, velocity after each substep (m/s):", " ".join(f"{v:.3f}" for v in profile))
     out = {
         **run_meta(env_id=ENV_ID, seconds=SECONDS, seeds=seeds, rolling_gait=list(ROLLING)),
-        "serpenoid_gait": str(SERPENOID.relative_to(ROOT.parent)),
+        "serpenoid_gait": str(SERPENOID.relative_to(REPO)),
         "rows": rows,
         "rolling_substep_profile": profile,
     }

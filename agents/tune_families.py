@@ -11,8 +11,8 @@ action space gets the same search space, trials and steps, and the same two fixe
 the base config, and the base with :data:`QUIETER` less ``log_std_init`` (exploration std
 ``e**-1`` = 0.37 of the base's). Why the second: PPO learns from its noisy rollouts, and under
 the default config's noise (std 0.135 per 0.1 s step) the sidewinding gait goes backwards and the
-modes gait stands still at 30 W (``benchmarks/exploration_noise.py``); the first studies, whose
-space stopped at the base's -2, lost both gaits in every trial.
+modes gait stands still at 30 W (``benchmarks/learning/exploration_noise.py``); the first
+studies, whose space stopped at the base's -2, lost both gaits in every trial.
 
 The best trial of each study becomes ``configs/tuned/<family>.yaml`` (the base config with the
 trial's settings, a header saying how it was found) and ``benchmarks/results/tuned/<family>.json``
@@ -20,8 +20,11 @@ records the whole study (every trial's settings, state and score). A study that 
 in ``--storage-dir`` is joined, so an interrupted run continues; ``--write-only`` only writes
 the configs from the studies there.
 
-    .venv/bin/python benchmarks/tune_families.py          # about 2 h on 2 cores
-    .venv/bin/python benchmarks/tune_families.py --families bezier modes --write-only
+    .venv/bin/python -m agents.tune_families          # about 2 h on 2 cores (make tune-configs)
+    .venv/bin/python -m agents.tune_families --families bezier modes --write-only
+
+:func:`scripted_gait` and :func:`scripted_shape` read the committed scripted gaits (the
+benchmarks read them through ``benchmarks.common``).
 """
 
 from __future__ import annotations
@@ -33,10 +36,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from physics_convergence import run_meta  # a sibling script
-
 from agents.config import apply_settings, dump_config, load_config
+from agents.episodes import run_meta
 from agents.formatting import json_ready, write_json
 from agents.tune import (
     PRUNER_STARTUP_TRIALS,
@@ -72,8 +73,11 @@ def scripted_gait(family: str) -> list[float]:
 
 
 def scripted_shape(family: str) -> list[float]:
-    """The committed scripted gait of ``family`` in physical units, in the family's parameter
-    order, read with the family's own bounds (those it was tuned with)."""
+    """The committed scripted gait of ``family`` in physical units.
+
+    In the family's parameter order, read with the family's own bounds (those it was tuned
+    with).
+    """
     import numpy as np
 
     from snake_env.shapes import make_family
@@ -116,8 +120,11 @@ def _setup(family: str, timesteps: int) -> dict[str, Any]:
 
 
 def queue_fixed_trials(family: str, folder: Path, setup: dict[str, Any]) -> None:
-    """Queue the study's two fixed trials, the base and the quieter base, unless they ran,
-    wait or run (a failed one is queued again; ``snake tune`` would queue only the base)."""
+    """Queue the study's two fixed trials, the base and the quieter base.
+
+    Unless they ran, wait or run (a failed one is queued again; ``snake tune`` would queue only
+    the base).
+    """
     cfg = apply_settings(load_config(REPO / setup["base_config"]), setup["settings"])
     base = base_point(cfg)
     low = SEARCH_SPACE["log_std_init"][1][0]
@@ -134,8 +141,10 @@ def _saved_setup(folder: Path) -> dict[str, Any] | None:
 
 
 def run_study(family: str, folder: Path, trials: int, timesteps: int, processes: int) -> None:
-    """``processes`` ``snake tune`` processes on one study, ``trials`` trials between them
-    (those the study still lacks, when it exists)."""
+    """Run ``processes`` ``snake tune`` processes on one study.
+
+    They share ``trials`` trials (those the study still lacks, when it exists).
+    """
     setup = _setup(family, timesteps)
     if _saved_setup(folder) not in (None, setup):
         raise SystemExit(
@@ -170,8 +179,10 @@ def run_study(family: str, folder: Path, trials: int, timesteps: int, processes:
 
 
 def _fixed(trials: list[dict[str, Any]], flag: str) -> dict[str, Any] | None:
-    """The fixed trial marked ``flag``: its completed run if one completed (a failed one is
-    queued again), else its latest."""
+    """The fixed trial marked ``flag``.
+
+    Its completed run if one completed (a failed one is queued again), else its latest.
+    """
     marked = [t for t in trials if t.get(flag)]
     done = [t for t in marked if t["state"] == "COMPLETE"]
     return (done or marked or [None])[-1]
@@ -184,8 +195,11 @@ def _score(trial: dict[str, Any] | None) -> str:
 def write_tuned(
     family: str, folder: Path, timesteps: int, out_root: Path = REPO
 ) -> dict[str, object] | None:
-    """``configs/tuned/<family>.yaml`` and ``benchmarks/results/tuned/<family>.json`` under
-    ``out_root`` from the study in ``folder`` (``None`` when it has no finished trial)."""
+    """Write ``configs/tuned/<family>.yaml`` and ``benchmarks/results/tuned/<family>.json``.
+
+    Both under ``out_root``, from the study in ``folder``; returns the record (``None`` when the
+    study has no finished trial).
+    """
     live = _study(folder, family)
     if live is None:
         return None
@@ -226,7 +240,7 @@ def write_tuned(
     fixed = "the first two are the base and the quieter base" if quiet else "the first is the base"
     header = [
         f"# {family}: {base_file} with shape {family}, its PPO settings tuned by `snake tune`",
-        f"# (benchmarks/tune_families.py, issue 12): {len(study['trials'])} Optuna trials of "
+        f"# (agents/tune_families.py, issue 12): {len(study['trials'])} Optuna trials of "
         f"{timesteps} env steps on {base['env_id']},",
         f"# TPE after {TPE_STARTUP_TRIALS} trials ({fixed}, then random), median "
         f"pruning after {PRUNER_STARTUP_TRIALS} trials at",

@@ -1,16 +1,17 @@
 """Friction and heading: does a gait's speed depend on which way it faces in the world?
 
-The tuned scripted serpenoid and sidewinding gaits of ``physics_convergence.py`` run from the
-same reset seeds with the whole body turned about the vertical by 0, 15, ..., 90 deg before
-the first step, under both ground-friction models of the env (``friction="coulomb"``, the
-env's own law, v3's default; ``friction="pybullet"``, PyBullet's anisotropic friction, v2's).
+The committed scripted serpenoid and sidewinding gaits
+(:func:`benchmarks.common.scripted_gaits`) run from the same reset seeds with the whole body
+turned about the vertical by 0, 15, ..., 90 deg before the first step, under both
+ground-friction models of the env (``friction="coulomb"``, the env's own law, v3's default;
+``friction="pybullet"``, PyBullet's anisotropic friction, v2's).
 On flat ground nothing should depend on the heading. PyBullet's anisotropic friction scales
 two friction directions that are fixed to the world's x and y axes (for a contact normal
 along z), so it does: the table gives each model's horizontal COM speed per heading (mean
 over the seeds, steps 30-100, after the start-up), the spread ``max / min - 1`` of those means,
 and the largest spread of one seed's speed over the headings.
 
-Usage: ``python benchmarks/friction_heading.py [--seeds N] [--out FILE]``
+Usage: ``python -m benchmarks.physics.friction_heading [--seeds N] [--out FILE]``
 """
 
 from __future__ import annotations
@@ -22,8 +23,8 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-from physics_convergence import ENV_ID, ROOT, gait_action, run_meta, scripted_gaits  # siblings
 
+from benchmarks.common import ENV_ID, RESULTS, gait_action, run_meta, scripted_gaits
 from snake_env.robot import FRICTION_MODELS
 
 HEADINGS_DEG = (0, 15, 30, 45, 60, 75, 90)
@@ -50,7 +51,7 @@ def main() -> None:
     """Run the table and write the JSON."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3)
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "friction_heading.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "friction_heading.json")
     args = ap.parse_args()
     seeds = list(range(args.seeds))
     rows = []

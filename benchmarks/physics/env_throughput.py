@@ -16,7 +16,7 @@ Part 2 (SB3): PPO with the default config (``configs/forward_ppo.yaml``'s algori
 timesteps after a short warm-up; rounds alternate, the ratio is the median over rounds of the
 two wall-clock throughputs. Target: >= 1.8 on 2 cores. torch runs 1 thread.
 
-Usage: ``python benchmarks/env_throughput.py [--quick] [--out FILE]``
+Usage: ``python -m benchmarks.physics.env_throughput [--quick] [--out FILE]``
 """
 
 from __future__ import annotations
@@ -24,18 +24,16 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-from physics_convergence import ENV_ID, env_defaults  # a sibling script (benchmarks/)
 
 import snake_env
+from benchmarks.common import ENV_ID, RESULTS, run_meta
+from benchmarks.physics.convergence import env_defaults
 
-ROOT = Path(__file__).resolve().parent
 #: v0's physics setting: 240 Hz, 50 sequential-impulse iterations.
 REFERENCE = {"physics_hz": 240.0, "solver_iterations": 50, "solver": "pgs"}
 
@@ -110,11 +108,11 @@ def _sb3_throughput(n_envs: int, steps: int) -> float:
 
     from agents.config import build_algo_kwargs, default_config
     from agents.envs import make_vec_env
-    from agents.train import _wrap_normalize
+    from agents.train import wrap_normalize
 
     torch.set_num_threads(1)
     cfg = default_config()
-    venv = _wrap_normalize(make_vec_env(cfg["env_id"], cfg["env_kwargs"], n_envs, None), cfg, None)
+    venv = wrap_normalize(make_vec_env(cfg["env_id"], cfg["env_kwargs"], n_envs, None), cfg, None)
     kwargs = build_algo_kwargs(cfg, venv.action_space.shape[0])
     kwargs["n_steps"] = max(64, kwargs["n_steps"] * cfg["n_envs"] // n_envs)  # same rollout
     model = PPO(cfg["policy"], venv, seed=0, device="cpu", verbose=0, **kwargs)
@@ -151,7 +149,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="fewer blocks and rounds")
     ap.add_argument("--shapes", nargs="+", default=list(snake_env.SHAPES))
     ap.add_argument("--skip-sb3", action="store_true")
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "env_throughput.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "env_throughput.json")
     args = ap.parse_args()
     blocks, block = (3, 100) if args.quick else (7, 200)
     rounds, steps = (1, 2048) if args.quick else (3, 4096)
@@ -161,17 +159,14 @@ def main() -> None:
     ratios = [r["ratio"] for r in env_rows]
     print(f"env steps/s ratio: min {min(ratios):.2f}, median {np.median(ratios):.2f} (target 2.0)")
     result = {
-        "meta": {
-            "env_id": ENV_ID,
-            "date": datetime.now(UTC).isoformat(timespec="seconds"),
-            "python": platform.python_version(),
-            "machine": platform.machine(),
-            "cpus": os.cpu_count(),
-            "defaults": defaults,
-            "reference": REFERENCE,
-            "blocks": blocks,
-            "block_steps": block,
-        },
+        "meta": run_meta(
+            env_id=ENV_ID,
+            cpus=os.cpu_count(),
+            defaults=defaults,
+            reference=REFERENCE,
+            blocks=blocks,
+            block_steps=block,
+        ),
         "env": env_rows,
     }
     if not args.skip_sb3:

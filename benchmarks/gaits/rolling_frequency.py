@@ -11,28 +11,29 @@ recording speed along the heading and power (:mod:`snake_env.metrics`), to see w
 roll is a faster gait. ``--physics-hz`` runs it on another timestep (the default 120 Hz is not
 converged for rolling: README "Timestep convergence").
 
-    .venv/bin/python benchmarks/rolling_frequency.py   # -> results/rolling_frequency.json
+This supersedes ``rolling_limit.py`` (removed; its table, made on v3 with the family's former
+1 Hz bound, is kept in ``benchmarks/results/rolling_limit.json``): the same question on the
+current family, through ``shape_kwargs={"bounds": ...}`` instead of a registered copy of it.
+
+    .venv/bin/python -m benchmarks.gaits.rolling_frequency   # -> results/rolling_frequency.json
+    .venv/bin/python -m benchmarks.gaits.rolling_frequency --physics-hz 480 \
+        --out benchmarks/results/rolling_frequency_480hz.json
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from physics_convergence import ROOT, run_meta  # sibling scripts
-from tune_families import scripted_shape
-
 import snake_env  # noqa: F401  (registers the ids)
 from agents.formatting import write_json
+from benchmarks.common import ENV_ID, RESULTS, run_meta, scripted_shape
 from snake_env.metrics import net_travel, rollout
 
-ENV_ID = "snake_env:SnakeForward-v4"
 #: The widened ranges: roll frequency (Hz; the family's own is (-1.5, 1.5)) and bend (rad; its own
 #: is (0.5, 3.0), so 0.3 is a gentler arc than the family allows).
 BOUNDS = {"frequency": (-3.0, 3.0), "bend": (0.3, 3.0)}
@@ -103,7 +104,7 @@ def main() -> None:
     ap.add_argument(
         "--physics-hz", type=float, default=None, help="physics rate (default: the env's)"
     )
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "rolling_frequency.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "rolling_frequency.json")
     args = ap.parse_args()
     physics = {} if args.physics_hz is None else {"physics_hz": args.physics_hz}
     seeds = [10000 + i for i in range(args.seeds)]

@@ -1,7 +1,8 @@
 """Physics convergence: the scripted gaits at 1x / 2x / 8x the physics rate.
 
-Each shape family's committed scripted gait (:data:`FAMILIES`, docs/RESULTS.md section 4; v3's
-run used only the serpenoid and sidewinding, at gaits tuned on v2) runs 200 steps from 5 reset
+Each shape family's committed scripted gait (:data:`benchmarks.common.FAMILIES`,
+docs/RESULTS.md section 4; v3's run used only the serpenoid and sidewinding, at gaits tuned on
+v2) runs 200 steps from 5 reset
 seeds at ``physics_hz`` = 1x, 2x and 8x the setting under test (:data:`REF_MULTIPLIER`; 4x
 before v3); 1x and 2x use its ``solver_iterations``, the reference uses 100. Per gait and
 setting the table gives the mean forward velocity (m/s, along the initial heading: what the
@@ -24,7 +25,8 @@ reference, to show the defaults are the cheapest pair that passes. ``--spread`` 
 sidewinding gait from 10 reset seeds and reports the spread of its speed and of the angle
 between the initial heading and the direction of travel (issue 10, item 5).
 
-Usage: ``python benchmarks/physics_convergence.py [--scan] [--spread] [--ladder] [--out FILE]``
+Usage: ``python -m benchmarks.physics.convergence [--scan] [--spread] [--ladder] [--out FILE]``
+(``--seeds N --families F ...`` for a shorter run).
 """
 
 from __future__ import annotations
@@ -32,41 +34,20 @@ from __future__ import annotations
 import argparse
 import inspect
 import json
-import platform
-import subprocess
 import time
 from collections.abc import Mapping
-from datetime import UTC, datetime
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
-from agents.episodes import cpu_name
+from benchmarks.common import ENV_ID, FAMILIES, RESULTS, gait_action, run_meta, scripted_gaits
 from snake_env.env import SnakeEnv
 from snake_env.metrics import net_travel
 
-ROOT = Path(__file__).resolve().parent
-ENV_ID = "snake_env:SnakeForward-v4"
-
-#: The shape families run, each at its committed scripted gait (``benchmarks/results/sweeps/
-#: scripted/``, the gaits of docs/RESULTS.md section 4). v3's run used the serpenoid and
-#: sidewinding gaits tuned on v2 (in its JSON's meta).
-FAMILIES = ("serpenoid", "sidewinding", "rolling", "bezier", "modes")
-
-
-def scripted_gaits(families: tuple[str, ...] = FAMILIES) -> dict[str, dict[str, float]]:
-    """Each family's committed scripted gait in physical units, by parameter name."""
-    from tune_families import scripted_shape  # here: tune_families imports this module
-
-    from snake_env.shapes import make_family
-
-    out = {}
-    for name in families:
-        params = [p.name for p in make_family(name, 8, 1.0).params]
-        out[name] = dict(zip(params, scripted_shape(name), strict=True))
-    return out
-
+# The shape families run (FAMILIES), each at its committed scripted gait (benchmarks/results/
+# sweeps/scripted/, the gaits of docs/RESULTS.md section 4). v3's run used the serpenoid and
+# sidewinding gaits tuned on v2 (in its JSON's meta).
 
 SPEED_TOL, POWER_TOL = 0.05, 0.10
 REF_ITERATIONS = 100
@@ -81,14 +62,6 @@ def env_defaults(*names: str) -> dict[str, object]:
     """The env's defaults of ``names`` (``physics_hz``, ``solver_iterations`` when none given)."""
     params = inspect.signature(SnakeEnv.__init__).parameters
     return {k: params[k].default for k in names or ("physics_hz", "solver_iterations")}
-
-
-def gait_action(env: gym.Env, gait: Mapping[str, float]) -> np.ndarray:
-    """The normalized constant action of ``gait`` (physical values by parameter name) in
-    ``env``'s family."""
-    family = env.unwrapped.controller.family
-    phys = np.array([gait[p.name] for p in family.params])
-    return family.to_normalized(phys).astype(np.float32)
 
 
 def run_gait(
@@ -187,29 +160,6 @@ def print_table(rows: list[dict]) -> None:
         )
 
 
-def commit() -> str:
-    """The git commit of this tree (with ``-dirty`` when it has local changes)."""
-    try:
-        out = subprocess.run(
-            ["git", "describe", "--always", "--dirty"], cwd=ROOT, capture_output=True, text=True
-        )
-        return out.stdout.strip() or "unknown"
-    except OSError:
-        return "unknown"
-
-
-def run_meta(**fields: object) -> dict[str, object]:
-    """What made a benchmark result: commit, UTC date, Python, machine, CPU, then ``fields``."""
-    return {
-        "commit": commit(),
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "python": platform.python_version(),
-        "machine": platform.machine(),
-        "cpu": cpu_name(),
-        **fields,
-    }
-
-
 def main() -> None:
     """Run the tables and write the JSON."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -222,7 +172,7 @@ def main() -> None:
     ap.add_argument(
         "--families", nargs="+", default=list(FAMILIES), help="shape families (default: all)"
     )
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "physics_convergence.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "physics_convergence.json")
     args = ap.parse_args()
     seeds = list(range(args.seeds))
     defaults = env_defaults()

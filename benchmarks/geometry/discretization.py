@@ -15,7 +15,7 @@ numbers here are from this machine, in Python/numpy, and not comparable beyond t
 
 Usage::
 
-    python benchmarks/discretization.py [--quick] [--out results.json] [--fig fig3.png]
+    python -m benchmarks.geometry.discretization [--quick] [--out results.json] [--fig fig3.png]
 
 Prints a table, writes the raw numbers (JSON) and the plot (if matplotlib is installed). A full
 run takes well under a minute (``--quick``: a few seconds).
@@ -25,19 +25,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
-import sys
 import time
 import timeit
 from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from snake_env.curves import BezierCurve  # noqa: E402
-from snake_env.discretization import (  # noqa: E402
+from benchmarks.common import REPO, RESULTS, run_meta
+from snake_env.curves import BezierCurve
+from snake_env.discretization import (
     CurveTooShortError,
     discretize,
     discretize_batch,
@@ -204,11 +200,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--out",
         type=Path,
-        default=ROOT / "benchmarks" / "results" / "discretization.json",
+        default=RESULTS / "discretization.json",
         help="raw numbers (JSON)",
     )
     ap.add_argument(
-        "--fig", type=Path, default=ROOT / "docs" / "figures" / "fig3_timing.png", help="plot"
+        "--fig", type=Path, default=REPO / "docs" / "figures" / "fig3_timing.png", help="plot"
     )
     args = ap.parse_args(argv)
     joints = [4, 10, 20, 30, 50, 70, 100] if args.quick else list(range(4, 101, 4))
@@ -245,20 +241,18 @@ def main(argv: list[str] | None = None) -> int:
             f"{'met' if g['met'] else 'MISSED'}{extra}"
         )
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    meta = {
-        "curve": "Andersson 2008 eq. 19 (degree-6 Bezier), t in [0, 1]",
-        "odd_link": ODD_LINK,
-        "theta_x0": THETA_X0,
-        "batch": BATCH,
-        "batch_perturbation_sigma": 0.3,
-        "quick": args.quick,
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "numba": _numba_version(),
-        "machine": platform.machine(),
-        "paper_ms_at_100_joints": PAPER_MS_100,
-        "elapsed_s": elapsed,
-    }
+    meta = run_meta(
+        curve="Andersson 2008 eq. 19 (degree-6 Bezier), t in [0, 1]",
+        odd_link=ODD_LINK,
+        theta_x0=THETA_X0,
+        batch=BATCH,
+        batch_perturbation_sigma=0.3,
+        quick=args.quick,
+        numpy=np.__version__,
+        numba=_numba_version(),
+        paper_ms_at_100_joints=PAPER_MS_100,
+        elapsed_s=elapsed,
+    )
     args.out.write_text(json.dumps({"meta": meta, "rows": rows, "targets": goals}, indent=1) + "\n")
     print(f"wrote {args.out}")
     if plot(rows, args.fig):

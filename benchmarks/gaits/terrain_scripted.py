@@ -6,26 +6,22 @@ trial's env kwargs on exactly the episodes the trial's policy is evaluated on (r
 10000 + training seed onwards, the sweep's ``episodes``), through the same episode runner and
 summary as ``snake evaluate`` (:func:`agents.episodes.run_episodes`, :func:`summarize`), so
 that "did PPO beat the gait it started from on this ground?" compares like with like.
-(``benchmarks/terrain_families.py`` runs every family's gait on more terrains, with its own
+(``benchmarks/gaits/terrain_families.py`` runs every family's gait on more terrains, with its own
 protocol: 3 reset seeds, averaged from the 3rd second.)
 
-    .venv/bin/python benchmarks/terrain_scripted.py   # -> results/terrain_scripted.json
-    .venv/bin/python benchmarks/terrain_scripted.py --sweep configs/sweeps/terrain_slope.yaml
-        # -> results/terrain_scripted_slope.json (terrain_NAME.yaml -> terrain_scripted_NAME.json)
+    .venv/bin/python -m benchmarks.gaits.terrain_scripted   # -> results/terrain_scripted.json
+    .venv/bin/python -m benchmarks.gaits.terrain_scripted --sweep configs/sweeps/terrain_slope.yaml
+        # -> results/terrain_scripted_slope.json (terrain_NAME.yaml -> terrain_scripted_NAME.json;
+        #    --sweep configs/sweeps/terrain_tuned.yaml -> results/terrain_scripted_tuned.json)
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
-import sys
 from pathlib import Path
 
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-sys.path.insert(1, str(Path(__file__).resolve().parents[1]))  # the report's file names
-from physics_convergence import ROOT, run_meta  # a sibling script
 
 from agents.config import resolve_init_action
 from agents.envs import make_env
@@ -33,9 +29,10 @@ from agents.episodes import run_episodes, summarize
 from agents.formatting import write_json
 from agents.seeds import first_eval_seed
 from agents.sweep import load_sweep
+from benchmarks.common import REPO, run_meta
 from benchmarks.report.tasks import scripted_file
 
-SWEEP = ROOT.parent / "configs" / "sweeps" / "terrain.yaml"
+SWEEP = REPO / "configs" / "sweeps" / "terrain.yaml"
 
 
 def starting_gait(config: dict, episodes: int) -> dict:
@@ -61,7 +58,7 @@ def main() -> None:
     ap.add_argument("--out", type=Path, help="default: the file the report reads for the sweep")
     args = ap.parse_args()
     args.sweep = args.sweep.resolve()
-    with contextlib.chdir(ROOT.parent):  # the sweep file's paths are relative to the repository
+    with contextlib.chdir(REPO):  # the sweep file's paths are relative to the repository
         sweep = load_sweep(args.sweep, check_envs=False)
         args.out = args.out or scripted_file(sweep.name)
         trials = {}
@@ -75,7 +72,7 @@ def main() -> None:
     env_ids = sorted({r["env_id"] for r in trials.values()})
     meta = run_meta(
         env_id=", ".join(env_ids),
-        sweep=str(args.sweep.relative_to(ROOT.parent)),
+        sweep=str(args.sweep.relative_to(REPO)),
         episodes=sweep.episodes,
     )
     write_json({"meta": meta, "trials": trials}, args.out)

@@ -1,12 +1,12 @@
 """Can the explicit friction converge at 120 Hz? Three ways to pick its velocity, every family.
 
-``benchmarks/physics_convergence.py`` finds the default 120 Hz physics of ``SnakeForward-v4``
+``benchmarks/physics/convergence.py`` finds the default 120 Hz physics of ``SnakeForward-v4``
 within 5 % of 960 Hz for the serpenoid and sidewinding gaits but not for rolling, Bezier or
-modes, and ``benchmarks/friction_timestep.py`` puts the error in the env's explicit Coulomb
+modes, and ``benchmarks/physics/friction_timestep.py`` puts the error in the env's explicit Coulomb
 friction. The friction is a force applied before each physics step, so everything turns on the
 contact velocity it is computed for. This script runs each family's committed scripted gait
 (reset seeds 0-4, 200 steps) at 120, 240, 480 and 960 Hz with the friction's velocity taken
-four ways (the others patched into the env for the run only):
+four ways (the others run through the robot's friction hook, for the run only):
 
 - ``predicted`` (the env as it is): the joints at the rate their motors aim for, the head's
   twist extrapolated linearly from the last two substeps;
@@ -39,9 +39,11 @@ with the friction recomputed only every 8th substep and held in between (the fri
 at 120 Hz, the rest of the physics at 960 Hz), against ``predicted`` at 960 Hz; if it matches,
 the error is not in how often the friction is updated but in what the 120 Hz step does with it.
 
-The patches are diagnostic, scoped to this script (restored after each run).
+The schemes are friction strategies run through the robot's public hook
+(:func:`snake_env.robot.use_friction`), for the run only; the env's own friction is untouched.
 
-    .venv/bin/python benchmarks/friction_schemes.py   # -> results/friction_schemes.json
+    .venv/bin/python -m benchmarks.physics.friction_schemes   # -> results/friction_schemes.json
+    (``--shapes serpenoid --seeds 1 --steps 10`` for a short run)
 """
 
 from __future__ import annotations
@@ -51,21 +53,13 @@ import json
 from pathlib import Path
 
 import numpy as np
-from friction_timestep import patched
-from physics_convergence import (  # siblings
-    ENV_ID,
-    FAMILIES,
-    REF_ITERATIONS,
-    ROOT,
-    run_gait,
-    run_meta,
-    scripted_gaits,
-)
 
-import snake_env.robot as robot_module
 from agents.formatting import write_json
+from benchmarks.common import ENV_ID, FAMILIES, RESULTS, run_meta, scripted_gaits
+from benchmarks.physics.convergence import REF_ITERATIONS, run_gait
 from snake_env._kernels import chain_kinematics, coulomb_friction
 from snake_env.bullet import pybullet
+from snake_env.robot import CROSS_MASS, FRICTION_EPS, SnakeRobot, joint_arrays, use_friction
 
 SCHEMES = ("predicted", "start", "implicit", "trial step")
 RATES = (120.0, 240.0, 480.0)
@@ -78,10 +72,10 @@ ITERATIONS = 50
 HOLD = 8
 
 
-def _planar_momentum(robot: robot_module.SnakeRobot, seg: np.ndarray, cross: np.ndarray, o):
+def _planar_momentum(robot: SnakeRobot, seg: np.ndarray, cross: np.ndarray, o):
     """The snake's momentum (x, y) and angular momentum about the vertical through ``o``."""
     sp = robot.spec
-    m, mc = sp.mass, robot_module._CROSS_MASS
+    m, mc = sp.mass, CROSS_MASS
     ixx, iyy = sp.principal_inertia()  # the URDF's
     x, w = seg[:, 3:6], seg[:, 9:12]
     iw_z = iyy * w[:, 2] + (ixx - iyy) * x[:, 2] * np.sum(x * w, axis=1)
@@ -110,31 +104,32 @@ def _planar_wrench(table: np.ndarray, forces: np.ndarray, o: np.ndarray) -> np.n
 
 
 def _implicit():
-    """An ``_apply_friction`` replacement: the friction by backward Euler in the planar
-    momentum balance (the module docstring's ``implicit``)."""
+    """A friction hook (``SnakeRobot.friction_hook``): the friction by backward Euler in the
+    planar momentum balance (the module docstring's ``implicit``)."""
 
     def apply(self, cid: int, joint_states: list, set_point: list, set_point_rate: list) -> None:
         body = self.body_id
         vel, omega = (np.array(a) for a in pybullet.getBaseVelocity(body, physicsClientId=cid))
-        contacts, table = self._ground_contacts(cid)
+        contacts, table = self.ground_contacts(cid)
         if not contacts:
             return
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
         pos = np.array(pos)
         rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
-        q, dq, _ = robot_module._joint_arrays(joint_states)
+        q, dq, _ = joint_arrays(joint_states)
         mu_ax, mu_lat = self.mu_lateral / self.friction_ratio, self.mu_lateral
-        eps, dt = robot_module.FRICTION_EPS, 1.0 / self.physics_hz
+        eps, dt = FRICTION_EPS, 1.0 / self.physics_hz
         out = np.empty((len(contacts), 3))
 
         def kin(v, w, rates):
-            seg, cross = np.empty_like(self._segments), np.empty_like(self._cross)
+            seg = np.empty_like(self.segment_kinematics)
+            cross = np.empty_like(self.cross_kinematics)
             chain_kinematics(pos, rot, np.asarray(v, float), np.asarray(w, float), q, rates,
                              self.spec.length, seg, cross)  # fmt: skip
             return seg, cross
 
         aim = np.clip(
-            np.asarray(set_point_rate) + self._kp_rate * (np.asarray(set_point) - q),
+            np.asarray(set_point_rate) + self.kp_rate * (np.asarray(set_point) - q),
             -self.spec.max_speed,
             self.spec.max_speed,
         )
@@ -172,7 +167,7 @@ def _implicit():
             if np.abs(scale * step).max() < 1e-10:
                 break
         residual(u)  # leaves the friction at the solution in ``out``
-        self._push_at_contacts(cid, contacts, out)
+        self.push_at_contacts(cid, contacts, out)
 
     return apply
 
@@ -184,31 +179,32 @@ def _trial_step() -> object:
     with the env's predicted friction, read every contact point's end velocity, restore, and
     apply the friction of that velocity for the real substep.
     """
-    apply = robot_module.SnakeRobot._apply_friction
+    apply = SnakeRobot.apply_friction
 
     def trial(self, cid: int, joint_states: list, set_point: list, set_point_rate: list) -> None:
         body = self.body_id
-        contacts, table = self._ground_contacts(cid)
+        contacts, table = self.ground_contacts(cid)
         if not contacts:
             return apply(self, cid, joint_states, set_point, set_point_rate)
         state = pybullet.saveState(physicsClientId=cid)
         apply(self, cid, joint_states, set_point, set_point_rate)
-        twist = self._prev_twist  # the prediction's history, as if the trial had not run
+        twist = self.prev_twist  # the prediction's history, as if the trial had not run
         pybullet.stepSimulation(physicsClientId=cid)
         vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
         rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
         states = pybullet.getJointStates(body, self.joint_indices, physicsClientId=cid)
-        q, dq, _ = robot_module._joint_arrays(states)
+        q, dq, _ = joint_arrays(states)
+        seg, cross = self.segment_kinematics, self.cross_kinematics
         chain_kinematics(np.array(pos), rot, np.array(vel), np.array(omega), q, dq,
-                         self.spec.length, self._segments, self._cross)  # fmt: skip
+                         self.spec.length, seg, cross)  # fmt: skip
         out = np.empty((len(contacts), 3))
-        coulomb_friction(table, self._segments, self.mu_lateral / self.friction_ratio,
-                         self.mu_lateral, robot_module.FRICTION_EPS, out)  # fmt: skip
+        coulomb_friction(table, self.segment_kinematics, self.mu_lateral / self.friction_ratio,
+                         self.mu_lateral, FRICTION_EPS, out)  # fmt: skip
         pybullet.restoreState(stateId=state, physicsClientId=cid)
         pybullet.removeState(state, physicsClientId=cid)
-        self._prev_twist = twist
-        self._push_at_contacts(cid, contacts, out)
+        self.prev_twist = twist
+        self.push_at_contacts(cid, contacts, out)
 
     return trial
 
@@ -216,7 +212,7 @@ def _trial_step() -> object:
 def _velocity_spy(record: list):
     """The env's friction, recording each contact's predicted and start-of-substep lateral
     velocity and, one substep later, the velocity the same material point ended with."""
-    apply = robot_module.SnakeRobot._apply_friction
+    apply = SnakeRobot.apply_friction
     pending: list = []
 
     def spy(self, cid: int, joint_states: list, set_point: list, set_point_rate: list) -> None:
@@ -224,8 +220,8 @@ def _velocity_spy(record: list):
         vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
         rot = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
-        q, dq, _ = robot_module._joint_arrays(joint_states)
-        now, cross = np.empty_like(self._segments), np.empty_like(self._cross)
+        q, dq, _ = joint_arrays(joint_states)
+        now, cross = np.empty_like(self.segment_kinematics), np.empty_like(self.cross_kinematics)
         chain_kinematics(np.array(pos), rot, np.array(vel), np.array(omega), q, dq,
                          self.spec.length, now, cross)  # fmt: skip
 
@@ -236,15 +232,15 @@ def _velocity_spy(record: list):
             actual = lateral(now, r, offset, across)
             record.append((predicted - actual, start - actual, actual))
         pending.clear()
-        apply(self, cid, joint_states, set_point, set_point_rate)  # fills self._segments
-        for ct in self._ground_contacts(cid)[0]:
+        apply(self, cid, joint_states, set_point, set_point_rate)  # fills self.segment_kinematics
+        for ct in self.ground_contacts(cid)[0]:
             r = (ct[3] + 1) // 2
             offset = np.array(ct[5]) - now[r, 0:3]
             across = np.cross(ct[7], now[r, 3:6])
             if np.linalg.norm(across) < 1e-6:
                 continue
             across /= np.linalg.norm(across)
-            pending.append((r, offset, across, lateral(self._segments, r, offset, across),
+            pending.append((r, offset, across, lateral(self.segment_kinematics, r, offset, across),
                             lateral(now, r, offset, across)))  # fmt: skip
 
     return spy
@@ -254,7 +250,7 @@ def velocity_errors(shape: str, gait: dict, seeds: list[int], steps: int, hz: fl
     """RMS error of the contacts' lateral velocity as the env predicts it and as the substep
     starts with, against the velocity the substep ends with (m/s; the env's friction runs)."""
     record: list = []
-    with patched(_velocity_spy(record)):
+    with use_friction(_velocity_spy(record)):
         run_gait(shape, gait, seeds, steps=steps, physics_hz=hz, solver_iterations=ITERATIONS)
     err = np.array(record)
     rms = np.sqrt(np.mean(err**2, axis=0))
@@ -277,27 +273,17 @@ def _velocity_table(shapes: list[str], gaits: dict, seeds: list[int]) -> dict:
 
 def _held(every: int):
     """The env's friction, recomputed every ``every`` substeps and re-applied in between."""
-    apply = robot_module.SnakeRobot._apply_friction
+    apply = SnakeRobot.apply_friction
     state: dict = {"n": 0, "held": None}
 
     def held(self, cid: int, *args: list) -> None:
         if state["n"] % every == 0:
-            state["held"], push = None, self._push_at_contacts
-
-            def keep(cid: int, contacts: list, forces: np.ndarray) -> None:
-                state["held"] = (contacts, forces.copy())
-                push(cid, contacts, forces)
-
-            self._push_at_contacts = keep  # for this call only
-            try:
-                apply(self, cid, *args)
-            finally:
-                del self._push_at_contacts
+            state["held"] = apply(self, cid, *args)  # the contacts and forces it pushed
         else:  # keep the twist history of the prediction one substep old
             vel, omega = pybullet.getBaseVelocity(self.body_id, physicsClientId=cid)
-            self._prev_twist = (np.array(vel), np.array(omega))
+            self.prev_twist = (np.array(vel), np.array(omega))
             if state["held"] is not None:
-                self._push_at_contacts(cid, *state["held"])
+                self.push_at_contacts(cid, *state["held"])
         state["n"] += 1
 
     return held
@@ -313,7 +299,7 @@ def main() -> None:
     ap.add_argument("--shapes", nargs="+", default=list(FAMILIES))
     ap.add_argument("--seeds", type=int, default=5)
     ap.add_argument("--steps", type=int, default=200)
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "friction_schemes.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "friction_schemes.json")
     ap.add_argument(
         "--velocity-errors-only",
         action="store_true",
@@ -336,7 +322,7 @@ def main() -> None:
 
         def run(hz: float, apply=None, shape=shape, **kwargs: str) -> dict[str, float]:
             iterations = REF_ITERATIONS if hz == REF_HZ else ITERATIONS
-            with patched(apply):
+            with use_friction(apply):
                 return _cell(run_gait(shape, gaits[shape], seeds, steps=args.steps,
                                       physics_hz=hz, solver_iterations=iterations,
                                       **kwargs))  # fmt: skip

@@ -12,29 +12,31 @@ power (the metrics of :mod:`snake_env.metrics`). When the noisy gait is much wor
 gait itself, the rollouts PPO learns from are of a different gait, and it tends to lose the one
 it started at.
 
-    .venv/bin/python benchmarks/exploration_noise.py   # -> results/exploration_noise.json
+    .venv/bin/python -m benchmarks.learning.exploration_noise   # -> results/exploration_noise.json
 """
 
 from __future__ import annotations
 
 import argparse
 import math
-import sys
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from physics_convergence import ROOT, run_meta  # sibling scripts
-from tune_families import SCRIPTED, scripted_gait
-
 import snake_env  # noqa: F401  (registers the ids)
 from agents.formatting import write_json
+from benchmarks.common import (
+    ENV_ID,
+    FAMILIES,
+    REPO,
+    RESULTS,
+    SCRIPTED,
+    run_meta,
+    scripted_gait,
+)
 from snake_env.metrics import rollout
 
-ENV_ID = "snake_env:SnakeForward-v4"
-FAMILIES = ("serpenoid", "sidewinding", "rolling", "bezier", "modes")
 #: ``log_std_init`` values; ``None`` is the gait itself (no noise).
 LOG_STDS = (None, -4.0, -3.0, -2.0, -1.0)
 
@@ -76,7 +78,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3, help="reset seeds 10000.. per cell")
     ap.add_argument("--families", nargs="+", choices=FAMILIES, default=list(FAMILIES))
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "exploration_noise.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "exploration_noise.json")
     args = ap.parse_args()
     seeds = [10000 + i for i in range(args.seeds)]
     rows = []
@@ -110,7 +112,7 @@ def main() -> None:
             env_id=ENV_ID,
             seeds=seeds,
             log_stds=list(LOG_STDS),
-            gaits=str(SCRIPTED.relative_to(ROOT.parent)),
+            gaits=str(SCRIPTED.relative_to(REPO)),
         ),
         "rows": rows,
     }

@@ -8,7 +8,7 @@ end and the most reached on the way. The best gaits by their peak are run again 
 with no pole (``terrain="flat"``): a coil with a rise stands up by itself, so the peak with the
 pole is only a climb where it exceeds the peak without it.
 
-    .venv/bin/python benchmarks/pole_climb.py   # -> results/pole_climb.json
+    .venv/bin/python -m benchmarks.gaits.pole_climb   # -> results/pole_climb.json
 """
 
 from __future__ import annotations
@@ -16,18 +16,15 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
-import sys
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from physics_convergence import ROOT, run_meta  # a sibling script
-
 import snake_env  # noqa: F401
+from benchmarks.common import POLE_ENV_ID, RESULTS, run_meta
 
-ENV_ID = "snake_env:SnakePole-v4"
+ENV_ID = POLE_ENV_ID
 STEPS = 150
 #: Normalized actions: radius from the tightest coil up, rise per turn, roll frequency.
 RADIUS = (-1.0, -0.9, -0.75)
@@ -73,7 +70,7 @@ def main() -> None:
     """Run the grid, then the best gaits without the pole; write the JSON and print a table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3)
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "pole_climb.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "pole_climb.json")
     args = ap.parse_args()
     seeds = list(range(args.seeds))
     grid = []

@@ -1,6 +1,7 @@
 """A scripted reference for SnakePath: the tuned serpenoid steered by a proportional law.
 
-The gait is the committed ``make train`` serpenoid (``results/scripted/forward_serpenoid.json``);
+The gait is the committed ``make train`` serpenoid
+(``benchmarks/results/scripted/forward_serpenoid.json``, :data:`benchmarks.common.FORWARD_GAIT`);
 only its ``turn`` parameter is set each step, ``turn_u = -gain * bearing`` (clipped to
 [-1, 1]), where ``bearing`` (rad, counter-clockwise positive) is the angle from the body axis
 (COM -> head tip) to the path point ``LOOKAHEAD`` body lengths ahead of the COM's projection
@@ -9,28 +10,25 @@ right in 5 s). The controller reads the env's state directly, which a policy can
 yardstick for learned path followers, not one of them. Every gain runs the same reset seeds;
 metrics come from ``snake_env.metrics.rollout`` (one definition).
 
-    .venv/bin/python benchmarks/path_steering.py   # -> results/path_steering.json
+    .venv/bin/python -m benchmarks.gaits.path_steering   # -> results/path_steering.json
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from physics_convergence import ROOT, run_meta  # a sibling script
-
 import snake_env  # noqa: F401
 from agents.episodes import summarize
+from benchmarks.common import FORWARD_GAIT, PATH_ENV_ID, RESULTS, forward_gait, run_meta
 from snake_env.metrics import rollout
 
-ENV_ID = "snake_env:SnakePath-v4"
-SCRIPTED = ROOT / "results" / "scripted" / "forward_serpenoid.json"
+ENV_ID = PATH_ENV_ID
+SCRIPTED = FORWARD_GAIT
 LOOKAHEAD = 0.75  # body lengths
 GAINS = (0.5, 1.0, 2.0)
 
@@ -56,10 +54,9 @@ def main() -> None:
     """Run every gain on the same seeds; write the JSON and print a table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=10)
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "path_steering.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "path_steering.json")
     args = ap.parse_args()
-    tuned = json.loads(SCRIPTED.read_text(encoding="utf-8"))
-    gait = np.asarray(tuned["tuned_action"], dtype=np.float32)
+    gait = forward_gait()
     env = gym.make(ENV_ID)
     results = {}
     try:

@@ -8,28 +8,23 @@ The gaits are each family's scripted gait, tuned on flat ground by CMA-ES in the
 ``scripted`` sweep (``benchmarks/results/sweeps/scripted/``, v4), and are not re-tuned per
 terrain, so a low number says "this gait does not carry over", not "this family cannot".
 
-    .venv/bin/python benchmarks/terrain_families.py   # -> results/terrain_families.json
+    .venv/bin/python -m benchmarks.gaits.terrain_families   # -> results/terrain_families.json
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from physics_convergence import ROOT, run_meta  # sibling scripts
-from tune_families import scripted_gait
-
 import snake_env  # noqa: F401
+from benchmarks.common import ENV_ID, RESULTS, run_meta, scripted_gait
 
-ENV_ID = "snake_env:SnakeForward-v4"
 STEPS, SKIP = 200, 20
-#: The families run (each has a committed scripted gait).
+#: The families run: those of :data:`benchmarks.common.FAMILIES`, in the committed table's order.
 FAMILIES = ("serpenoid", "sidewinding", "rolling", "modes", "bezier")
 
 #: name -> (env kwargs, physical parameters or None, normalized action or None).
@@ -85,7 +80,7 @@ def main() -> None:
     """Run every family on every terrain and write the JSON and a table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3)
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "terrain_families.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / "terrain_families.json")
     args = ap.parse_args()
     seeds = list(range(args.seeds))
     families = gaits()

@@ -1,0 +1,1 @@
+"""Scripted-gait benchmarks: roll and wave frequency, terrain, the pole, path steering."""

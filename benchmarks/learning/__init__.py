@@ -1,0 +1,1 @@
+"""Learning benchmarks: learned policies' travel, exploration noise, the sweep's overhead."""

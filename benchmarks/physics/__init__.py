@@ -1,0 +1,1 @@
+"""Physics benchmarks: timestep convergence, the friction's variants, speed, throughput."""
