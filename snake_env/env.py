@@ -171,7 +171,7 @@ class SnakeEnv(gym.Env, EzPickle):
     friction directions fixed to the world's x and y axes, so the same gait is faster or slower
     depending on where it heads, with a 90 deg period: one reset seed of the make-train
     reference serpenoid ran 0.75 m/s facing one way and 0.98 m/s turned by 45 deg
-    (``benchmarks/friction_heading.py``: up to 15 % per seed for the benchmark's serpenoid),
+    (``benchmarks/physics/friction_heading.py``: up to 15 % per seed for the benchmark's serpenoid),
     which made reset seeds that set off in different directions look like good and bad episodes.
     The Coulomb law is the same in every direction (the tests check a serpenoid's velocity to
     1e-6 m/s after turning it; the benchmark's sidewinding gait, whose lifted contacts amplify
@@ -189,13 +189,14 @@ class SnakeEnv(gym.Env, EzPickle):
     in physical units, so its behaviour does not depend on ``physics_hz``. The defaults are the
     cheapest setting whose scripted serpenoid and sidewinding gaits (5 reset seeds) stay within
     5 % of speed and 10 % of power of a reference at 8x the rate and 100 iterations
-    (``benchmarks/physics_convergence.py``; the table is in the README). On v4 the scripted
+    (``benchmarks/physics/convergence.py``; the table is in the README). On v4 the scripted
     rolling, Bezier and modes gaits miss that tolerance at the default 120 Hz (speed +9 %,
     -16 %, -8 %; within 6 % at 240 Hz): the env's explicit friction is timestep-sensitive
     for them, so compare those families' numbers at one ``physics_hz`` only. No choice of the
-    friction's velocity converges every family at 120 Hz (``benchmarks/friction_schemes.py``);
-    ``physics_hz=240, friction_velocity="start"`` is within 5 % of the 960 Hz speed for all
-    five (rolling's net travel 7.5 % short), at about 1.7x the env time.
+    friction's velocity converges every family at 120 Hz
+    (``benchmarks/physics/friction_schemes.py``); ``physics_hz=240, friction_velocity="start"``
+    is within 5 % of the 960 Hz speed for all five (rolling's net travel 7.5 % short), at
+    about 1.7x the env time.
 
     ## Fallbacks
     A curve that cannot be fitted keeps the previous targets (``info["fit_failed"]``); angles
@@ -212,7 +213,7 @@ class SnakeEnv(gym.Env, EzPickle):
       second for the tuned serpenoid and +12-14 % for the scripted rolling gait (3 reset seeds;
       the same at 10, 20 and 40 Hz control). The observation keeps the instantaneous
       velocity. ``rolling``'s roll frequency is bounded by +-1.5 Hz (v3: +-1 Hz, below its
-      fastest constant gaits, ``benchmarks/rolling_limit.py``). Spaces are unchanged (a
+      fastest constant gaits, ``benchmarks/results/rolling_limit.json``). Spaces are unchanged (a
       rolling action now means 1.5x the frequency); v3 ids are no longer registered.
       Later additions that leave the dynamics, spaces and rewards as they are (so the id
       stays v4): the ``friction_velocity`` kwarg (default ``"predicted"``, v4's law) and

@@ -45,10 +45,11 @@ that grips sideways whatever the speed along it; :func:`snake_env._kernels.coulo
 the normal forces ``N`` of the step before and the velocity the step is predicted to end with
 (:meth:`SnakeRobot.apply_friction`). ``friction="pybullet"`` uses PyBullet's anisotropic friction
 instead, which scales two friction directions fixed to the world's x and y axes: the same gait is
-then faster or slower depending on its heading (``benchmarks/friction_heading.py``). The default
-ratio 10 stands for a snake on passive wheels (as Hirose's ACM robots) or a skin with strongly
-directional scales; biological snake scales are nearer 2-3 (about 0.3 across vs 0.1 forward), where
-lateral undulation is slow; isotropic friction (ratio 1) cannot propel a planar wave.
+then faster or slower depending on its heading (``benchmarks/physics/friction_heading.py``). The
+default ratio 10 stands for a snake on passive wheels (as Hirose's ACM robots) or a skin with
+strongly directional scales; biological snake scales are nearer 2-3 (about 0.3 across vs 0.1
+forward), where lateral undulation is slow; isotropic friction (ratio 1) cannot propel a planar
+wave.
 """
 
 from __future__ import annotations
@@ -206,7 +207,7 @@ class SnakeRobot:
     #: :meth:`apply_friction` (``friction="coulomb"`` only), called as
     #: ``hook(robot, cid, joint_states, set_point, set_point_rate)``; ``None`` (the default):
     #: :meth:`apply_friction`. Class-wide, so it holds for the robots an env builds on reset;
-    #: set it with :func:`use_friction`. For diagnostics (``benchmarks/``): the env's
+    #: set it with :func:`use_friction`. For diagnostics (``benchmarks/physics/``): the env's
     #: dynamics are those of :meth:`apply_friction`.
     friction_hook: ClassVar[FrictionHook | None] = None
 
@@ -505,7 +506,7 @@ class SnakeRobot:
         for the start-of-step one: the head's twist reacts to each step's joint accelerations,
         which the extrapolation misses) and leaves other gaits further off (Bezier -16 %, the
         start-of-step velocity -3 %); no choice of this velocity converges every family at
-        120 Hz (``benchmarks/friction_schemes.py``, README "Timestep convergence").
+        120 Hz (``benchmarks/physics/friction_schemes.py``, README "Timestep convergence").
         ``friction_velocity="start"`` takes the velocity the step starts with (plain explicit
         Euler): at 240 Hz its mean step speed is within 5 % of 960 Hz for every family's
         scripted gait (rolling's net travel is 7.5 % short).

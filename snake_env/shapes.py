@@ -30,7 +30,7 @@ sidewinding     horizontal amplitude [0.1, 1.0] rad, vertical amplitude [0.0, 0.
                 as serpenoid's [-1.5, 1.5] rad,) frequency [-1.5, 1.5] Hz
 rolling         arc bend (total turning angle of the C) [0.5, 3.0] rad, roll frequency
                 [-1.5, 1.5] Hz (v4; v3: [-1, 1], below the fastest roll, see
-                ``benchmarks/rolling_limit.py``)
+                ``benchmarks/results/rolling_limit.json``)
 bezier          ``degree`` control points P_1..P_n relative to the head, each offset from the
                 straight rest position (i / n * 1.2 L, 0, 0) by [-0.25, 0.25] L in x,
                 [-0.4, 0.4] L in y, [-0.15, 0.15] L in z; travelling (default): frequency
@@ -317,7 +317,7 @@ class Sidewinding(ShapeFamily):
             ``turn``, [-1.5, 1.5] rad, before ``frequency``). Off by default: the family's
             action is then the five parameters of the table. Without it a sidewinding policy
             can hold its direction of travel only by modulating the waves from step to step
-            (``benchmarks/sidewinding_frequency.py``).
+            (``benchmarks/gaits/sidewinding_frequency.py``).
     """
 
     name = "sidewinding"

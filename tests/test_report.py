@@ -250,7 +250,7 @@ def test_a_terrain_policy_is_set_beside_its_starting_gait_on_its_episodes(
 
 
 def test_learned_net_travel_reruns_a_committed_trial_on_its_episodes(committed, monkeypatch):
-    """``benchmarks/learned_net_travel.py``: the re-run gives the committed speed along the
+    """``benchmarks/learning/learned_net_travel.py``: the re-run gives the committed speed along the
     heading, and each episode's net travel in any direction is at least its travel along it."""
     bench = Path(__file__).resolve().parents[1] / "benchmarks"
     monkeypatch.syspath_prepend(str(bench))

@@ -119,7 +119,7 @@ def _velocity_at_heading(friction, degrees, steps=40):
 
 def test_coulomb_friction_is_the_same_in_every_direction():
     # PyBullet's anisotropic friction scales friction directions fixed to the world axes, so
-    # the same gait runs faster or slower with its heading (benchmarks/friction_heading.py)
+    # the same gait runs faster or slower with its heading (benchmarks/physics/friction_heading.py)
     ref = _velocity_at_heading("coulomb", 0.0)
     for degrees in (30.0, 45.0):
         assert np.allclose(_velocity_at_heading("coulomb", degrees), ref, atol=1e-6)

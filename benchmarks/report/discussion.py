@@ -16,7 +16,7 @@ from benchmarks.report.learning import (
 from benchmarks.report.scripted import scripted_by_family
 from benchmarks.report.transfer import kept
 
-#: The rolling arcs past the family's bounds (``benchmarks/rolling_frequency.py``), at the
+#: The rolling arcs past the family's bounds (``benchmarks/gaits/rolling_frequency.py``), at the
 #: default physics and on a finer timestep (``--physics-hz 480``).
 ROLLING_FREQUENCY = RESULTS / "rolling_frequency.json"
 ROLLING_FREQUENCY_FINE = RESULTS / "rolling_frequency_480hz.json"

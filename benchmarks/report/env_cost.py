@@ -42,7 +42,7 @@ def _benchmark(name: str, what: str) -> tuple[dict | None, str]:
 def section(families: SweepResult | None) -> list[str]:
     """Section 2 of the report."""
     out = ["## 2. Env cost", "", *_throughput(families)]
-    data, made = _benchmark("env_throughput.json", "python benchmarks/env_throughput.py")
+    data, made = _benchmark("env_throughput.json", "python -m benchmarks.physics.env_throughput")
     if data is not None:
         ref = data["meta"].get("reference") or {}
         out += [
@@ -62,7 +62,7 @@ def section(families: SweepResult | None) -> list[str]:
         out.append("")
     else:
         out += [made, ""]
-    data, made = _benchmark("env_overhead.json", "python benchmarks/env_overhead.py")
+    data, made = _benchmark("env_overhead.json", "python -m benchmarks.physics.env_overhead")
     if data is not None:
         out += [
             "Where an env step's time goes (`benchmarks/results/env_overhead.json`, "

@@ -122,7 +122,8 @@ def _gif_table(fig_dir: Path) -> list[str]:
     return out
 
 
-#: The learning sweep's policies re-run for their net travel (``benchmarks/learned_net_travel.py``).
+#: The learning sweep's policies re-run for their net travel
+#: (``benchmarks/learning/learned_net_travel.py``).
 NET_TRAVEL = RESULTS / "learned_net_travel.json"
 
 
@@ -151,7 +152,7 @@ def _reproduced(families: SweepResult, rerun: dict | None) -> list[str]:
             diffs.append((abs(again["body_lengths_per_s"] - t.result["body_lengths_per_s"]), t))
     meta = rerun["meta"]
     text += (
-        f" Re-run by `benchmarks/learned_net_travel.py` ({str(meta.get('date'))[:10]}, "
+        f" Re-run by `benchmarks/learning/learned_net_travel.py` ({str(meta.get('date'))[:10]}, "
         f"{meta.get('commit')}, `{rel(NET_TRAVEL)}`), which also "
         "measures each policy's net travel in any direction (start to end over the duration; "
         "angle from the heading, counter-clockwise positive): "

@@ -9,7 +9,7 @@ from benchmarks.report.common import FIGURES, RESULTS, fmt, read_json
 
 
 def _timing_table(disc: Mapping[str, Any]) -> list[str]:
-    """Selected rows of ``benchmarks/discretization.py``'s JSON (all rows are in the file)."""
+    """Selected rows of ``benchmarks/geometry/discretization.py``'s JSON (all are in the file)."""
     rows = disc.get("rows") or []
     meta = disc.get("meta") or {}
     if not rows or not isinstance(rows[0], Mapping) or "joints" not in rows[0]:

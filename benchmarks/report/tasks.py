@@ -32,9 +32,9 @@ def _path(sweep: SweepResult | None) -> list[str]:
     if steering is not None:
         meta = steering["meta"]
         out += [
-            "Scripted yardstick (`benchmarks/path_steering.py`): the `make train` serpenoid gait "
-            f"({meta.get('gait')}) with a proportional turn law on the heading error to the path "
-            f"point {meta.get('lookahead')} m ahead, {meta.get('episodes')} episodes "
+            "Scripted yardstick (`benchmarks/gaits/path_steering.py`): the `make train` serpenoid "
+            f"gait ({meta.get('gait')}) with a proportional turn law on the heading error to the "
+            f"path point {meta.get('lookahead')} m ahead, {meta.get('episodes')} episodes "
             f"(`benchmarks/results/path_steering.json`, {_made(meta)}):",
             "",
             "| turn gain | success | lateral error (m) | max lateral error (m) "
@@ -78,7 +78,7 @@ def _terrain() -> list[str]:
         meta, names = data["meta"], list(data["terrains"])
         out += [
             "One constant-action gait per family, set on flat ground and not re-tuned "
-            f"(`benchmarks/terrain_families.py`), reset seeds {meta.get('seeds')}, "
+            f"(`benchmarks/gaits/terrain_families.py`), reset seeds {meta.get('seeds')}, "
             f"{meta.get('steps')} steps, averaged from step {meta.get('averaged_from_step')} "
             f"(`benchmarks/results/terrain_families.json`, {_made(meta)}). Each cell: forward "
             "velocity along the body axis at reset (uphill, up the stairs) / horizontal speed, "
@@ -105,7 +105,7 @@ TERRAIN_SWEEPS = ("terrain", "terrain_slope", "terrain_tuned")
 
 
 def scripted_file(sweep_name: str) -> Path:
-    """Where ``benchmarks/terrain_scripted.py`` writes the starting gaits of a terrain sweep."""
+    """Where ``benchmarks/gaits/terrain_scripted.py`` writes a terrain sweep's starting gaits."""
     suffix = "" if sweep_name == "terrain" else f"_{sweep_name.removeprefix('terrain_')}"
     return RESULTS / f"terrain_scripted{suffix}.json"
 
@@ -180,7 +180,7 @@ def _terrain_learned(sweeps: list[SweepResult | None]) -> list[str]:
     files = sorted({f"`{rel(scripted_file(name))}`" for name, *_ in pairs})
     out += [
         "Each finished policy against the gait it started from, run as a constant action on the "
-        f"same evaluation episodes (`benchmarks/terrain_scripted.py`, {', '.join(files)}; "
+        f"same evaluation episodes (`benchmarks/gaits/terrain_scripted.py`, {', '.join(files)}; "
         f"{'; '.join(made)}): forward velocity, m/s (worst episode), and the horizontal speed "
         "(`info` `horizontal_speed`: the COM's path length per second, whatever its direction):",
         "",
@@ -208,16 +208,16 @@ def _pole() -> list[str]:
     data = read_json(RESULTS / "pole_climb.json")
     if data is None:
         return [*out, "`benchmarks/results/pole_climb.json` is not there "
-                "(`python benchmarks/pole_climb.py`).", ""]  # fmt: skip
+                "(`python -m benchmarks.gaits.pole_climb`).", ""]  # fmt: skip
     meta, grid = data["meta"], data["grid"]
     n = len(meta.get("seeds") or [])
     best = sorted(grid, key=lambda r: -r["peak_climbed"])
     succ = sum(r["successes"] for r in grid)
     out += [
-        f"Constant helix gaits (`benchmarks/pole_climb.py`): {len(grid)} settings of coil radius, "
-        f"rise per turn and roll frequency, {n} reset seeds, {meta.get('steps')} steps each "
-        f"(`benchmarks/results/pole_climb.json`, {_made(meta)}). Climbed = COM height above its "
-        f"start (m). Successes (0.3 m): {succ} of {len(grid) * n} episodes. The five highest "
+        f"Constant helix gaits (`benchmarks/gaits/pole_climb.py`): {len(grid)} settings of coil "
+        f"radius, rise per turn and roll frequency, {n} reset seeds, {meta.get('steps')} steps "
+        f"each (`benchmarks/results/pole_climb.json`, {_made(meta)}). Climbed = COM height above "
+        f"its start (m). Successes (0.3 m): {succ} of {len(grid) * n} episodes. The five highest "
         "peaks, and the same gaits without the pole:",
         "",
         "| radius (m) | rise per turn (m) | roll (Hz) | climbed at the end | peak | peak "

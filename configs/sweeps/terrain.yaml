@@ -4,7 +4,7 @@
 # the family's flat-tuned scripted gait (configs/sweeps/scripted.yaml), 65 536 steps as in
 # families_warm.yaml. (From SB3's start at 200k steps the sweep would cost three times the CPU.)
 # docs/RESULTS.md section 8 sets them beside the same scripted gaits run on each ground by
-# benchmarks/terrain_families.py.
+# benchmarks/gaits/terrain_families.py.
 name: terrain
 base: configs/forward_ppo.yaml
 grid:

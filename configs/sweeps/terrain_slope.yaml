@@ -6,7 +6,7 @@
 # sidewinding, 3 seeds, PPO with the default config, the policy starting at the family's
 # flat-tuned scripted gait (configs/sweeps/scripted.yaml), 65 536 steps. A sweep of its own so
 # that terrain.yaml's finished trials keep their names; docs/RESULTS.md section 8 puts its column
-# beside theirs, and benchmarks/terrain_scripted.py runs the same starting gaits on it.
+# beside theirs, and benchmarks/gaits/terrain_scripted.py runs the same starting gaits on it.
 name: terrain_slope
 base: configs/forward_ppo.yaml
 grid:
