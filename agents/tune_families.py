@@ -23,8 +23,8 @@ the configs from the studies there.
     .venv/bin/python -m agents.tune_families          # about 2 h on 2 cores (make tune-configs)
     .venv/bin/python -m agents.tune_families --families bezier modes --write-only
 
-:func:`scripted_gait` and :func:`scripted_shape` read the committed scripted gaits (the
-benchmarks read them through ``benchmarks.common``).
+The committed scripted gaits are read by :mod:`agents.scripted` (the benchmarks read them
+there too, through ``benchmarks.common``).
 """
 
 from __future__ import annotations
@@ -39,6 +39,7 @@ from typing import Any
 from agents.config import apply_settings, dump_config, load_config
 from agents.episodes import run_meta
 from agents.formatting import json_ready, write_json
+from agents.scripted import scripted_gait
 from agents.tune import (
     PRUNER_STARTUP_TRIALS,
     SEARCH_SPACE,
@@ -53,37 +54,11 @@ from agents.tune import (
 
 REPO = Path(__file__).resolve().parents[1]
 FAMILIES = ("serpenoid", "sidewinding", "rolling", "bezier", "modes", "joint")
-SCRIPTED = REPO / "benchmarks" / "results" / "sweeps" / "scripted" / "trials"
 EVAL_FREQ = 8192
 #: The second fixed trial of every study: the base with ``log_std_init`` lower by this much.
 QUIETER = 1.0
 #: What a study was run with (base, settings, budget), beside its database.
 SETUP = "setup.json"
-
-
-def scripted_gait(family: str) -> list[float]:
-    """The committed scripted gait (normalised constant action) of ``family``."""
-    gaits = sorted(SCRIPTED.glob(f"*_shape={family}/baseline.json"))
-    if len(gaits) != 1:
-        raise SystemExit(
-            f"{family}: expected one scripted gait under {SCRIPTED}, found {len(gaits)} "
-            "(collect the scripted sweep first: make results)"
-        )
-    return json.loads(gaits[0].read_text(encoding="utf-8"))["tuned_action"]
-
-
-def scripted_shape(family: str) -> list[float]:
-    """The committed scripted gait of ``family`` in physical units.
-
-    In the family's parameter order, read with the family's own bounds (those it was tuned
-    with).
-    """
-    import numpy as np
-
-    from snake_env.shapes import make_family
-
-    own = make_family(family, 8, 1.0)
-    return own.from_normalized(np.asarray(scripted_gait(family))).tolist()
 
 
 def base_of(family: str) -> tuple[str, list[str]]:

@@ -17,7 +17,7 @@ import gymnasium as gym
 import numpy as np
 
 from agents.episodes import run_meta
-from agents.tune_families import SCRIPTED, scripted_gait, scripted_shape
+from agents.scripted import SCRIPTED, scripted_gait, scripted_shape
 
 __all__ = [
     "BENCHMARKS",

@@ -112,14 +112,14 @@ def test_a_tuned_config_is_the_base_with_the_best_trials_settings(tmp_path, monk
 
 
 def test_a_familys_study_starts_at_its_scripted_gait(tmp_path, monkeypatch):
-    from agents import tune_families
+    from agents import scripted, tune_families
     from agents.config import apply_settings, load_config
 
     gait = tmp_path / "003_shape=bezier" / "baseline.json"
     gait.parent.mkdir()
     action = [0.5, 1e-05, -0.25, 0.0, 0.3, -1.0, 0.2, 0.1, 0.0, 0.4, -2.5e-06, 0.6, 0.9]
     gait.write_text(json.dumps({"tuned_action": action}), encoding="utf-8")
-    monkeypatch.setattr(tune_families, "SCRIPTED", tmp_path)
+    monkeypatch.setattr(scripted, "SCRIPTED", tmp_path)
     base, settings = tune_families.base_of("bezier")
     cfg = apply_settings(load_config(BENCHMARKS.parent / base), settings)
     assert cfg["init_action"] == action and cfg["env_kwargs"]["shape"] == "bezier"

@@ -65,6 +65,7 @@ def test_commands_sit_above_the_shared_modules():
     # the shared layers never reach up into a command
     commands = {"agents.train", "agents.evaluate", "agents.baseline", "agents.compare"}
     commands |= {"agents.report", "agents.cli", "agents.sweep", "agents.tune", "agents.__main__"}
+    commands |= {"agents.tune_families"}  # python -m agents.tune_families (make tune-configs)
     graph = _graph()
     for module, deps in graph.items():
         if module not in commands:

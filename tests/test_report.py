@@ -249,12 +249,10 @@ def test_a_terrain_policy_is_set_beside_its_starting_gait_on_its_episodes(
     assert "| n/a |" in row
 
 
-def test_learned_net_travel_reruns_a_committed_trial_on_its_episodes(committed, monkeypatch):
+def test_learned_net_travel_reruns_a_committed_trial_on_its_episodes(committed):
     """``benchmarks/learning/learned_net_travel.py``: the re-run gives the committed speed along the
     heading, and each episode's net travel in any direction is at least its travel along it."""
-    bench = Path(__file__).resolve().parents[1] / "benchmarks"
-    monkeypatch.syspath_prepend(str(bench))
-    from learned_net_travel import _trial
+    from benchmarks.learning.learned_net_travel import _trial
 
     _, dest, _ = committed
     t = load("families_tuned", dest).done()[0]
