@@ -43,22 +43,25 @@ acts across the segment and ``mu_lateral / friction_ratio`` along it, each axis 
 ``-N mu sat(v)`` with the sign smoothed over :data:`FRICTION_EPS` = 0.01 m/s (a wheel or a scale
 that grips sideways whatever the speed along it; :func:`snake_env._kernels.coulomb_friction`), with
 the normal forces ``N`` of the step before and the velocity the step is predicted to end with
-(:meth:`SnakeRobot._apply_friction`). ``friction="pybullet"`` uses PyBullet's anisotropic friction
+(:meth:`SnakeRobot.apply_friction`). ``friction="pybullet"`` uses PyBullet's anisotropic friction
 instead, which scales two friction directions fixed to the world's x and y axes: the same gait is
-then faster or slower depending on its heading (``benchmarks/friction_heading.py``). The default
-ratio 10 stands for a snake on passive wheels (as Hirose's ACM robots) or a skin with strongly
-directional scales; biological snake scales are nearer 2-3 (about 0.3 across vs 0.1 forward), where
-lateral undulation is slow; isotropic friction (ratio 1) cannot propel a planar wave.
+then faster or slower depending on its heading (``benchmarks/physics/friction_heading.py``). The
+default ratio 10 stands for a snake on passive wheels (as Hirose's ACM robots) or a skin with
+strongly directional scales; biological snake scales are nearer 2-3 (about 0.3 across vs 0.1
+forward), where lateral undulation is slow; isotropic friction (ratio 1) cannot propel a planar
+wave.
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
 import numbers
 import os
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -94,15 +97,16 @@ class ModuleSpec:
 SEA_SNAKE = ModuleSpec()
 
 #: Mass of the (massless in the model) cross link between the pitch and yaw joint of a pair.
-_CROSS_MASS = 0.01
+CROSS_MASS = 0.01
 
 #: ``friction`` argument of :class:`SnakeRobot`: how the ground's friction is computed.
 FRICTION_MODELS = ("coulomb", "pybullet")
 #: ``friction_velocity`` argument of :class:`SnakeRobot`: the contact velocity the explicit
-#: Coulomb friction is computed for (see :meth:`SnakeRobot._apply_friction`).
-FRICTION_VELOCITIES = ("predicted", "start", "midpoint", "relaxed")
-#: how far into a friction update each ``friction_velocity`` takes the contact velocity
-_AHEAD = {"predicted": 1.0, "start": 0.0, "midpoint": 0.5, "relaxed": 1.0}
+#: Coulomb friction is computed for (see :meth:`SnakeRobot.apply_friction`).
+FRICTION_VELOCITIES = ("midpoint", "predicted", "start")
+#: how far into a physics step each ``friction_velocity`` takes the contact velocity (0: its
+#: start, 1: its predicted end)
+_AHEAD = {"midpoint": 0.5, "predicted": 1.0, "start": 0.0}
 #: Velocity (m/s) over which the Coulomb friction's sign is smoothed (see :class:`SnakeRobot`).
 FRICTION_EPS = 0.01
 
@@ -131,7 +135,7 @@ def _urdf(n_segments: int, spec: ModuleSpec) -> str:
         parts.append(
             f"""
   <link name="cross{k}">
-    <inertial><origin xyz="0 0 0"/><mass value="{_CROSS_MASS}"/>
+    <inertial><origin xyz="0 0 0"/><mass value="{CROSS_MASS}"/>
       <inertia ixx="{ic}" iyy="{ic}" izz="{ic}" ixy="0" ixz="0" iyz="0"/></inertial>
   </link>
   <joint name="pitch{k}" type="revolute"><parent link="seg{k}"/><child link="cross{k}"/>
@@ -151,7 +155,7 @@ def _urdf(n_segments: int, spec: ModuleSpec) -> str:
     return "\n".join(parts)
 
 
-def _joint_arrays(states) -> tuple[ArrayF, ArrayF, ArrayF]:
+def joint_arrays(states: Sequence[Sequence]) -> tuple[ArrayF, ArrayF, ArrayF]:
     """Positions, velocities and applied torques from PyBullet's ``getJointStates`` tuples."""
     arr = np.array([(s[0], s[1], s[3]) for s in states])
     return arr[:, 0], arr[:, 1], arr[:, 2]
@@ -179,6 +183,30 @@ def check_segments(value: object, name: str = "n_segments") -> int:
     return int(value)  # type: ignore[call-overload]
 
 
+#: A friction strategy (:attr:`SnakeRobot.friction_hook`):
+#: ``hook(robot, cid, joint_states, set_point, set_point_rate)``.
+FrictionHook = Callable[["SnakeRobot", int, list, list, list], object]
+
+
+@contextlib.contextmanager
+def use_friction(hook: FrictionHook | None) -> Iterator[None]:
+    """Run every :class:`SnakeRobot`'s friction through ``hook`` inside the block.
+
+    Sets :attr:`SnakeRobot.friction_hook` and restores the one before on leaving (also on an
+    error); ``None`` leaves the built-in friction (:meth:`SnakeRobot.apply_friction`). A hook
+    may call ``robot.apply_friction`` itself, e.g. with another ``eps``.
+
+    Args:
+        hook: the friction strategy, or ``None``.
+    """
+    before = SnakeRobot.friction_hook
+    SnakeRobot.friction_hook = hook
+    try:
+        yield
+    finally:
+        SnakeRobot.friction_hook = before
+
+
 class SnakeRobot:
     """A snake of ``n_segments`` segments in one :class:`BulletClient`.
 
@@ -195,11 +223,19 @@ class SnakeRobot:
             :meth:`run`) or ``"pybullet"`` (PyBullet's anisotropic friction; heading-dependent).
         friction_velocity: the velocity the Coulomb law is computed for: ``"predicted"`` (the
             joints at their motors' aim, the head's twist extrapolated) or ``"start"`` (the
-            velocity the physics step starts with); see :meth:`_apply_friction`.
+            velocity the physics step starts with); see :meth:`apply_friction`.
 
     The PyBullet motor gains are derived from ``spec.tracking_bandwidth`` and the client's
     time step, which must therefore be set (``setTimeStep``) before the robot is built.
     """
+
+    #: A friction strategy run by :meth:`run` before every physics substep in place of
+    #: :meth:`apply_friction` (``friction="coulomb"`` only), called as
+    #: ``hook(robot, cid, joint_states, set_point, set_point_rate)``; ``None`` (the default):
+    #: :meth:`apply_friction`. Class-wide, so it holds for the robots an env builds on reset;
+    #: set it with :func:`use_friction`. For diagnostics (``benchmarks/physics/``): the env's
+    #: dynamics are those of :meth:`apply_friction`.
+    friction_hook: ClassVar[FrictionHook | None] = None
 
     def __init__(
         self,
@@ -209,7 +245,7 @@ class SnakeRobot:
         friction_ratio: float = 10.0,
         mu_lateral: float = 0.3,
         friction: str = "coulomb",
-        friction_velocity: str = "predicted",
+        friction_velocity: str = "midpoint",
     ) -> None:
         n_segments = check_segments(n_segments)
         if not friction_ratio >= 1.0:
@@ -233,19 +269,13 @@ class SnakeRobot:
         self.link_lengths = np.zeros(2 * self.n_segments - 1)
         self.link_lengths[0::2] = spec.length
         self.body_length = self.n_segments * spec.length
-        self.mass = self.n_segments * spec.mass + (self.n_segments - 1) * _CROSS_MASS
+        self.mass = self.n_segments * spec.mass + (self.n_segments - 1) * CROSS_MASS
         self.joint_limits = (
             np.full(self.n_joints, -spec.joint_limit),
             np.full(self.n_joints, spec.joint_limit),
         )
-        # physics rate (Hz) of the solver's own steps, read from the client so the gains match
-        # the step it takes: a stepSimulation call advances ``fixedTimeStep`` in ``numSubSteps``
-        # solver steps (0: one), holding the external forces and the motor command throughout
-        params = client.getPhysicsEngineParameters()
-        #: solver steps per stepSimulation call (PyBullet's ``numSubSteps``, at least 1)
-        self.hold_substeps = max(1, int(params["numSubSteps"]))
-        #: physics rate (Hz): solver steps per second
-        self.physics_hz = self.hold_substeps / params["fixedTimeStep"]
+        #: physics rate (Hz), read from the client so the gains match the step it takes
+        self.physics_hz = 1.0 / client.getPhysicsEngineParameters()["fixedTimeStep"]
         # PyBullet's motor aims each solver step at the joint rate
         #   positionGain * (q_d - q) / dt + q' + velocityGain * (v_d - q'),
         # so velocityGain = 1 gives v_d + positionGain / dt * (q_d - q): over one step the error
@@ -260,18 +290,35 @@ class SnakeRobot:
         self._kd = [1.0] * self.n_joints
         self._forces = [spec.max_torque] * self.n_joints
         self.body_id = self._build()
-        # chain-kinematics buffers of the friction model (per segment / per cross link)
-        self._segments = np.empty((self.n_segments, 12))
-        self._cross = np.empty((self.n_segments - 1, 6))
-        self._kp_rate = gain * self.physics_hz  # position loop: joint rate per rad of error
-        # the friction kernel's inputs: the head's pose and twist, and the twist of the update
-        # before with a flag (the "predicted" velocity's history)
+        #: the chain kinematics (per segment / per cross link) the last :meth:`apply_friction`
+        #: computed the friction for (:func:`snake_env._kernels.chain_kinematics`' layout)
+        self.segment_kinematics = np.empty((self.n_segments, 12))
+        self.cross_kinematics = np.empty((self.n_segments - 1, 6))
+        #: the position loop's gain: joint rate (rad/s) per rad of tracking error
+        self.kp_rate = gain * self.physics_hz
+        # the friction kernel's inputs: the head's pose and twist, and the twist of the step
+        # before with a flag (index 6), which the "midpoint" and "predicted" velocities
+        # extrapolate from (see prev_twist)
         self._base = np.empty(13)
         self._twist_prev = np.zeros(7)
-        #: interval (s) the "relaxed" friction averages over (0: the law at the velocity)
-        self._relax_time = (
-            self.hold_substeps / self.physics_hz if self.friction_velocity == "relaxed" else 0.0
-        )
+
+    @property
+    def prev_twist(self) -> tuple[ArrayF, ArrayF] | None:
+        """The head's twist (linear, angular velocity) at the substep before.
+
+        The ``"midpoint"`` and ``"predicted"`` friction extrapolate from it; ``None`` after a
+        reset.
+        """
+        if self._twist_prev[6] == 0.0:
+            return None
+        return self._twist_prev[0:3].copy(), self._twist_prev[3:6].copy()
+
+    @prev_twist.setter
+    def prev_twist(self, twist: tuple[ArrayF, ArrayF] | None) -> None:
+        if twist is None:
+            self._twist_prev[:] = 0.0
+        else:
+            self._twist_prev[0:3], self._twist_prev[3:6], self._twist_prev[6] = *twist, 1.0
 
     # -- construction ---------------------------------------------------------------------
     def _build(self) -> int:
@@ -352,7 +399,7 @@ class SnakeRobot:
             self.body_id, (np.asarray(base_position) + rot @ com_local).tolist(), quat
         )
         c.resetBaseVelocity(self.body_id, [0, 0, 0], [0, 0, 0])
-        self._twist_prev[:] = 0.0
+        self.prev_twist = None
         for j, q in zip(self.joint_indices, joint_positions, strict=True):
             c.resetJointState(self.body_id, j, float(q), 0.0)
 
@@ -437,15 +484,12 @@ class SnakeRobot:
         cid, body, idx = self.client._client, self.body_id, self.joint_indices
         forces, kp, kd = self._forces, self._kp, self._kd
         own_friction = self.friction == "coulomb"
+        hook = SnakeRobot.friction_hook
         energy = 0.0
-        n = self.n_joints
-        joints = np.empty((2, n))
+        states = None
         if own_friction:
             states = pybullet.getJointStates(body, idx, physicsClientId=cid)
-            joints[0], joints[1] = [s[0] for s in states], [s[1] for s in states]
-        for i, (row, rate) in enumerate(
-            zip(set_points.tolist(), set_point_rates.tolist(), strict=True)
-        ):
+        for row, rate in zip(set_points.tolist(), set_point_rates.tolist(), strict=True):
             pybullet.setJointMotorControlArray(
                 body,
                 idx,
@@ -458,18 +502,43 @@ class SnakeRobot:
                 physicsClientId=cid,
             )
             if own_friction:
-                self._apply_friction(cid, joints, set_points[i], set_point_rates[i])
+                if hook is None:
+                    self.apply_friction(cid, states, row, rate)
+                else:
+                    hook(self, cid, states, row, rate)
             pybullet.stepSimulation(physicsClientId=cid)
             states = pybullet.getJointStates(body, idx, physicsClientId=cid)
             for s in states:
                 energy += abs(s[1] * s[3])
-            joints[0], joints[1] = [s[0] for s in states], [s[1] for s in states]
-        return energy / len(set_points), joints[0].copy(), joints[1].copy()
+        if states is None:
+            q, dq, _ = self.joint_state()
+            return 0.0, q, dq
+        q, dq, _ = joint_arrays(states)
+        return energy / len(set_points), q, dq
 
-    def _apply_friction(
-        self, cid: int, joints: ArrayF, set_point: ArrayF, set_point_rate: ArrayF
-    ) -> None:
+    def apply_friction(
+        self,
+        cid: int,
+        joint_states: list,
+        set_point: list,
+        set_point_rate: list,
+        eps: float = FRICTION_EPS,
+    ) -> tuple[list, ArrayF] | None:
         """Push the Coulomb friction of the current contacts for the next physics step.
+
+        :meth:`run` calls it before every physics substep (``friction="coulomb"``) unless a
+        :attr:`friction_hook` is set (:func:`use_friction`).
+
+        Args:
+            cid: the PyBullet client id.
+            joint_states: PyBullet's ``getJointStates`` of the joints at the substep's start.
+            set_point: the joints' position targets of the substep (rad).
+            set_point_rate: their rates (rad/s).
+            eps: the velocity (m/s) the Coulomb law's sign is smoothed over.
+
+        Returns:
+            The contacts (PyBullet's ``getContactPoints`` tuples) and the friction forces
+            (world frame, a row per contact) pushed at them; ``None`` without a contact.
 
         Friction is explicit (PyBullet's implicit friction is biased by the world axes, see the
         module docstring), so it is computed for the velocity the step will end with rather
@@ -482,7 +551,7 @@ class SnakeRobot:
         for the start-of-step one: the head's twist reacts to each step's joint accelerations,
         which the extrapolation misses) and leaves other gaits further off (Bezier -16 %, the
         start-of-step velocity -3 %); no choice of this velocity converges every family at
-        120 Hz (``benchmarks/friction_schemes.py``, README "Timestep convergence").
+        120 Hz (``benchmarks/physics/friction_schemes.py``, README "Timestep convergence").
         ``friction_velocity="start"`` takes the velocity the step starts with (plain explicit
         Euler): at 240 Hz its mean step speed is within 5 % of 960 Hz for every family's
         scripted gait (rolling's net travel is 7.5 % short).
@@ -490,50 +559,40 @@ class SnakeRobot:
         forces act at the contact points and are cleared by the step.
         """
         body = self.body_id
-        contacts = [
-            ct
-            for ct in pybullet.getContactPoints(bodyA=body, physicsClientId=cid)
-            if ct[9] > 0.0 and ct[2] != body
-        ]
+        contacts, table = self.ground_contacts(cid)
         ahead = _AHEAD[self.friction_velocity]
         vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
         if not contacts:
             if ahead > 0.0:  # the twist history goes on without contacts
-                self._twist_prev[:3], self._twist_prev[3:6], self._twist_prev[6] = vel, omega, 1.0
-            return
+                self.prev_twist = (vel, omega)
+            return None
         pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
         base = self._base
         base[0:3], base[3:7], base[7:10], base[10:13] = pos, quat, vel, omega
-        # PyBullet reports a contact's normal force as its impulse over the whole
-        # stepSimulation call (``fixedTimeStep``), but the impulse is the last solver step's:
-        # the force is ``hold_substeps`` times the figure
-        k = float(self.hold_substeps)
-        table = np.array([(ct[3], *ct[5], *ct[7], k * ct[9]) for ct in contacts])
+        joints = np.array([(st[0], st[1]) for st in joint_states]).T
         out = np.empty((len(contacts), 3))
         ground_friction(
             base,
             self._twist_prev,
             ahead,
             joints,
-            set_point,
-            set_point_rate,
-            self._kp_rate,
+            np.asarray(set_point, dtype=float),
+            np.asarray(set_point_rate, dtype=float),
+            self.kp_rate,
             self.spec.max_speed,
             self.spec.length,
             table,
-            self._segments,
-            self._cross,
+            self.segment_kinematics,
+            self.cross_kinematics,
             self.mu_lateral / self.friction_ratio,
             self.mu_lateral,
-            FRICTION_EPS,
-            self._relax_time,
+            eps,
             out,
         )
-        frame = pybullet.WORLD_FRAME
-        for ct, f in zip(contacts, out.tolist(), strict=True):
-            pybullet.applyExternalForce(body, ct[3], f, ct[5], frame, physicsClientId=cid)
+        self.push_at_contacts(cid, contacts, out)
+        return contacts, out
 
-    def _ground_contacts(self, cid: int) -> tuple[list, ArrayF]:
+    def ground_contacts(self, cid: int) -> tuple[list, ArrayF]:
         """The contacts the friction acts at, and their rows for the friction kernel.
 
         PyBullet's contacts from the step before that press (normal force > 0) and are not
@@ -548,7 +607,7 @@ class SnakeRobot:
         ]
         return contacts, np.array([(ct[3], *ct[5], *ct[7], ct[9]) for ct in contacts])
 
-    def _push_at_contacts(self, cid: int, contacts: list, forces: ArrayF) -> None:
+    def push_at_contacts(self, cid: int, contacts: list, forces: ArrayF) -> None:
         """Apply ``forces`` (world frame, a row per contact) at the contacts for the next step."""
         body, frame = self.body_id, pybullet.WORLD_FRAME
         for ct, f in zip(contacts, forces.tolist(), strict=True):
@@ -556,7 +615,7 @@ class SnakeRobot:
 
     def joint_state(self) -> tuple[ArrayF, ArrayF, ArrayF]:
         """Joint positions, velocities and applied motor torques."""
-        return _joint_arrays(self.client.getJointStates(self.body_id, self.joint_indices))
+        return joint_arrays(self.client.getJointStates(self.body_id, self.joint_indices))
 
     def base_pose(self) -> tuple[ArrayF, ArrayF]:
         """Head inertial-frame position and rotation matrix (one PyBullet query)."""

@@ -346,7 +346,7 @@ def test_start_of_step_friction_velocity_is_a_deterministic_working_gait():
         env.reset(seed=3)
         action = np.array(TUNED_SERPENOID, dtype=np.float32)
         v = [env.step(action)[4]["forward_velocity"] for _ in range(40)]
-        history = bool(env.unwrapped.robot._twist_prev[6])
+        history = env.unwrapped.robot.prev_twist is not None
         env.close()
         return np.array(v), history
 

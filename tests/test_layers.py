@@ -189,23 +189,8 @@ def test_snake_env_and_agents_form_no_import_cycle():
     assert cycle is None, " -> ".join(cycle)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the known cycle benchmarks.physics_convergence <-> benchmarks.tune_families; "
-    "issue 32 item 3 (benchmarks as a package) removes it: then drop this mark",
-)
 def test_the_whole_tree_forms_no_import_cycle():
     cycle = _cycle(_graph())
-    assert cycle is None, " -> ".join(cycle)
-
-
-def test_the_whole_tree_has_no_cycle_but_the_known_one():
-    # until the known cycle is gone, nothing may join it: the graph without its two edges
-    graph = _graph()
-    a, b = KNOWN_CYCLE
-    graph.get(a, set()).discard(b)
-    graph.get(b, set()).discard(a)
-    cycle = _cycle(graph)
     assert cycle is None, " -> ".join(cycle)
 
 
@@ -213,6 +198,7 @@ def test_commands_sit_above_the_shared_modules():
     # the shared layers of agents never reach up into a command
     commands = {"agents.train", "agents.evaluate", "agents.baseline", "agents.compare"}
     commands |= {"agents.report", "agents.cli", "agents.sweep", "agents.tune", "agents.__main__"}
+    commands |= {"agents.tune_families"}  # python -m agents.tune_families (make tune-configs)
     for module, deps in _graph(("agents",)).items():
         if module not in commands:
             assert not deps & commands, f"{module} imports {sorted(deps & commands)}"
