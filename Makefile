@@ -96,7 +96,8 @@ fig-shapes: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) -m benchmarks.geometry.discretization
-	$(PY) -m benchmarks.physics.convergence --scan --spread
+	$(PY) -m benchmarks.physics.convergence
+	$(PY) -m benchmarks.physics.throughput
 	$(PY) -m benchmarks.physics.env_throughput
 	$(PY) -m benchmarks.physics.env_overhead
 

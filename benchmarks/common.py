@@ -45,12 +45,17 @@ REPO = BENCHMARKS.parent
 RESULTS = BENCHMARKS / "results"
 
 #: The version of the envs every benchmark runs.
-ENV_VERSION = "v4"
+ENV_VERSION = "v5"
 
 
-def env_id(task: str = "Forward") -> str:
-    """The id of the ``Snake<task>`` env at :data:`ENV_VERSION` (``snake_env:`` prefixed)."""
-    return f"snake_env:Snake{task}-{ENV_VERSION}"
+def env_id(task: str = "Forward", version: str = ENV_VERSION) -> str:
+    """The id of the ``Snake<task>`` env at ``version`` (``snake_env:`` prefixed).
+
+    Args:
+        task: the id's task part (``"Forward"``, ``"Goal"``, ``"Path"``, ``"Pole"``).
+        version: the id's version (default :data:`ENV_VERSION`).
+    """
+    return f"snake_env:Snake{task}-{version}"
 
 
 ENV_ID = env_id("Forward")

@@ -705,32 +705,6 @@ def parallel_transport(unit: np.ndarray, first: np.ndarray, out: np.ndarray) -> 
 
 
 @njit(**_JIT)
-def _relaxed_mean(v0: float, v1: float, mu: float, g: float, eps: float, h: float) -> float:
-    """Mean regularized Coulomb force per unit normal force over ``h``, the velocity integrated.
-
-    The contact carries the mass ``m = N / g``; without friction its velocity would go from
-    ``v0`` to ``v1`` at a constant rate (the drive ``a = (v1 - v0) / h``: the motors and the rest
-    of the body), so ``dv/dt = a - mu g sat(v)``, integrated from ``v0`` by Heun's method in
-    steps of at most half the smoothing zone's time constant ``eps / (mu g)``. The friction's
-    mean force over ``h`` per unit ``N`` is ``(v(h) - v1) / (g h)``; for ``h -> 0`` it is
-    ``-mu sat(v0)``, the law itself, so the scheme converges to the same limit as the plain one.
-    """
-    rate = mu * g
-    if rate <= 0.0:
-        return 0.0
-    drive = (v1 - v0) / h
-    n = min(64, int(2.0 * h * rate / eps) + 1)
-    d = h / n
-    v = v0
-    for _ in range(n):
-        k1 = drive - rate * v / math.sqrt(v * v + eps * eps)
-        vt = v + d * k1
-        k2 = drive - rate * vt / math.sqrt(vt * vt + eps * eps)
-        v += 0.5 * d * (k1 + k2)
-    return (v - v1) / (g * h)
-
-
-@njit(**_JIT)
 def coulomb_friction(
     contacts: np.ndarray,
     segments: np.ndarray,
@@ -738,9 +712,6 @@ def coulomb_friction(
     mu_lateral: float,
     eps: float,
     out: np.ndarray,
-    relax_time: float = 0.0,
-    carried_g: float = 9.81,
-    segments_end: np.ndarray | None = None,
 ) -> None:
     """Anisotropic Coulomb friction at each contact, per axis of the segment, regularized.
 
@@ -794,19 +765,8 @@ def coulomb_friction(
         sz = nx * ay - ny * ax
         vt = vx * ax + vy * ay + vz * az
         vs = vx * sx + vy * sy + vz * sz
-        if relax_time > 0.0:
-            vt1, vs1 = vt, vs
-            if segments_end is not None:  # the same point's velocity at the update's end
-                ex = segments_end[r, 6] + segments_end[r, 10] * dz - segments_end[r, 11] * dy
-                ey = segments_end[r, 7] + segments_end[r, 11] * dx - segments_end[r, 9] * dz
-                ez = segments_end[r, 8] + segments_end[r, 9] * dy - segments_end[r, 10] * dx
-                vt1 = ex * ax + ey * ay + ez * az
-                vs1 = ex * sx + ey * sy + ez * sz
-            ft = f * _relaxed_mean(vt, vt1, mu_axial, carried_g, eps, relax_time)
-            fs = f * _relaxed_mean(vs, vs1, mu_lateral, carried_g, eps, relax_time)
-        else:
-            ft = -f * mu_axial * vt / math.sqrt(vt * vt + eps * eps)
-            fs = -f * mu_lateral * vs / math.sqrt(vs * vs + eps * eps)
+        ft = -f * mu_axial * vt / math.sqrt(vt * vt + eps * eps)
+        fs = -f * mu_lateral * vs / math.sqrt(vs * vs + eps * eps)
         out[i, 0] = ft * ax + fs * sx
         out[i, 1] = ft * ay + fs * sy
         out[i, 2] = ft * az + fs * sz
@@ -829,7 +789,6 @@ def ground_friction(
     mu_axial: float,
     mu_lateral: float,
     eps: float,
-    relax_time: float,
     out: np.ndarray,
 ) -> None:
     """The friction forces of every contact from the raw state, in one call.
@@ -843,7 +802,7 @@ def ground_friction(
     ``set_point_rate + kp_rate (set_point - q)`` clamped at ``max_speed`` (the update's end,
     ``"predicted"``), 0.5 halfway between (``"midpoint"``). ``joints`` ``(2, n)``
     holds the joint positions and velocities. Then :func:`chain_kinematics` and
-    :func:`coulomb_friction` (with ``relax_time``) fill ``out`` ``(k, 3)``.
+    :func:`coulomb_friction` fill ``out`` ``(k, 3)``.
     """
     # the rotation matrix as Bullet's btMatrix3x3::setRotation computes it
     x, y, z, w = base[3], base[4], base[5], base[6]
@@ -867,10 +826,6 @@ def ground_friction(
     n = joints.shape[1]
     q = joints[0].copy()
     dq = joints[1].copy()
-    relax = relax_time > 0.0
-    if relax:  # the start of the update first: the state's own velocities
-        chain_kinematics(base[0:3], rot, vel, omega, q, dq, length, segments, cross)
-        ahead = 1.0
     if ahead > 0.0:
         had = twist_prev[6] > 0.0
         for r in range(3):
@@ -884,10 +839,5 @@ def ground_friction(
             aim = set_point_rate[j] + kp_rate * (set_point[j] - q[j])
             aim = min(max(aim, -max_speed), max_speed)
             dq[j] += ahead * (aim - dq[j])
-    if relax:
-        end = np.empty_like(segments)
-        chain_kinematics(base[0:3], rot, vel, omega, q, dq, length, end, cross)
-        coulomb_friction(contacts, segments, mu_axial, mu_lateral, eps, out, relax_time, 9.81, end)
-    else:
-        chain_kinematics(base[0:3], rot, vel, omega, q, dq, length, segments, cross)
-        coulomb_friction(contacts, segments, mu_axial, mu_lateral, eps, out)
+    chain_kinematics(base[0:3], rot, vel, omega, q, dq, length, segments, cross)
+    coulomb_friction(contacts, segments, mu_axial, mu_lateral, eps, out)

@@ -3,8 +3,8 @@
 ``SnakeEnv`` composes a :class:`~snake_env.robot.SnakeRobot` (physics), a
 :class:`~snake_env.control.Controller` (action -> joint targets) and a
 :class:`~snake_env.tasks.Task` (reward). Registered ids (``snake_env.ENV_IDS``):
-``SnakeForward-v4`` (task ``"forward"``), ``SnakeGoal-v4`` (``"goal"``), ``SnakePath-v4``
-(``"path"``), ``SnakePole-v4`` (``"climb"`` with ``shape="helix"``, ``terrain="pole"``, 12
+``SnakeForward-v5`` (task ``"forward"``), ``SnakeGoal-v5`` (``"goal"``), ``SnakePath-v5``
+(``"path"``), ``SnakePole-v5`` (``"climb"`` with ``shape="helix"``, ``terrain="pole"``, 12
 segments), and any id a plugin registers with :func:`snake_env.register_task`. The env names
 no task: the task object gives the observation part, the reward terms, its ``info`` entries
 and the termination.
@@ -159,13 +159,13 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | anisotropic Coulomb law, see "Physics") or         |
     |                      |               | `"pybullet"` (PyBullet's anisotropic friction,     |
     |                      |               | v2's; depends on the world heading)                |
-    | `friction_velocity`  | `"predicted"` | contact velocity of the Coulomb law: `"predicted"` |
-    |                      |               | (joints at their motors' aim, head twist           |
-    |                      |               | extrapolated) or `"start"` (the substep's start);  |
-    |                      |               | see "Physics"                                      |
+    | `friction_velocity`  | `"midpoint"`  | contact velocity of the Coulomb law: `"midpoint"`  |
+    |                      |               | (halfway through the substep), `"predicted"` (its  |
+    |                      |               | end: joints at their motors' aim, head twist       |
+    |                      |               | extrapolated; v4's) or `"start"`; see "Physics"    |
     | `control_hz`         | 10.0          | env steps per second (`frame_skip = physics_hz /   |
     |                      |               | control_hz`)                                       |
-    | `physics_hz`         | 120.0         | physics rate (Hz); see "Physics" below             |
+    | `physics_hz`         | 480.0         | physics rate (Hz; v4: 120); see "Physics" below    |
     | `solver_iterations`  | 50            | PyBullet `numSolverIterations` (iterative solves)  |
     | `solver`             | `"dantzig"`   | `"dantzig"` (direct LCP) or `"pgs"` (PyBullet's    |
     |                      |               | default sequential impulses, the v0 solver)        |
@@ -198,38 +198,37 @@ class SnakeEnv(gym.Env, EzPickle):
     segment's frame, computed by the env and applied as external forces at PyBullet's contact
     points every substep (``snake_env.robot``): ``mu = 0.3`` across the segment, ``0.3 /
     friction_ratio`` along it, each axis its own Coulomb law with the sign smoothed over 0.01
-    m/s, from the normal forces of the step before, for the velocity the step is predicted to
-    end with (explicit friction for the start-of-step velocity lags the motors by a step and was
-    15 % off at 120 Hz). PyBullet's own anisotropic friction (``friction="pybullet"``) scales
-    friction directions fixed to the world's x and y axes, so the same gait is faster or slower
-    depending on where it heads, with a 90 deg period: one reset seed of the make-train
-    reference serpenoid ran 0.75 m/s facing one way and 0.98 m/s turned by 45 deg
-    (``benchmarks/physics/friction_heading.py``: up to 15 % per seed for the benchmark's serpenoid),
-    which made reset seeds that set off in different directions look like good and bad episodes.
-    The Coulomb law is the same in every direction (the tests check a serpenoid's velocity to
-    1e-6 m/s after turning it; the benchmark's sidewinding gait, whose lifted contacts amplify
-    rounding, varies by 1 %).
+    m/s, from the normal forces of the step before, for the contact velocity halfway through
+    the substep (``friction_velocity="midpoint"``: the mean of the velocity the substep starts
+    with and the one it is predicted to end with, the joints at their motors' aim and the
+    head's twist extrapolated). PyBullet's own contact friction is off (its cone-friction rows
+    too: they would solve for a zero coefficient). PyBullet's own anisotropic friction
+    (``friction="pybullet"``) scales friction directions fixed to the world's x and y axes, so
+    the same gait is faster or slower depending on where it heads, with a 90 deg period: one
+    reset seed of the make-train reference serpenoid ran 0.75 m/s facing one way and 0.98 m/s
+    turned by 45 deg (``benchmarks/physics/friction_heading.py``). The Coulomb law is the same
+    in every direction (the tests check a serpenoid's velocity after turning it).
 
     With ``solver="dantzig"`` (default) the contact and motor constraints of each substep are
     solved as one mixed LCP by PyBullet's direct Dantzig solver
     (``constraintSolverType=CONSTRAINT_SOLVER_LCP_DANTZIG``, global CFM 1e-6), and
     ``solver_iterations`` only bounds the iterative solver PyBullet falls back on when a direct
     solve fails. ``solver="pgs"`` is PyBullet's default sequential-impulse solver (v0's), whose
-    answer depends on ``solver_iterations``: it had not converged at 5000 iterations (8
-    segments, 240 Hz: power 8.3 / 9.8 / 11.1 / 11.2 W at 50 / 100 / 1000 / 5000), while the
-    mixed LCP solved iteratively (1000 projected Gauss-Seidel iterations) agrees with the direct
-    solve to 0.3 % of speed and 1 % of power. The actuator (``snake_env.robot``) is specified
-    in physical units, so its behaviour does not depend on ``physics_hz``. The defaults are the
-    cheapest setting whose scripted serpenoid and sidewinding gaits (5 reset seeds) stay within
-    5 % of speed and 10 % of power of a reference at 8x the rate and 100 iterations
-    (``benchmarks/physics/convergence.py``; the table is in the README). On v4 the scripted
-    rolling, Bezier and modes gaits miss that tolerance at the default 120 Hz (speed +9 %,
-    -16 %, -8 %; within 6 % at 240 Hz): the env's explicit friction is timestep-sensitive
-    for them, so compare those families' numbers at one ``physics_hz`` only. No choice of the
-    friction's velocity converges every family at 120 Hz
-    (``benchmarks/physics/friction_schemes.py``); ``physics_hz=240, friction_velocity="start"``
-    is within 5 % of the 960 Hz speed for all five (rolling's net travel 7.5 % short), at
-    about 1.7x the env time.
+    answer depends on ``solver_iterations``. The actuator (``snake_env.robot``) is specified in
+    physical units, so its behaviour does not depend on ``physics_hz``.
+
+    Convergence (``python -m benchmarks.physics.convergence``; the table is in the docs'
+    Physics page): the default 480 Hz is the rate at which every curve family -- each one's
+    committed scripted gait, its fastest committed learned policy and a second constant gait
+    -- stays close to a reference at 8x the rate (3840 Hz, 100 solver iterations, the
+    start-of-substep velocity), over 5 reset seeds x 200 steps: mean step speed and net
+    travel within 5 %, travel direction within 5 deg, power within 10 % (a gait whose net
+    travel is below 0.8 of its path length is held to its turning rate instead). v4's 120 Hz
+    with the predicted end-of-substep velocity was 8-25 % off for every family at gaits other
+    than the two it was chosen on; at 240 Hz no choice of the friction's velocity converged
+    them all (``"start"``: rolling 8 % and 24 deg off; ``"midpoint"``: Bezier 5.5 %; the
+    rolling arc at bend 1.75 rad travelled 13 % apart between the two), so the rate went to
+    480 Hz and the cost was won back per substep (see the docs' Physics page, "Throughput").
 
     ## Fallbacks
     A curve that cannot be fitted keeps the previous targets (``info["fit_failed"]``); angles
@@ -238,6 +237,18 @@ class SnakeEnv(gym.Env, EzPickle):
     5 m/s, truncates the episode with ``info["physics_blowup"] = True``.
 
     ## Version history
+    - v5 (2026-12-19): the physics is converged for every curve family (issue 29). The
+      default rate is 480 Hz (v4: 120 Hz) and the Coulomb friction is computed for the contact
+      velocity halfway through each substep (``friction_velocity="midpoint"``; v4:
+      ``"predicted"``, its end). At v4's defaults the mean step speed of constant gaits other
+      than the two v4 was chosen on was 7-25 % off 960 Hz for every family (net travel up to
+      59 %, rolling's direction by 134 deg); see "Physics" for v5's tolerance and the
+      benchmark. Spaces, rewards and info are unchanged; the ids are ``Snake*-v5``. The v4 ids
+      stay registered with v4's physics (``physics_hz=120, friction_velocity="predicted"``,
+      ``snake_env.V4_PHYSICS``), so results made on v4 re-run as they were; they are not in
+      ``ENV_IDS``. Also: PyBullet's cone-friction rows are off under the env's friction
+      (nothing changes: the rollout is the same to the last bit) and the friction is one
+      compiled call per substep, so a substep costs less than v4's.
     - v4 (2026-12-17): speeds are the centre of mass's travel over the control step / dt
       (``forward_velocity``, the forward reward, ``horizontal_speed``, ``slip_ratio``), not
       the instantaneous COM velocity after the step's last substep: the solver's velocities
@@ -293,10 +304,9 @@ class SnakeEnv(gym.Env, EzPickle):
         n_segments: int = 8,
         friction_ratio: float = 10.0,
         friction: str = "coulomb",
-        friction_velocity: str = "predicted",
+        friction_velocity: str = "midpoint",
         control_hz: float = 10.0,
-        physics_hz: float = 120.0,
-        friction_hold: int = 1,
+        physics_hz: float = 480.0,
         solver_iterations: int = 50,
         solver: str = "dantzig",
         setpoints: str = "continuous",
@@ -321,7 +331,6 @@ class SnakeEnv(gym.Env, EzPickle):
             friction_velocity=friction_velocity,
             control_hz=control_hz,
             physics_hz=physics_hz,
-            friction_hold=friction_hold,
             solver_iterations=solver_iterations,
             solver=solver,
             setpoints=setpoints,
@@ -379,16 +388,6 @@ class SnakeEnv(gym.Env, EzPickle):
         self.terrain_bodies: list[int] = []
         self.task_name, self.shape = task, shape
         self.frame_skip = round(frame_skip)
-        if (
-            int(friction_hold) != friction_hold
-            or isinstance(friction_hold, bool)
-            or not (1 <= friction_hold and self.frame_skip % int(friction_hold) == 0)
-        ):
-            raise ValueError(
-                f"friction_hold must be an integer >= 1 that divides physics_hz / control_hz "
-                f"= {self.frame_skip}, got {friction_hold!r}"
-            )
-        self.friction_hold = int(friction_hold)
         self.control_hz, self.physics_hz = float(control_hz), float(physics_hz)
         self.solver_iterations = int(solver_iterations)
         self.solver = solver
@@ -421,8 +420,8 @@ class SnakeEnv(gym.Env, EzPickle):
             gait_rate=setpoints == "continuous",
         )
         self.interp = TargetInterpolator(
-            self.frame_skip // self.friction_hold,
-            self.friction_hold / self.physics_hz,
+            self.frame_skip,
+            1.0 / self.physics_hz,
             robot.spec.max_speed,
             setpoints,
         )
@@ -449,13 +448,9 @@ class SnakeEnv(gym.Env, EzPickle):
         c = self.client
         c.resetSimulation()
         c.setGravity(*self.terrain.gravity(GRAVITY))
-        # one stepSimulation call per friction update: ``friction_hold`` solver steps of
-        # 1 / physics_hz each (PyBullet's numSubSteps), the forces and motor command held
-        c.setTimeStep(self.friction_hold / self.physics_hz)
+        c.setTimeStep(1.0 / self.physics_hz)
         c.setPhysicsEngineParameter(
-            deterministicOverlappingPairs=1,
-            numSolverIterations=self.solver_iterations,
-            numSubSteps=self.friction_hold if self.friction_hold > 1 else 0,
+            deterministicOverlappingPairs=1, numSolverIterations=self.solver_iterations
         )
         if self.friction == "coulomb":
             # the contacts carry no friction of PyBullet's (ours is applied as forces), so its

@@ -42,7 +42,7 @@ physics step (PyBullet's own contact friction is off). The lateral coefficient `
 acts across the segment and ``mu_lateral / friction_ratio`` along it, each axis its own Coulomb law
 ``-N mu sat(v)`` with the sign smoothed over :data:`FRICTION_EPS` = 0.01 m/s (a wheel or a scale
 that grips sideways whatever the speed along it; :func:`snake_env._kernels.coulomb_friction`), with
-the normal forces ``N`` of the step before and the velocity the step is predicted to end with
+the normal forces ``N`` of the step before and the contact velocity halfway through the step
 (:meth:`SnakeRobot.apply_friction`). ``friction="pybullet"`` uses PyBullet's anisotropic friction
 instead, which scales two friction directions fixed to the world's x and y axes: the same gait is
 then faster or slower depending on its heading (``benchmarks/physics/friction_heading.py``). The
@@ -221,9 +221,10 @@ class SnakeRobot:
         mu_lateral: friction coefficient across the body.
         friction: ``"coulomb"`` (the module's own anisotropic Coulomb law, applied in
             :meth:`run`) or ``"pybullet"`` (PyBullet's anisotropic friction; heading-dependent).
-        friction_velocity: the velocity the Coulomb law is computed for: ``"predicted"`` (the
-            joints at their motors' aim, the head's twist extrapolated) or ``"start"`` (the
-            velocity the physics step starts with); see :meth:`apply_friction`.
+        friction_velocity: the velocity the Coulomb law is computed for: ``"midpoint"``
+            (halfway between the two others; v5's), ``"predicted"`` (the joints at their
+            motors' aim, the head's twist extrapolated; v4's) or ``"start"`` (the velocity the
+            physics step starts with); see :meth:`apply_friction`.
 
     The PyBullet motor gains are derived from ``spec.tracking_bandwidth`` and the client's
     time step, which must therefore be set (``setTimeStep``) before the robot is built.
@@ -541,20 +542,18 @@ class SnakeRobot:
             (world frame, a row per contact) pushed at them; ``None`` without a contact.
 
         Friction is explicit (PyBullet's implicit friction is biased by the world axes, see the
-        module docstring), so it is computed for the velocity the step will end with rather
-        than the one it starts with: the joints at the rate their motors aim for (the set
-        point's rate plus the position loop's correction, clamped at the speed limit) and the
-        head's twist extrapolated linearly from the last two steps. With the start-of-step
-        velocity instead, the tuned serpenoid ran 15 % faster at 120 Hz than at 960 Hz on v3
-        (2026-12-16), 4.4 % on v4, where the prediction gives -1.0 %; but the prediction is the
-        worse estimate of the contacts' velocity (0.09-0.25 m/s RMS at 120 Hz against 0.02-0.05
-        for the start-of-step one: the head's twist reacts to each step's joint accelerations,
-        which the extrapolation misses) and leaves other gaits further off (Bezier -16 %, the
-        start-of-step velocity -3 %); no choice of this velocity converges every family at
-        120 Hz (``benchmarks/physics/friction_schemes.py``, README "Timestep convergence").
-        ``friction_velocity="start"`` takes the velocity the step starts with (plain explicit
-        Euler): at 240 Hz its mean step speed is within 5 % of 960 Hz for every family's
-        scripted gait (rolling's net travel is 7.5 % short).
+        module docstring), so the contact velocity it is computed for decides how it converges
+        with the step. ``"start"`` takes the velocity the step starts with (plain explicit
+        Euler); ``"predicted"`` (v4's) the one it is predicted to end with: the joints at the
+        rate their motors aim for (the set point's rate plus the position loop's correction,
+        clamped at the speed limit) and the head's twist extrapolated linearly from the last two
+        steps; ``"midpoint"`` (v5's) halfway between the two. The errors of the first two have
+        opposite signs for most gaits (v4, 120 Hz against 960 Hz: serpenoid +4.4 % and -1.0 %,
+        rolling -10 % and +9 %, modes +6 % and -8 %), and no choice converges every family at
+        120 Hz or 240 Hz; at 480 Hz the midpoint does (``benchmarks/physics/convergence.py``,
+        the docs' Physics page). The whole computation -- quaternion, twist extrapolation,
+        motor aim, chain kinematics, Coulomb law -- is one compiled call
+        (:func:`snake_env._kernels.ground_friction`).
         The contacts and their normal forces are those PyBullet solved in the step before; the
         forces act at the contact points and are cleared by the step.
         """

@@ -205,4 +205,39 @@ def test_benchmark_meta_is_the_projects_provenance():
     meta, made = run_meta(env_id=ENV_ID, seeds=[0]), provenance()
     assert {"commit", "date", "cpu", "python", "machine"} <= set(meta)
     assert meta["commit"] == made["commit"] and meta["cpu"] == made["cpu"]
-    assert list(meta)[-2:] == ["env_id", "seeds"] and meta["env_id"] == "snake_env:SnakeForward-v4"
+    assert list(meta)[-2:] == ["env_id", "seeds"] and meta["env_id"] == "snake_env:SnakeForward-v5"
+
+
+def test_convergence_holds_a_turning_gait_to_its_turning_rate():
+    from benchmarks.physics.convergence import compare
+
+    ref = {"speed": 0.3, "net": 0.15, "angle": 10.0, "power": 7.0, "turn": 10.0, "rise": 0.0}
+    close = {**ref, "net": 0.10, "angle": 60.0, "turn": 10.4}  # net and direction off: not held
+    result = compare(close, ref)
+    assert result["turning"] and set(result["ok"]) == {"speed", "power", "turn"}
+    assert result["within"]
+    assert not compare({**close, "turn": 10.6}, ref)["within"]  # 6 % faster turning
+    straight = {**ref, "net": 0.29}
+    off = compare({**straight, "angle": 16.0}, straight)  # 6 deg off its direction
+    assert not off["turning"] and off["ok"] == {
+        "speed": True,
+        "power": True,
+        "net": True,
+        "angle": False,
+    }
+    helix = compare({**ref, "speed": 0.5, "rise": 0.004}, ref, ("power", "rise"))
+    assert helix["within"] and set(helix["ok"]) == {"power", "rise"}
+
+
+def test_convergence_learned_cases_are_each_familys_fastest_committed_policy():
+    import json
+
+    from benchmarks.common import RESULTS
+    from benchmarks.physics.convergence import LEARNED, TRIALS
+
+    trials = json.loads((RESULTS / "learned_net_travel.json").read_text())["trials"]
+    for family, name in LEARNED.items():
+        mine = [t for t, r in trials.items() if r["family"] == family]
+        fastest = max(mine, key=lambda t: trials[t]["net_body_lengths_per_s"])
+        assert name == fastest, family
+        assert (TRIALS / name / "model.zip").is_file()

@@ -17,12 +17,12 @@ from snake_env.metrics import episode_metrics
 IDS = [f"snake_env:{i}" for i in snake_env.ENV_IDS]
 
 
-def make(env_id="snake_env:SnakeForward-v4", **kw):
+def make(env_id="snake_env:SnakeForward-v5", **kw):
     return gym.make(env_id, **kw)
 
 
 def test_ids_and_shapes_are_exported():
-    assert snake_env.ENV_IDS == ("SnakeForward-v4", "SnakeGoal-v4", "SnakePath-v4", "SnakePole-v4")
+    assert snake_env.ENV_IDS == ("SnakeForward-v5", "SnakeGoal-v5", "SnakePath-v5", "SnakePole-v5")
     assert snake_env.SHAPES == (
         "serpenoid", "sidewinding", "rolling", "bezier", "modes", "helix", "joint"
     )  # fmt: skip
@@ -35,7 +35,7 @@ ID_SHAPES = [
     (env_id, shape)
     for env_id in IDS
     for shape in snake_env.SHAPES
-    if env_id != "snake_env:SnakePole-v4" or shape == "helix"
+    if env_id != "snake_env:SnakePole-v5" or shape == "helix"
 ]
 
 
@@ -73,7 +73,7 @@ def test_spaces_info_and_reward_terms(shape):
     if "slip_ratio" in info:
         assert info["slip_ratio"] == pytest.approx(info["horizontal_speed"] / info["wave_speed"])
     assert info["horizontal_speed"] >= abs(info["forward_velocity"]) - 1e-12
-    assert env.unwrapped.frame_skip == 12  # 120 Hz physics, 10 Hz control
+    assert env.unwrapped.frame_skip == 48  # 480 Hz physics, 10 Hz control
     assert env.unwrapped.metadata["render_fps"] == 10
     assert env.unwrapped.client is not None
     env.close()
@@ -98,8 +98,8 @@ def test_fixed_obs_segments_keeps_the_observation_size():
 
 #: Every task id with its usual family, and the joint-space family.
 BAD_INPUT_CASES = [
-    *((env_id, "helix" if env_id == "snake_env:SnakePole-v4" else "serpenoid") for env_id in IDS),
-    ("snake_env:SnakeForward-v4", "joint"),
+    *((env_id, "helix" if env_id == "snake_env:SnakePole-v5" else "serpenoid") for env_id in IDS),
+    ("snake_env:SnakeForward-v5", "joint"),
 ]
 
 
@@ -159,7 +159,7 @@ def test_bad_actions_raise_and_leave_the_state_untouched(env_id, shape):
     ],
 )
 def test_bad_reset_options_raise_and_leave_the_state_untouched(options, match):
-    env, twin, a = _twins("snake_env:SnakeForward-v4", "serpenoid")
+    env, twin, a = _twins("snake_env:SnakeForward-v5", "serpenoid")
     try:
         with pytest.raises(ValueError, match=match):
             env.reset(seed=9, options=options)  # the seed is not taken either
@@ -266,7 +266,7 @@ def test_unfittable_curve_keeps_the_last_targets():
 
 
 def test_goal_task_terminates_on_success():
-    env = make("snake_env:SnakeGoal-v4")
+    env = make("snake_env:SnakeGoal-v5")
     obs, info = env.reset(seed=4)
     assert info == {"is_success": False}
     task = env.unwrapped.task
@@ -382,7 +382,7 @@ def test_subproc_vec_env_children_make_the_prefixed_id():
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     venv = make_vec_env(
-        "snake_env:SnakeForward-v4",
+        "snake_env:SnakeForward-v5",
         n_envs=2,
         seed=0,
         vec_env_cls=SubprocVecEnv,
@@ -400,7 +400,7 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
     # no part of the body starts inside the ground, which would launch it (before this test:
     # up to 6 m/s upwards at 8 segments, 77 m/s at 32): the lowest point sits at the
     # clearance and the first steps only let the body settle (fall), never throw it up
-    env = gym.make("snake_env:SnakeForward-v4", shape=shape, n_segments=n_segments)
+    env = gym.make("snake_env:SnakeForward-v5", shape=shape, n_segments=n_segments)
     for seed in range(3):
         env.reset(seed=seed)
         u = env.unwrapped
@@ -418,7 +418,7 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
 
 def test_rolling_starts_with_its_arc_flat_on_the_ground():
     # the rolling phase is the head's roll: the arc lies on the ground whatever the phase
-    env = gym.make("snake_env:SnakeForward-v4", shape="rolling")
+    env = gym.make("snake_env:SnakeForward-v5", shape="rolling")
     heights = []
     for phase in (0.0, np.pi / 2, np.pi, 4.0):
         env.reset(seed=0, options={"phase": phase, "joint_noise": 0.0})
@@ -428,45 +428,37 @@ def test_rolling_starts_with_its_arc_flat_on_the_ground():
     env.close()
 
 
-_NOT_CONVERGED = pytest.mark.xfail(
-    strict=True,
-    reason="v4's 120 Hz default is not converged for this family's scripted gait (speed "
-    "+9 % rolling, -16 % Bezier, -8 % modes against 960 Hz; README 'Timestep convergence')",
-)
+def _convergence_cases():
+    from benchmarks.physics.convergence import cases
+
+    return sorted(cases())
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "shape",
-    [
-        "serpenoid",
-        "sidewinding",
-        pytest.param("rolling", marks=_NOT_CONVERGED),
-        pytest.param("bezier", marks=_NOT_CONVERGED),
-        pytest.param("modes", marks=_NOT_CONVERGED),
-    ],
-)
-def test_default_physics_is_converged_against_8x_the_rate(shape):
-    # issue 10's tolerance at the defaults: the family's committed scripted gait (5 reset
-    # seeds) within 5 % of speed and 10 % of power of 8x the rate at 100 iterations
-    import sys
-    from pathlib import Path
+@pytest.mark.parametrize("case", _convergence_cases())
+def test_default_physics_is_converged_against_8x_the_rate(case):
+    # issue 29's tolerance at the defaults, every case (each family's scripted gait, fastest
+    # learned policy and a second gait; the rolling arc at bend 1.75; the helix on the pole)
+    # against the committed reference at 8x the rate: no expected failures
+    from benchmarks.physics.convergence import (
+        cases,
+        compare,
+        load_reference,
+        reference_setting,
+        run_case,
+    )
 
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    from physics_convergence import convergence, env_defaults, scripted_gaits
-
-    d = env_defaults()
-    gaits = scripted_gaits((shape,))
-    rows = convergence(d["physics_hz"], d["solver_iterations"], list(range(5)), gaits)
-    row = next(r for r in rows if r["rate"] == "1x")
-    assert abs(row["speed_err"]) <= 0.05
-    assert abs(row["power_err"]) <= 0.10
+    ref = load_reference()
+    assert ref["setting"] == reference_setting()  # made at 8x today's default rate
+    spec = cases()[case]
+    result = compare(run_case(spec), ref[case], spec.get("metrics"))
+    assert result["within"], (case, result["errors"], result["ok"])
 
 
 @pytest.mark.parametrize("shape", ["bezier", "modes"])
 def test_a_frozen_centre_family_moves_from_its_starting_gait(shape):
     # the centre of the box is a straight body: the starting gait is where a search begins
-    env = gym.make("snake_env:SnakeForward-v4", shape=shape)
+    env = gym.make("snake_env:SnakeForward-v5", shape=shape)
     gait = env.unwrapped.controller.family.starting_gait().astype(np.float32)
     travelled = {}
     for label, action in (("centre", np.zeros_like(gait)), ("gait", gait)):
@@ -482,7 +474,7 @@ def test_a_frozen_centre_family_moves_from_its_starting_gait(shape):
 def test_speeds_are_the_distance_travelled_per_second(shape):
     # v4: an episode's mean forward velocity is its displacement along the heading over its
     # duration (v3's end-of-step velocity sample read +14 % for rolling)
-    env = gym.make("snake_env:SnakeForward-v4", shape=shape)
+    env = gym.make("snake_env:SnakeForward-v5", shape=shape)
     snake = env.unwrapped
     env.reset(seed=3)
     robot = snake.robot

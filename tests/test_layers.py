@@ -15,15 +15,12 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[1]
 #: The packages of the tree, lowest layer first.
 PACKAGES = ("snake_env", "agents", "benchmarks")
+
+
 #: The one cycle benchmarks/ has today; issue 32 item 3 (benchmarks as a package) removes it.
-KNOWN_CYCLE = ("benchmarks.physics_convergence", "benchmarks.tune_families")
-
-
 def _module_name(path: Path, root: Path) -> str:
     parts = list(path.relative_to(root).with_suffix("").parts)
     if parts[-1] == "__init__":
@@ -173,7 +170,7 @@ def test_importing_and_running_snake_env_loads_no_agents_or_benchmarks():
     # the dynamic check besides the static one: what is in sys.modules after a step
     code = (
         "import sys, gymnasium as gym, snake_env\n"
-        "env = gym.make('snake_env:SnakeForward-v4')\n"
+        "env = gym.make('snake_env:SnakeForward-v5')\n"
         "env.reset(seed=0)\n"
         "env.step(env.action_space.sample())\n"
         "print(sorted(m for m in sys.modules if m.split('.')[0] in ('agents', 'benchmarks')))\n"

@@ -1,32 +1,34 @@
-"""Physics convergence: the scripted gaits at 1x / 2x / 8x the physics rate.
+"""Physics convergence of the env's default physics: every curve family, scripted and learned.
 
-Each shape family's committed scripted gait (:data:`benchmarks.common.FAMILIES`,
-docs/RESULTS.md section 4; v3's run used only the serpenoid and sidewinding, at gaits tuned on
-v2) runs 200 steps from 5 reset
-seeds at ``physics_hz`` = 1x, 2x and 8x the setting under test (:data:`REF_MULTIPLIER`; 4x
-before v3); 1x and 2x use its ``solver_iterations``, the reference uses 100. Per gait and
-setting the table gives the mean forward velocity (m/s, along the initial heading: what the
-reward pays), the mean horizontal COM speed (m/s), the net speed (start-to-end travel per
-second), the mean power (W) and env steps/s. Target (issue 10): at the env's defaults, every
-gait within 5 % of the reference's speed and 10 % of its power (on v4 the serpenoid and
-sidewinding meet it, rolling, Bezier and modes do not). "Speed" is the horizontal COM speed.
-The forward velocity is printed beside it but not held to the tolerance: it is speed x
-cos(angle between the travel and the initial head heading), and that angle is large for some
-gaits (sidewinding travels up to 60 deg off its
-initial head heading, depending on the reset phase; the tuned serpenoid turns, so its travel
-direction drifts), where a change of a few degrees of direction moves the cosine by several
-per cent (the ``--spread`` section prints the angles).
+The cases (:data:`CASES`): each shape family's committed scripted gait (docs/RESULTS.md section
+4), its fastest committed learned policy (``families_tuned``, by net travel in
+``results/learned_net_travel.json``: :data:`LEARNED`), and a second constant gait of its own
+(:data:`VARIANTS`, chosen to move, not tuned); the rolling arc at bend 1.75 rad and 1.5 Hz (the
+gait v4 was furthest off on); and the helix coiled round SnakePole's pole (the grid's best
+peak in ``results/pole_climb.json``; it does not climb). Each runs from 5 reset seeds for 200
+steps, at the env's defaults and at the reference: 8x the default rate
+(:data:`REF_MULTIPLIER`), 100 solver iterations, the start-of-substep friction velocity (plain
+explicit friction, the scheme with the fewest assumptions).
 
-``--ladder`` runs every gait at 1x, 2x, 4x, 8x and 16x the default rate, against the 16x
-rung, to see whether the reference itself has converged.
+Per run, the means over the seeds of (:func:`run_case`): the mean step speed (``info
+["horizontal_speed"]``), the net travel speed (start-to-end COM displacement per second), the
+travel direction (the circular mean of each seed's angle from the heading), the power, the
+turning rate (the least-squares slope of the body axis's unwrapped yaw, deg/s: the end-to-end
+change would carry the gait's own swing of the axis) and the climb rate (COM height per second).
 
-``--scan`` also tries other (physics_hz, solver_iterations) pairs, each against its own 8x
-reference, to show the defaults are the cheapest pair that passes. ``--spread`` runs the
-sidewinding gait from 10 reset seeds and reports the spread of its speed and of the angle
-between the initial heading and the direction of travel (issue 10, item 5).
+Tolerances (:func:`compare`, issue 29): step speed and net travel within 5 %, direction within
+5 deg, power within 10 %. A gait that turns (net travel below 0.8 of the step speed) is held to
+its turning rate (5 %) instead of its net travel and direction, which are ill-conditioned for a
+circling gait. The helix on the pole neither travels nor climbs (its COM jiggles at the pole's
+foot), so only its power and climb rate are held (``"metrics"`` in its case).
 
-Usage: ``python -m benchmarks.physics.convergence [--scan] [--spread] [--ladder] [--out FILE]``
-(``--seeds N --families F ...`` for a shorter run).
+The reference is expensive (8 x 48 substeps per step), so it is committed
+(``results/physics_convergence_reference.json``, ``--reference`` recomputes it) and the default
+run, the table and the slow test (``tests/test_benchmark_scripts.py``) compare against it.
+
+    python -m benchmarks.physics.convergence               # -> results/physics_convergence.json
+    python -m benchmarks.physics.convergence --reference   # the 8x runs too (about 1 h per core)
+    python -m benchmarks.physics.convergence --cases serpenoid/scripted --setting physics_hz=240
 """
 
 from __future__ import annotations
@@ -34,28 +36,56 @@ from __future__ import annotations
 import argparse
 import inspect
 import json
+import math
 import time
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-from benchmarks.common import ENV_ID, FAMILIES, RESULTS, gait_action, run_meta, scripted_gaits
+from benchmarks.common import (
+    ENV_ID,
+    FAMILIES,
+    POLE_ENV_ID,
+    RESULTS,
+    gait_action,
+    run_meta,
+    scripted_gaits,
+)
 from snake_env.env import SnakeEnv
 from snake_env.metrics import net_travel
 
-# The shape families run (FAMILIES), each at its committed scripted gait (benchmarks/results/
-# sweeps/scripted/, the gaits of docs/RESULTS.md section 4). v3's run used the serpenoid and
-# sidewinding gaits tuned on v2 (in its JSON's meta).
-
-SPEED_TOL, POWER_TOL = 0.05, 0.10
+SEEDS = (0, 1, 2, 3, 4)
+STEPS = 200
+SPEED_TOL, NET_TOL, ANGLE_TOL_DEG, POWER_TOL, TURN_TOL = 0.05, 0.05, 5.0, 0.10, 0.05
+#: Below this ratio of net travel to step speed a gait "turns": its turning rate is held.
+TURNING = 0.8
+#: The helix's climb rate is held to this (m/s) absolutely: it is near zero, so no ratio.
+CLIMB_TOL = 0.005
 REF_ITERATIONS = 100
-#: The reference rate, as a multiple of the setting under test. 8x since v3: with the env's
-#: explicit Coulomb friction the 4x rung was itself 7.7 % off the 16x one for the serpenoid
-#: (the rates 1x..16x scatter by a few per cent around the limit instead of converging
-#: monotonically; ``--ladder`` shows it), so 4x was no reference.
+#: The reference rate as a multiple of the default (8x since v3; see ``rate_scan``).
 REF_MULTIPLIER = 8
+REFERENCE = RESULTS / "physics_convergence_reference.json"
+TRIALS = RESULTS / "sweeps" / "families_tuned" / "trials"
+#: Each family's fastest committed learned policy (net travel, learned_net_travel.json).
+LEARNED = {
+    "serpenoid": "006_seed=1_family=serpenoid",
+    "sidewinding": "001_seed=0_family=sidewinding",
+    "rolling": "014_seed=2_family=rolling",
+    "bezier": "021_seed=3_family=bezier",
+    "modes": "004_seed=0_family=modes",
+}
+#: A second constant gait per family: its scripted gait with these parameters changed.
+VARIANTS = {
+    "serpenoid": {"amplitude": 0.7, "waves": 1.5, "turn": 0.0, "frequency": 0.8},
+    "sidewinding": {"amplitude_v": 0.45, "frequency": -0.8},
+    "bezier": {"p1y": 0.3, "p3y": -0.3, "frequency": 0.4},
+    "modes": {"yaw1": 1.0, "yaw2": 2.0, "frequency": 0.6},
+}
+#: The helix case: its normalized action (radius, rise per turn, roll frequency).
+HELIX_ACTION = (-0.75, -1.0, 0.2)
 
 
 def env_defaults(*names: str) -> dict[str, object]:
@@ -111,133 +141,269 @@ def run_gait(
     return {"per_seed": rows, **mean, "steps_per_s": steps_per_s}
 
 
-def convergence(
-    hz: float, iterations: int, seeds: list[int], gaits: Mapping[str, Mapping[str, float]]
-) -> list[dict]:
-    """The 1x / 2x / 8x table for every gait of ``gaits`` at base setting ``(hz, iterations)``."""
-    out = []
-    for shape, gait in gaits.items():
-        settings = [(hz, iterations), (2 * hz, iterations), (REF_MULTIPLIER * hz, REF_ITERATIONS)]
-        res = [run_gait(shape, gait, seeds, physics_hz=h, solver_iterations=i) for h, i in settings]
-        ref = res[-1]
-        labels = ("1x", "2x", f"{REF_MULTIPLIER}x")
-        for (h, i), r, mult in zip(settings, res, labels, strict=True):
-            row = {
-                "shape": shape,
-                "rate": mult,
-                "physics_hz": h,
-                "solver_iterations": i,
-                **{k: r[k] for k in ("forward_velocity", "speed", "net_speed", "power")},
-                "steps_per_s": r["steps_per_s"],
-                "forward_velocity_err": r["forward_velocity"] / ref["forward_velocity"] - 1,
-                "speed_err": r["speed"] / ref["speed"] - 1,
-                "net_speed_err": r["net_speed"] / ref["net_speed"] - 1,
-                "power_err": r["power"] / ref["power"] - 1,
-                "per_seed": r["per_seed"],
-            }
-            row["within_tolerance"] = bool(
-                abs(row["speed_err"]) <= SPEED_TOL and abs(row["power_err"]) <= POWER_TOL
-            )
-            out.append(row)
+def reference_setting() -> dict[str, object]:
+    """The reference's env kwargs: 8x the default rate, 100 iterations, start-of-substep."""
+    hz = float(env_defaults("physics_hz")["physics_hz"])
+    return {
+        "physics_hz": REF_MULTIPLIER * hz,
+        "solver_iterations": REF_ITERATIONS,
+        "friction_velocity": "start",
+    }
+
+
+def cases() -> dict[str, dict[str, Any]]:
+    """Every case by name (``family/kind``): its env id, shape and gait, policy or action."""
+    gaits = scripted_gaits()
+    out: dict[str, dict[str, Any]] = {}
+    for family in FAMILIES:
+        out[f"{family}/scripted"] = {"env_id": ENV_ID, "shape": family, "gait": gaits[family]}
+        out[f"{family}/learned"] = {
+            "env_id": ENV_ID,
+            "shape": family,
+            "policy": str(TRIALS / LEARNED[family]),
+        }
+        if family in VARIANTS:
+            gait = {**gaits[family], **VARIANTS[family]}
+            out[f"{family}/variant"] = {"env_id": ENV_ID, "shape": family, "gait": gait}
+    out["rolling/bend1.75"] = {
+        "env_id": ENV_ID,
+        "shape": "rolling",
+        "gait": {"bend": 1.75, "frequency": 1.5},
+    }
+    out["helix/pole"] = {
+        "env_id": POLE_ENV_ID,
+        "action": list(HELIX_ACTION),
+        "metrics": ("power", "rise"),
+    }
     return out
 
 
-def print_table(rows: list[dict]) -> None:
-    """Markdown table of a convergence run."""
-    print(
-        "| gait | rate | physics_hz | iters | fwd m/s (err) | speed m/s (err) "
-        "| net speed m/s (err) | power W (err) | steps/s |"
-    )
-    print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+def _body_yaw(env: Any) -> float:
+    """The body axis's yaw (rad): the horizontal direction from the COM to the head tip."""
+    tip, _ = env.robot.head_pose()
+    d = tip[:2] - env._state.com[:2]
+    return math.atan2(d[1], d[0])
+
+
+def run_case(
+    case: Mapping[str, Any],
+    seeds: tuple[int, ...] = SEEDS,
+    steps: int = STEPS,
+    **env_kwargs: object,
+) -> dict[str, Any]:
+    """One case at ``env_kwargs``: the means over ``seeds`` (see the module docstring).
+
+    Args:
+        case: an entry of :func:`cases`.
+        seeds: the reset seeds.
+        steps: the steps per episode (fewer if it ends).
+        **env_kwargs: the physics setting (``physics_hz``, ``friction_velocity``, ...).
+
+    Returns:
+        ``speed``, ``net``, ``angle`` (deg), ``power``, ``turn`` (deg/s), ``rise`` (m/s), the
+        per-seed rows and the env steps/s of the run.
+    """
+    kwargs = dict(env_kwargs)
+    if "shape" in case:
+        kwargs["shape"] = case["shape"]
+    env = gym.make(case["env_id"], **kwargs)
+    u = env.unwrapped
+    policy = None
+    if "policy" in case:
+        from agents.evaluate import load_model, make_policy
+        from agents.run import RunDir
+
+        run = RunDir(Path(case["policy"]))
+        policy = make_policy(run, load_model(run, run.load_config()), env)
+    elif "gait" in case:
+        action = gait_action(env, case["gait"])
+    else:
+        action = np.asarray(case["action"], dtype=np.float32)
+    rows, n, t0 = [], 0, time.perf_counter()
+    for seed in seeds:
+        obs, _ = env.reset(seed=seed)
+        com0 = u._state.com.copy()
+        heading = getattr(u.task, "heading", None)
+        yaws, speed, power = [_body_yaw(u)], [], []
+        info: dict[str, Any] = {}
+        for _ in range(steps):
+            obs, _, term, trunc, info = env.step(policy(obs) if policy else action)
+            n += 1
+            speed.append(info["horizontal_speed"])
+            power.append(info["power"])
+            yaws.append(_body_yaw(u))
+            if term or trunc:
+                break
+        duration = len(speed) / u.control_hz
+        moved = u._state.com - com0
+        travel = net_travel(moved, duration, np.array([1.0, 0, 0]) if heading is None else heading)
+        yaw = np.degrees(np.unwrap(yaws))
+        t = np.arange(len(yaw)) / u.control_hz
+        rows.append(
+            {
+                "seed": seed,
+                "speed": float(np.mean(speed)),
+                "net": float(travel["net_speed"]),
+                "angle": float(travel["travel_angle_deg"]),
+                "power": float(np.mean(power)),
+                "turn": float(np.polyfit(t, yaw, 1)[0]),
+                "rise": float(moved[2] / duration),
+                "steps": len(speed),
+                "blowup": bool(info.get("physics_blowup", False)),
+            }
+        )
+    steps_per_s = n / (time.perf_counter() - t0)
+    env.close()
+    out: dict[str, Any] = {
+        k: float(np.mean([r[k] for r in rows])) for k in ("speed", "net", "power", "turn", "rise")
+    }
+    rad = np.radians([r["angle"] for r in rows])
+    out["angle"] = float(np.degrees(np.arctan2(np.mean(np.sin(rad)), np.mean(np.cos(rad)))))
+    out["per_seed"] = rows
+    out["steps_per_s"] = steps_per_s
+    return out
+
+
+def compare(run: Mapping[str, Any], ref: Mapping[str, Any], metrics=None) -> dict[str, Any]:
+    """``run``'s errors against ``ref`` and whether each is within its tolerance.
+
+    Args:
+        run: a :func:`run_case` result.
+        ref: the reference's result for the same case.
+        metrics: the metrics held (default: speed, power and net travel and direction, or the
+            turning rate for a gait that turns); the helix's case names its own.
+
+    Returns:
+        ``errors`` (relative for speed, net, power and turn; deg for the angle; m/s for the
+        climb), ``turning``, ``ok`` per metric and ``within`` (all held metrics ok).
+    """
+    turning = ref["net"] < TURNING * ref["speed"]
+    if metrics is None:
+        metrics = ("speed", "power", "turn") if turning else ("speed", "power", "net", "angle")
+    errors = {
+        "speed": run["speed"] / ref["speed"] - 1,
+        "net": run["net"] / ref["net"] - 1,
+        "angle": (run["angle"] - ref["angle"] + 180.0) % 360.0 - 180.0,
+        "power": run["power"] / ref["power"] - 1,
+        "turn": run["turn"] / ref["turn"] - 1 if ref["turn"] else math.inf,
+        "rise": run["rise"] - ref["rise"],
+    }
+    tol = {
+        "speed": SPEED_TOL,
+        "net": NET_TOL,
+        "angle": ANGLE_TOL_DEG,
+        "power": POWER_TOL,
+        "turn": TURN_TOL,
+        "rise": CLIMB_TOL,
+    }
+    ok = {m: bool(abs(errors[m]) <= tol[m]) for m in metrics}
+    return {"errors": errors, "turning": turning, "ok": ok, "within": all(ok.values())}
+
+
+def _fmt(m: str, v: float) -> str:
+    if m == "angle":
+        return f"{v:+.1f} deg"
+    if m == "rise":
+        return f"{1000 * v:+.1f} mm/s"
+    return f"{100 * v:+.1f} %"
+
+
+def print_table(rows: list[dict[str, Any]]) -> None:
+    """Markdown table: each case's values at the default and its errors vs the reference."""
+    print("| case | held | step speed m/s | net m/s | direction deg | turn deg/s | power W | ok |")
+    print("|---|---|---:|---:|---:|---:|---:|---|")
     for r in rows:
+        d, c = r["default"], r["compare"]
+        held = set(c["ok"])
+
+        def cell(m: str, value: str, c=c, held=held) -> str:
+            mark = "" if m not in held else (" ✓" if c["ok"][m] else " ✗")
+            return f"{value} ({_fmt(m, c['errors'][m])}){mark}"
+
+        cells = [
+            cell("speed", f"{d['speed']:.3f}"),
+            cell("net", f"{d['net']:.3f}"),
+            cell("angle", f"{d['angle']:+.0f}"),
+            cell("turn", f"{d['turn']:+.1f}"),
+            cell("power", f"{d['power']:.2f}"),
+        ]
         print(
-            f"| {r['shape']} | {r['rate']} | {r['physics_hz']:.0f} | {r['solver_iterations']} "
-            f"| {r['forward_velocity']:.3f} ({100 * r['forward_velocity_err']:+.1f} %) "
-            f"| {r['speed']:.3f} ({100 * r['speed_err']:+.1f} %) "
-            f"| {r['net_speed']:.3f} ({100 * r['net_speed_err']:+.1f} %) "
-            f"| {r['power']:.2f} ({100 * r['power_err']:+.1f} %) | {r['steps_per_s']:.0f} |",
+            f"| {r['case']} | {', '.join(sorted(held))} | {' | '.join(cells)} "
+            f"| {'yes' if c['within'] else 'NO'} |",
             flush=True,
         )
 
 
+def load_reference(path: Path = REFERENCE) -> dict[str, Any]:
+    """The committed reference runs by case name (and their setting under ``"setting"``)."""
+    if not path.is_file():
+        raise SystemExit(f"no reference at {path}: run with --reference first")
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
 def main() -> None:
-    """Run the tables and write the JSON."""
+    """Run the default (and with ``--reference`` the reference), print and write the table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--scan", action="store_true", help="also try other (hz, iterations) pairs")
-    ap.add_argument("--spread", action="store_true", help="sidewinding over 10 reset seeds")
+    ap.add_argument("--reference", action="store_true", help="recompute the 8x reference")
+    ap.add_argument("--cases", nargs="+", help="only these cases (default: all)")
     ap.add_argument(
-        "--ladder", action="store_true", help="also 1x..16x the default rate (slow: 16x is 1920 Hz)"
-    )
-    ap.add_argument("--seeds", type=int, default=5)
-    ap.add_argument(
-        "--families", nargs="+", default=list(FAMILIES), help="shape families (default: all)"
+        "--setting",
+        nargs="*",
+        default=[],
+        help="env kwargs for the run instead of the defaults, e.g. physics_hz=240",
     )
     ap.add_argument("--out", type=Path, default=RESULTS / "physics_convergence.json")
     args = ap.parse_args()
-    seeds = list(range(args.seeds))
-    defaults = env_defaults()
-    gaits = scripted_gaits(tuple(args.families))
-    result: dict[str, object] = {
-        "meta": run_meta(env_id=ENV_ID, seeds=seeds, steps=200, defaults=defaults, gaits=gaits)
-    }
-    print(f"defaults: {defaults}")
-    rows = convergence(defaults["physics_hz"], defaults["solver_iterations"], seeds, gaits)
+    all_cases = cases()
+    names = args.cases or list(all_cases)
+    unknown = sorted(set(names) - set(all_cases))
+    if unknown:
+        raise SystemExit(f"unknown cases {unknown}; choose from {sorted(all_cases)}")
+    setting: dict[str, object] = {}
+    for item in args.setting:
+        key, _, value = item.partition("=")
+        try:
+            setting[key] = json.loads(value)
+        except json.JSONDecodeError:
+            setting[key] = value
+    if args.reference:
+        ref_setting = reference_setting()
+        ref = {"setting": ref_setting, "meta": run_meta(env_id=ENV_ID, seeds=list(SEEDS))}
+        if REFERENCE.is_file():
+            ref = {**load_reference(), **ref}
+        for name in names:
+            print(f"reference {name} at {ref_setting} ...", flush=True)
+            ref[name] = run_case(all_cases[name], **ref_setting)
+        REFERENCE.write_text(json.dumps(ref, indent=1))
+    ref = load_reference()
+    rows = []
+    for name in names:
+        case = all_cases[name]
+        result = run_case(case, **setting)
+        rows.append(
+            {
+                "case": name,
+                "default": result,
+                "reference": ref[name],
+                "compare": compare(result, ref[name], case.get("metrics")),
+            }
+        )
+    print(
+        f"\nsetting: {setting or env_defaults('physics_hz', 'friction_velocity')}; reference: "
+        f"{ref['setting']}"
+    )
     print_table(rows)
-    ok = all(r["within_tolerance"] for r in rows if r["rate"] == "1x")
-    print(f"defaults within tolerance (speed {SPEED_TOL:.0%}, power {POWER_TOL:.0%}): {ok}")
-    result["defaults"] = rows
-    if args.scan:
-        scan = {}
-        for hz, it in ((60.0, 50), (120.0, 10), (120.0, 20), (240.0, 50)):
-            if (hz, it) == (defaults["physics_hz"], defaults["solver_iterations"]):
-                continue
-            print(f"\nscan: physics_hz={hz:.0f}, solver_iterations={it}")
-            r = convergence(hz, it, seeds, gaits)
-            print_table(r)
-            scan[f"{hz:.0f}/{it}"] = r
-        result["scan"] = scan
-    if args.ladder:
-        print("\nladder: the default rate doubled up to 16x (100 iterations above 1x)")
-        ladder = []
-        hz0, it0 = defaults["physics_hz"], defaults["solver_iterations"]
-        for shape, gait in gaits.items():
-            rungs = [(hz0 * 2**k, it0 if k == 0 else REF_ITERATIONS) for k in range(5)]
-            res = [
-                run_gait(shape, gait, seeds, physics_hz=h, solver_iterations=i) for h, i in rungs
-            ]
-            top = res[-1]
-            for (h, i), r in zip(rungs, res, strict=True):
-                row = {"shape": shape, "physics_hz": h, "solver_iterations": i}
-                row.update({k: r[k] for k in ("forward_velocity", "speed", "power")})
-                row["speed_vs_16x"] = r["speed"] / top["speed"] - 1
-                row["power_vs_16x"] = r["power"] / top["power"] - 1
-                ladder.append(row)
-                print(
-                    f"  {shape} {h:.0f} Hz: speed {r['speed']:.3f} m/s "
-                    f"({100 * row['speed_vs_16x']:+.1f} % vs 16x), power {r['power']:.2f} W "
-                    f"({100 * row['power_vs_16x']:+.1f} %)",
-                    flush=True,
-                )
-        result["ladder"] = ladder
-    if args.spread:
-        spread_seeds = list(range(10))
-        print("\nsidewinding over 10 reset seeds (defaults)")
-        res = run_gait("sidewinding", scripted_gaits(("sidewinding",))["sidewinding"], spread_seeds)
-        for r in res["per_seed"]:
-            print(
-                f"  seed {r['seed']}: fwd {r['forward_velocity']:+.3f} m/s, speed "
-                f"{r['speed']:.3f} m/s, travel vs heading "
-                f"{r['travel_vs_heading_deg']:+.0f} deg"
-            )
-        for k in ("forward_velocity", "speed"):
-            vals = [r[k] for r in res["per_seed"]]
-            print(
-                f"  {k}: mean {np.mean(vals):.3f}, std {np.std(vals):.3f}, "
-                f"range {min(vals):.3f}..{max(vals):.3f}"
-            )
-        result["spread"] = res
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(json.dumps(result, indent=2))
+    within = all(r["compare"]["within"] for r in rows)
+    print(f"every case within tolerance: {within}")
+    meta = run_meta(
+        env_id=ENV_ID,
+        seeds=list(SEEDS),
+        steps=STEPS,
+        setting=setting or env_defaults("physics_hz", "friction_velocity", "solver_iterations"),
+        reference=ref["setting"],
+        reference_meta=ref.get("meta"),
+    )
+    args.out.write_text(json.dumps({"meta": meta, "rows": rows}, indent=1))
     print(f"wrote {args.out}")
 
 
