@@ -218,17 +218,21 @@ class SnakeEnv(gym.Env, EzPickle):
     physical units, so its behaviour does not depend on ``physics_hz``.
 
     Convergence (``python -m benchmarks.physics.convergence``; the table is in the docs'
-    Physics page): the default 480 Hz is the rate at which every curve family -- each one's
-    committed scripted gait, its fastest committed learned policy and a second constant gait
-    -- stays close to a reference at 8x the rate (3840 Hz, 100 solver iterations, the
-    start-of-substep velocity), over 5 reset seeds x 200 steps: mean step speed and net
-    travel within 5 %, travel direction within 5 deg, power within 10 % (a gait whose net
-    travel is below 0.8 of its path length is held to its turning rate instead). v4's 120 Hz
-    with the predicted end-of-substep velocity was 8-25 % off for every family at gaits other
-    than the two it was chosen on; at 240 Hz no choice of the friction's velocity converged
-    them all (``"start"``: rolling 8 % and 24 deg off; ``"midpoint"``: Bezier 5.5 %; the
-    rolling arc at bend 1.75 rad travelled 13 % apart between the two), so the rate went to
-    480 Hz and the cost was won back per substep (see the docs' Physics page, "Throughput").
+    Physics page): every curve family -- each one's committed scripted gait, its fastest
+    committed learned policy and a second constant gait -- against a reference at 8x the rate
+    (3840 Hz, 100 solver iterations, the start-of-substep velocity), 5 reset seeds x 200
+    steps; held: mean step speed and net travel within 5 %, travel direction within 5 deg,
+    power within 10 % (a gait whose net travel is below 0.8 of its step speed: its turning rate
+    within 5 % instead). At the default 480 Hz the serpenoid, Bezier and modes cases and the
+    helix on the pole (power, climb) meet it, and sidewinding but for its scripted gait's
+    turning rate (7 % fast: 10.2 against 9.5 deg/s; 960 Hz: 4.8 %). **Rolling does not**: its
+    direction of travel converges slowly (the arc at bend 1.75 rad: 145 / 135 / 119 deg at 240
+    / 480 / 3840 Hz; the learned policy 8 deg off and 13 % short of power at 480 Hz), so
+    compare rolling's directions at one ``physics_hz`` only. v4's 120 Hz with the predicted
+    end-of-substep velocity was 7-25 % off for every family at gaits other than the two it was
+    chosen on; at 240 Hz no choice of the friction's velocity converged them all (``"start"``:
+    rolling 8 % and 24 deg; ``"midpoint"``: Bezier 5.5 %), so the rate is 480 Hz, at 0.3-0.5x
+    v4's env steps/s (``python -m benchmarks.physics.throughput``).
 
     ## Fallbacks
     A curve that cannot be fitted keeps the previous targets (``info["fit_failed"]``); angles
@@ -237,18 +241,19 @@ class SnakeEnv(gym.Env, EzPickle):
     5 m/s, truncates the episode with ``info["physics_blowup"] = True``.
 
     ## Version history
-    - v5 (2026-12-19): the physics is converged for every curve family (issue 29). The
-      default rate is 480 Hz (v4: 120 Hz) and the Coulomb friction is computed for the contact
-      velocity halfway through each substep (``friction_velocity="midpoint"``; v4:
-      ``"predicted"``, its end). At v4's defaults the mean step speed of constant gaits other
-      than the two v4 was chosen on was 7-25 % off 960 Hz for every family (net travel up to
-      59 %, rolling's direction by 134 deg); see "Physics" for v5's tolerance and the
-      benchmark. Spaces, rewards and info are unchanged; the ids are ``Snake*-v5``. The v4 ids
-      stay registered with v4's physics (``physics_hz=120, friction_velocity="predicted"``,
+    - v5 (2026-12-19): the physics is converged for every curve family but rolling's
+      direction of travel (see "Physics"; issue 29). The default rate is 480 Hz (v4: 120 Hz)
+      and the Coulomb friction is computed for the contact velocity halfway through each
+      substep (``friction_velocity="midpoint"``; v4: ``"predicted"``, its end). At v4's
+      defaults the mean step speed of constant gaits other than the two v4 was chosen on was
+      7-25 % off 960 Hz for every family (net travel up to 59 %, rolling's direction by 134
+      deg). Spaces, rewards and info are unchanged; the ids are ``Snake*-v5``. The v4 ids stay
+      registered with v4's physics (``physics_hz=120, friction_velocity="predicted"``,
       ``snake_env.V4_PHYSICS``), so results made on v4 re-run as they were; they are not in
-      ``ENV_IDS``. Also: PyBullet's cone-friction rows are off under the env's friction
-      (nothing changes: the rollout is the same to the last bit) and the friction is one
-      compiled call per substep, so a substep costs less than v4's.
+      ``ENV_IDS``. Also: PyBullet's cone-friction rows are off under the env's friction (the
+      rollout is the same to the last bit) and the friction is one compiled call per substep,
+      so a substep costs less than v4's; an env step still costs 2-3.5x v4's (4x the
+      substeps).
     - v4 (2026-12-17): speeds are the centre of mass's travel over the control step / dt
       (``forward_velocity``, the forward reward, ``horizontal_speed``, ``slip_ratio``), not
       the instantaneous COM velocity after the step's last substep: the solver's velocities

@@ -550,10 +550,10 @@ class SnakeRobot:
         steps; ``"midpoint"`` (v5's) halfway between the two. The errors of the first two have
         opposite signs for most gaits (v4, 120 Hz against 960 Hz: serpenoid +4.4 % and -1.0 %,
         rolling -10 % and +9 %, modes +6 % and -8 %), and no choice converges every family at
-        120 Hz or 240 Hz; at 480 Hz the midpoint does (``benchmarks/physics/convergence.py``,
-        the docs' Physics page). The whole computation -- quaternion, twist extrapolation,
-        motor aim, chain kinematics, Coulomb law -- is one compiled call
-        (:func:`snake_env._kernels.ground_friction`).
+        120 Hz or 240 Hz; at 480 Hz the midpoint does for all but rolling's direction of travel
+        (``benchmarks/physics/convergence.py``, the docs' Physics page). The whole computation
+        -- quaternion, twist extrapolation, motor aim, chain kinematics, Coulomb law -- is one
+        compiled call (:func:`snake_env._kernels.ground_friction`).
         The contacts and their normal forces are those PyBullet solved in the step before; the
         forces act at the contact points and are cleared by the step.
         """

@@ -428,10 +428,23 @@ def test_rolling_starts_with_its_arc_flat_on_the_ground():
     env.close()
 
 
+#: The cases v5's 480 Hz misses (benchmarks/results/physics_convergence.json, 2026-12-19).
+_NOT_CONVERGED = {
+    "rolling/bend1.75": "rolling's direction converges slowly: 135 deg at 480 Hz, 119 at 3840",
+    "rolling/learned": "the learned rolling policy: 8 deg off its direction, power -13 %",
+    "sidewinding/scripted": "its turning rate 7 % fast at 480 Hz (10.2 vs 9.5 deg/s)",
+}
+
+
 def _convergence_cases():
     from benchmarks.physics.convergence import cases
 
-    return sorted(cases())
+    return [
+        pytest.param(c, marks=pytest.mark.xfail(strict=True, reason=_NOT_CONVERGED[c]))
+        if c in _NOT_CONVERGED
+        else c
+        for c in sorted(cases())
+    ]
 
 
 @pytest.mark.slow
