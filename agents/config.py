@@ -85,7 +85,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
         "x0": "family",
     },
     # the tuned scripted gait, benchmarks/results/scripted/forward_serpenoid.json (tuned_action)
-    "init_action": [-0.3082203, -0.21449637, -0.0028660425, 0.81897503],
+    "init_action": [-0.38366565, -0.116166726, -0.022827359, 0.9993293],
     "critic_warmup": 0,
 }
 

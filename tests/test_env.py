@@ -334,7 +334,7 @@ def test_bad_kwargs_are_clear_errors(kwargs, match):
 
 
 #: make train's starting gait (configs/forward_ppo.yaml ``init_action``), normalized
-TUNED_SERPENOID = [-0.3082203, -0.21449637, -0.0028660425, 0.81897503]
+TUNED_SERPENOID = [-0.38366565, -0.116166726, -0.022827359, 0.9993293]
 
 
 def test_start_of_step_friction_velocity_is_a_deterministic_working_gait():
