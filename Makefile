@@ -10,7 +10,7 @@ TORCH  := torch==2.13.0
 # The scripted gait make train compares with: tuned once by CMA-ES (make tune-gait), committed.
 GAIT   := benchmarks/results/scripted/forward_serpenoid.json
 
-.PHONY: venv install test lint format docs train tune-gait tune-configs results clean fig2 fig-shapes bench
+.PHONY: venv install test test-slow test-convergence lint format docs train tune-gait tune-configs results clean fig2 fig-shapes bench
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -46,8 +46,16 @@ $(DOCS_STAMP): $(PY) pyproject.toml
 docs: $(DOCS_STAMP)
 	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --site-dir site
 
+# the slow tests CI runs; the physics-convergence check is its own target (below)
 test-slow: $(STAMP)
-	$(VENV)/bin/pytest -m slow
+	$(VENV)/bin/pytest -m "slow and not convergence"
+
+# v5's convergence table as a test (every case against the committed 3840 Hz reference, about
+# 10 min on 2 cores). Not in CI: the reference was made on one machine, and a learned policy's
+# closed loop can differ in the last digits on another CPU (numba compiles for the host), which
+# would move the thinnest margins (modes' learned policy: 4.7 of 5 deg).
+test-convergence: $(STAMP)
+	$(VENV)/bin/pytest -m convergence -n auto
 
 train: $(STAMP)
 	$(VENV)/bin/snake train configs/forward_ppo.yaml --run-dir runs/forward_ppo --overwrite

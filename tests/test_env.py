@@ -448,6 +448,7 @@ def _convergence_cases():
 
 
 @pytest.mark.slow
+@pytest.mark.convergence
 @pytest.mark.parametrize("case", _convergence_cases())
 def test_default_physics_is_converged_against_8x_the_rate(case):
     # issue 29's tolerance at the defaults, every case (each family's scripted gait, fastest
