@@ -101,44 +101,29 @@ def run_gait(
     steps: int = 200,
     **env_kwargs: float,
 ) -> dict[str, object]:
-    """Per-seed forward velocity, horizontal speed (the mean of the steps' speeds), net speed (the
-    episode's start-to-end COM displacement per second), power, heading offset; and env
-    steps/s."""
-    env = gym.make(ENV_ID, shape=shape, **env_kwargs)
-    action = gait_action(env, gait)
-    rows = []
-    t0, n = time.perf_counter(), 0
-    for seed in seeds:
-        env.reset(seed=seed)
-        u = env.unwrapped
-        com0 = u._state.com.copy()
-        heading = u.task.heading
-        v, speed, power = [], [], []
-        for _ in range(steps):
-            _, _, term, trunc, info = env.step(action)
-            n += 1
-            v.append(info["forward_velocity"])
-            speed.append(info["horizontal_speed"])
-            power.append(info["power"])
-            if term or trunc:
-                break
-        travel = net_travel(u._state.com - com0, len(v) / u.control_hz, heading)
-        rows.append(
-            {
-                "seed": seed,
-                "forward_velocity": float(np.mean(v)),
-                "speed": float(np.mean(speed)),
-                "net_speed": travel["net_speed"],
-                "power": float(np.mean(power)),
-                "travel_vs_heading_deg": travel["travel_angle_deg"],
-                "blowup": bool(info["physics_blowup"]),
-            }
-        )
-    steps_per_s = n / (time.perf_counter() - t0)
-    env.close()
+    """A constant gait's run in the older tables' terms (``rate_scan``, ``friction_*``).
+
+    :func:`run_case` on ``SnakeForward``: per seed the forward velocity, the horizontal speed
+    (the mean of the steps' speeds), the net speed, the power and the travel's angle from the
+    heading (``travel_vs_heading_deg``); their means over the seeds; and env steps/s.
+    """
+    case = {"env_id": ENV_ID, "shape": shape, "gait": gait}
+    result = run_case(case, tuple(seeds), steps, **env_kwargs)
+    rows = [
+        {
+            "seed": r["seed"],
+            "forward_velocity": r["forward"],
+            "speed": r["speed"],
+            "net_speed": r["net"],
+            "power": r["power"],
+            "travel_vs_heading_deg": r["angle"],
+            "blowup": r["blowup"],
+        }
+        for r in result["per_seed"]
+    ]
     keys = ("forward_velocity", "speed", "net_speed", "power")
     mean = {k: float(np.mean([r[k] for r in rows])) for k in keys}
-    return {"per_seed": rows, **mean, "steps_per_s": steps_per_s}
+    return {"per_seed": rows, **mean, "steps_per_s": result["steps_per_s"]}
 
 
 def reference_setting() -> dict[str, object]:
@@ -200,8 +185,8 @@ def run_case(
         **env_kwargs: the physics setting (``physics_hz``, ``friction_velocity``, ...).
 
     Returns:
-        ``speed``, ``net``, ``angle`` (deg), ``power``, ``turn`` (deg/s), ``rise`` (m/s), the
-        per-seed rows and the env steps/s of the run.
+        ``speed``, ``forward`` (the mean forward velocity, m/s), ``net``, ``angle`` (deg),
+        ``power``, ``turn`` (deg/s), ``rise`` (m/s), the per-seed rows and the env steps/s.
     """
     kwargs = dict(env_kwargs)
     if "shape" in case:
@@ -224,13 +209,14 @@ def run_case(
         obs, _ = env.reset(seed=seed)
         com0 = u._state.com.copy()
         heading = getattr(u.task, "heading", None)
-        yaws, speed, power = [_body_yaw(u)], [], []
+        yaws, speed, power, forward = [_body_yaw(u)], [], [], []
         info: dict[str, Any] = {}
         for _ in range(steps):
             obs, _, term, trunc, info = env.step(policy(obs) if policy else action)
             n += 1
             speed.append(info["horizontal_speed"])
             power.append(info["power"])
+            forward.append(info["forward_velocity"])
             yaws.append(_body_yaw(u))
             if term or trunc:
                 break
@@ -243,6 +229,7 @@ def run_case(
             {
                 "seed": seed,
                 "speed": float(np.mean(speed)),
+                "forward": float(np.mean(forward)),
                 "net": float(travel["net_speed"]),
                 "angle": float(travel["travel_angle_deg"]),
                 "power": float(np.mean(power)),
@@ -255,7 +242,8 @@ def run_case(
     steps_per_s = n / (time.perf_counter() - t0)
     env.close()
     out: dict[str, Any] = {
-        k: float(np.mean([r[k] for r in rows])) for k in ("speed", "net", "power", "turn", "rise")
+        k: float(np.mean([r[k] for r in rows]))
+        for k in ("speed", "forward", "net", "power", "turn", "rise")
     }
     rad = np.radians([r["angle"] for r in rows])
     out["angle"] = float(np.degrees(np.arctan2(np.mean(np.sin(rad)), np.mean(np.cos(rad)))))
