@@ -50,8 +50,8 @@ docs: $(DOCS_STAMP)
 test-slow: $(STAMP)
 	$(VENV)/bin/pytest -m "slow and not convergence"
 
-# v5's convergence table as a test (every case against the committed 3840 Hz reference, about
-# 10 min on 2 cores). Not in CI: the reference was made on one machine, and a learned policy's
+# The convergence table as a test (every case at its family's default rate against the committed
+# reference at 8x that rate; about 20 min on 2 cores, rolling's 1920 Hz the longest). Not in CI: the reference was made on one machine, and a learned policy's
 # closed loop can differ in the last digits on another CPU (numba compiles for the host), which
 # would move the thinnest margins (modes' learned policy: 4.7 of 5 deg).
 test-convergence: $(STAMP)

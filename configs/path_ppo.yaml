@@ -1,9 +1,9 @@
-# PPO on SnakePath-v5 (follow a seeded path: lines, arcs, S-bends) with the serpenoid gait family.
+# PPO on SnakePath-v6 (follow a seeded path: lines, arcs, S-bends) with the serpenoid gait family.
 # Evaluation reports success_rate, lateral error (mean, max) and completion time.
 # Started at the scripted forward gait (init_action) with make train's PPO settings and a lateral
 # weight of 0.25 per m (the task's default 1.0 made every run slow down or stand still): seeds 0
 # and 1 reached the end in 80 % and 100 % of episodes (README, "SnakePath").
-env_id: snake_env:SnakePath-v5
+env_id: snake_env:SnakePath-v6
 env_kwargs:
   shape: serpenoid
   n_segments: 8

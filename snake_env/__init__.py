@@ -1,7 +1,7 @@
 """snake_env: Gymnasium snake-robot environments driven by curve-shape primitives.
 
 ``import snake_env`` registers the environments; use them as
-``gym.make("snake_env:SnakeForward-v5", shape="sidewinding")`` (the ``module:`` prefix imports
+``gym.make("snake_env:SnakeForward-v6", shape="sidewinding")`` (the ``module:`` prefix imports
 the package first, which also works inside ``SubprocVecEnv`` workers).
 
 Plugins, from your own package: a shape family is a :class:`~snake_env.shapes.ShapeFamily`
@@ -29,33 +29,42 @@ from snake_env.tasks import (
 
 __version__ = "0.1.0"
 
-register_task(ForwardTask, id="SnakeForward-v5", max_episode_steps=200)
-register_task(GoalTask, id="SnakeGoal-v5", max_episode_steps=400)
-register_task(PathTask, id="SnakePath-v5", max_episode_steps=400)
+register_task(ForwardTask, id="SnakeForward-v6", max_episode_steps=200)
+register_task(GoalTask, id="SnakeGoal-v6", max_episode_steps=400)
+register_task(PathTask, id="SnakePath-v6", max_episode_steps=400)
 register_task(
     ClimbTask,
-    id="SnakePole-v5",
+    id="SnakePole-v6",
     max_episode_steps=300,
     kwargs={"shape": "helix", "terrain": "pole", "n_segments": 12},
 )
 
-#: v4's physics (120 Hz, the friction at the predicted end-of-step velocity), the only
-#: dynamics the v5 ids change: the v4 ids stay registered with it so results made on v4
-#: re-run as they were (``SnakeEnv``'s version history). Not in :data:`ENV_IDS`.
+#: The physics of the earlier versions, the only dynamics later ids change: their ids stay
+#: registered with it so results made on them re-run as they were (``SnakeEnv``'s version
+#: history). v5: 480 Hz for every family (v6: the family's own rate, rolling 1920 Hz and
+#: sidewinding 960 Hz); v4: 120 Hz and the friction at the predicted end-of-step velocity.
+V5_PHYSICS = {"physics_hz": 480.0}
 V4_PHYSICS = {"physics_hz": 120.0, "friction_velocity": "predicted"}
-LEGACY_IDS = ("SnakeForward-v4", "SnakeGoal-v4", "SnakePath-v4", "SnakePole-v4")
+LEGACY_PHYSICS = {"v5": V5_PHYSICS, "v4": V4_PHYSICS}
+#: The registered ids of earlier versions; not in :data:`ENV_IDS`.
+LEGACY_IDS = tuple(
+    f"Snake{task}-{version}"
+    for version in LEGACY_PHYSICS
+    for task in ("Forward", "Goal", "Path", "Pole")
+)
 
 
 def _register_legacy() -> None:
     from gymnasium.envs.registration import register, registry
 
     for old in LEGACY_IDS:
-        spec = registry[old.replace("-v4", "-v5")]
+        name, version = old.rsplit("-", 1)
+        spec = registry[f"{name}-v6"]
         if old not in registry:
             register(
                 id=old,
                 entry_point=spec.entry_point,
-                kwargs={**spec.kwargs, **V4_PHYSICS},
+                kwargs={**spec.kwargs, **LEGACY_PHYSICS[version]},
                 max_episode_steps=spec.max_episode_steps,
             )
 

@@ -3,8 +3,8 @@
 ``SnakeEnv`` composes a :class:`~snake_env.robot.SnakeRobot` (physics), a
 :class:`~snake_env.control.Controller` (action -> joint targets) and a
 :class:`~snake_env.tasks.Task` (reward). Registered ids (``snake_env.ENV_IDS``):
-``SnakeForward-v5`` (task ``"forward"``), ``SnakeGoal-v5`` (``"goal"``), ``SnakePath-v5``
-(``"path"``), ``SnakePole-v5`` (``"climb"`` with ``shape="helix"``, ``terrain="pole"``, 12
+``SnakeForward-v6`` (task ``"forward"``), ``SnakeGoal-v6`` (``"goal"``), ``SnakePath-v6``
+(``"path"``), ``SnakePole-v6`` (``"climb"`` with ``shape="helix"``, ``terrain="pole"``, 12
 segments), and any id a plugin registers with :func:`snake_env.register_task`. The env names
 no task: the task object gives the observation part, the reward terms, its ``info`` entries
 and the termination.
@@ -34,7 +34,7 @@ from snake_env.robot import (
     SnakeRobot,
     check_segments,
 )
-from snake_env.shapes import resolve_family
+from snake_env.shapes import default_physics_hz, resolve_family
 from snake_env.tasks import SnakeState, resolve_task
 from snake_env.terrain import GROUND_FRICTION, make_terrain
 
@@ -165,7 +165,9 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | extrapolated; v4's) or `"start"`; see "Physics"    |
     | `control_hz`         | 10.0          | env steps per second (`frame_skip = physics_hz /   |
     |                      |               | control_hz`)                                       |
-    | `physics_hz`         | 480.0         | physics rate (Hz; v4: 120); see "Physics" below    |
+    | `physics_hz`         | None          | physics rate (Hz); None: the family's own          |
+    |                      |               | (`ShapeFamily.physics_hz`: 480, sidewinding 960,   |
+    |                      |               | rolling 1920; v5: 480, v4: 120); see "Physics"     |
     | `solver_iterations`  | 50            | PyBullet `numSolverIterations` (iterative solves)  |
     | `solver`             | `"dantzig"`   | `"dantzig"` (direct LCP) or `"pgs"` (PyBullet's    |
     |                      |               | default sequential impulses, the v0 solver)        |
@@ -219,20 +221,21 @@ class SnakeEnv(gym.Env, EzPickle):
 
     Convergence (``python -m benchmarks.physics.convergence``; the table is in the docs'
     Physics page): every curve family -- each one's committed scripted gait, its fastest
-    committed learned policy and a second constant gait -- against a reference at 8x the rate
-    (3840 Hz, 100 solver iterations, the start-of-substep velocity), 5 reset seeds x 200
-    steps; held: mean step speed and net travel within 5 %, travel direction within 5 deg,
-    power within 10 % (a gait whose net travel is below 0.8 of its step speed: its turning rate
-    within 5 % instead). At the default 480 Hz the serpenoid, Bezier and modes cases and the
-    helix on the pole (power, climb) meet it, and sidewinding but for its scripted gait's
-    turning rate (7 % fast: 10.2 against 9.5 deg/s; 960 Hz: 4.8 %). **Rolling does not**: its
-    direction of travel converges slowly (the arc at bend 1.75 rad: 145 / 135 / 119 deg at 240
-    / 480 / 3840 Hz; the learned policy 8 deg off and 13 % short of power at 480 Hz), so
-    compare rolling's directions at one ``physics_hz`` only. v4's 120 Hz with the predicted
-    end-of-substep velocity was 7-25 % off for every family at gaits other than the two it was
-    chosen on; at 240 Hz no choice of the friction's velocity converged them all (``"start"``:
-    rolling 8 % and 24 deg; ``"midpoint"``: Bezier 5.5 %), so the rate is 480 Hz, at 0.3-0.5x
-    v4's env steps/s (``python -m benchmarks.physics.throughput``).
+    committed learned policy and a second constant gait; the rolling arc at bend 1.75 rad; the
+    helix on the pole -- against a reference at 8x the family's rate (100 solver iterations, the
+    start-of-substep velocity), 5 reset seeds x 200 steps; held: mean step speed and net travel
+    within 5 %, travel direction within 5 deg, power within 10 % (a gait whose net travel is
+    below 0.8 of its step speed: its turning rate within 5 % instead). No single rate meets it
+    at a cost near v4's, so **the default rate is the family's own** (``physics_hz=None``,
+    ``ShapeFamily.physics_hz``, v6): 480 Hz for the serpenoid, Bezier, modes, helix and the
+    joint baseline; 960 Hz for sidewinding, whose scripted gait turns 7 % too fast at 480 Hz
+    (10.2 against 9.5 deg/s); 1920 Hz for rolling, whose direction of travel converges slowly
+    (the learned policy's is 8 deg off at 240, 480 and 960 Hz alike and 1.5 deg at 1920; the arc
+    at bend 1.75 rad 26 / 16.5 / 5 / 2.4 deg at 240 / 480 / 960 / 1920 Hz). A rate given
+    explicitly wins, so compare families at their defaults or at one explicit rate. v4's 120
+    Hz with the predicted end-of-substep velocity was 7-25 % off for every family at gaits other
+    than the two it was chosen on. An env step costs 2-3x v4's at 480 Hz, and more at the finer
+    rates (``python -m benchmarks.physics.throughput``).
 
     ## Fallbacks
     A curve that cannot be fitted keeps the previous targets (``info["fit_failed"]``); angles
@@ -241,6 +244,14 @@ class SnakeEnv(gym.Env, EzPickle):
     5 m/s, truncates the episode with ``info["physics_blowup"] = True``.
 
     ## Version history
+    - v6 (2026-12-19): each shape family has its own default physics rate (``physics_hz=None``,
+      ``ShapeFamily.physics_hz``): sidewinding 960 Hz and rolling 1920 Hz, the rest 480 Hz as in
+      v5, so every family's convergence case is within issue 29's tolerance (see "Physics"; v5
+      missed rolling's direction of travel by 8-16.5 deg and sidewinding's turning rate by 7 %).
+      The serpenoid, Bezier, modes, helix and joint dynamics are v5's to the last bit; spaces,
+      rewards and info are unchanged; the ids are ``Snake*-v6``. The v5 ids stay registered
+      with v5's physics (``physics_hz=480`` for every family, ``snake_env.V5_PHYSICS``), the v4
+      ids with v4's; neither is in ``ENV_IDS``.
     - v5 (2026-12-19): the physics is converged for every curve family but rolling's
       direction of travel (see "Physics"; issue 29). The default rate is 480 Hz (v4: 120 Hz)
       and the Coulomb friction is computed for the contact velocity halfway through each
@@ -311,7 +322,7 @@ class SnakeEnv(gym.Env, EzPickle):
         friction: str = "coulomb",
         friction_velocity: str = "midpoint",
         control_hz: float = 10.0,
-        physics_hz: float = 480.0,
+        physics_hz: float | None = None,
         solver_iterations: int = 50,
         solver: str = "dantzig",
         setpoints: str = "continuous",
@@ -353,6 +364,10 @@ class SnakeEnv(gym.Env, EzPickle):
         task_cls = resolve_task(task)
         if shape != "joint":
             resolve_family(shape)
+        if physics_hz is None:  # the family's own rate (v6; ShapeFamily.physics_hz)
+            physics_hz = default_physics_hz(shape)
+        if isinstance(physics_hz, bool) or not isinstance(physics_hz, (int, float, np.number)):
+            raise ValueError(f"physics_hz must be a number (Hz) or None, got {physics_hz!r}")
         if render_mode not in (None, "human", "rgb_array"):
             raise ValueError(
                 f"render_mode must be None, 'human' or 'rgb_array', not {render_mode!r}"

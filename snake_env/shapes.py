@@ -43,6 +43,10 @@ modes           ``n_yaw`` + ``n_pitch`` modal weights, curvature
                 travelling (default): frequency [-1.5, 1.5] Hz, ``c`` advances 2 L per cycle
 ==============  ==========================================================================
 
+Each family names the physics rate the env defaults to for it (:attr:`ShapeFamily.physics_hz`,
+:func:`default_physics_hz`): 480 Hz, but sidewinding 960 Hz (its turning rate) and rolling
+1920 Hz (its direction of travel), the rates at which their gaits are converged (issue 29).
+
 The serpenoid follows Hirose: the heading along the body is
 ``theta(s) = amplitude * cos(2 pi K s / L - phase) + turn * s / L``, i.e. curvature
 ``kappa(s) = -amplitude * b * sin(b s - phase) + turn / L`` with ``b = 2 pi K / L``. A positive
@@ -68,6 +72,10 @@ ArrayF = np.ndarray
 #: than 1.5 body lengths of curve for its first-crossing chords; 2.0 fits every case tested.
 EXTENSION = 2.0
 
+#: The physics rate (Hz) the env defaults to for a family that does not name its own
+#: (:attr:`ShapeFamily.physics_hz`), and for the joint-space baseline.
+DEFAULT_PHYSICS_HZ = 480.0
+
 
 @dataclass(frozen=True)
 class Param:
@@ -92,6 +100,12 @@ class ShapeFamily:
     has_phase: bool = False
     #: True when the phase drives the free roll angle theta_x0 instead of the curve
     phase_drives_roll: bool = False
+    #: The env's default ``physics_hz`` for this family: the rate at which its gaits are
+    #: converged (``python -m benchmarks.physics.convergence``: within 5 % of step speed and
+    #: net travel, 5 deg of direction, 10 % of power, against 8x the rate). A family whose
+    #: body rolls about its own axis, or whose gaits turn slowly, may need a finer step than
+    #: :data:`DEFAULT_PHYSICS_HZ`; a plugin family sets its own after checking it.
+    physics_hz: float = DEFAULT_PHYSICS_HZ
 
     def __init__(self, n_segments: int, length: float) -> None:
         if n_segments < 2:
@@ -322,6 +336,8 @@ class Sidewinding(ShapeFamily):
 
     name = "sidewinding"
     has_phase = True
+    #: 480 Hz turns its scripted gait 7 % too fast (10.2 against 9.5 deg/s; v6, issue 29)
+    physics_hz = 960.0
 
     def __init__(self, n_segments: int, length: float, turn: bool = False) -> None:
         self.turn = bool(turn)
@@ -361,6 +377,9 @@ class Rolling(ShapeFamily):
     name = "rolling"
     has_phase = True
     phase_drives_roll = True
+    #: its direction of travel converges slowly: at 480 and 960 Hz the learned policy's is 8
+    #: deg off, the arc at bend 1.75 rad 16.5 / 5 deg (v6, issue 29)
+    physics_hz = 1920.0
 
     def make_params(self) -> tuple[Param, ...]:
         """Parameters of the family, with bounds (see the module table)."""
@@ -680,6 +699,23 @@ def resolve_family(shape: str) -> type[ShapeFamily]:
         ValueError: one line naming what was not found and what is available.
     """
     return lookup(shape, FAMILIES, ShapeFamily, "shape")
+
+
+def default_physics_hz(shape: str) -> float:
+    """The env's default physics rate (Hz) for ``shape``: its family's ``physics_hz``.
+
+    ``"joint"`` (the joint-space baseline) gets :data:`DEFAULT_PHYSICS_HZ`.
+
+    Raises:
+        ValueError: ``shape`` is not a family, or its ``physics_hz`` is not a positive number.
+    """
+    if shape in RESERVED_NAMES:
+        return DEFAULT_PHYSICS_HZ
+    cls = resolve_family(shape)
+    hz = getattr(cls, "physics_hz", DEFAULT_PHYSICS_HZ)
+    if isinstance(hz, bool) or not isinstance(hz, (int, float)) or not np.isfinite(hz) or hz <= 0:
+        raise ValueError(f"shape {shape!r}: physics_hz must be a positive number, got {hz!r}")
+    return float(hz)
 
 
 def make_family(

@@ -205,7 +205,7 @@ def test_benchmark_meta_is_the_projects_provenance():
     meta, made = run_meta(env_id=ENV_ID, seeds=[0]), provenance()
     assert {"commit", "date", "cpu", "python", "machine"} <= set(meta)
     assert meta["commit"] == made["commit"] and meta["cpu"] == made["cpu"]
-    assert list(meta)[-2:] == ["env_id", "seeds"] and meta["env_id"] == "snake_env:SnakeForward-v5"
+    assert list(meta)[-2:] == ["env_id", "seeds"] and meta["env_id"] == "snake_env:SnakeForward-v6"
 
 
 def test_convergence_holds_a_turning_gait_to_its_turning_rate():
@@ -241,3 +241,38 @@ def test_convergence_learned_cases_are_each_familys_fastest_committed_policy():
         fastest = max(mine, key=lambda t: trials[t]["net_body_lengths_per_s"])
         assert name == fastest, family
         assert (TRIALS / name / "model.zip").is_file()
+
+
+def test_convergence_references_are_8x_each_familys_own_rate_and_the_ladder_reads_tables(
+    tmp_path, capsys
+):
+    import json
+
+    from benchmarks.physics.convergence import (
+        cases,
+        load_reference,
+        print_ladder,
+        reference_setting,
+    )
+
+    all_cases = cases()
+    rates = {name: reference_setting(c)["physics_hz"] for name, c in all_cases.items()}
+    assert rates["rolling/bend1.75"] == 8 * 1920 and rates["sidewinding/learned"] == 8 * 960
+    assert rates["serpenoid/scripted"] == rates["helix/pole"] == 8 * 480
+    ref = load_reference()  # the committed reference: every case, each at its own setting
+    assert {name: ref[name]["setting"] for name in all_cases} == {
+        name: reference_setting(c) for name, c in all_cases.items()
+    }
+    # the ladder re-compares written tables against the reference, rate by rate
+    base = {k: ref["serpenoid/scripted"][k] for k in ("speed", "net", "angle", "power", "turn")}
+    rows = [{"case": "serpenoid/scripted", "default": {**base, "rise": 0.0}}]
+    slow = [{"case": "serpenoid/scripted", "default": {**base, "rise": 0.0, "speed": 0.0}}]
+    for hz, r in ((240, slow), (480, rows)):
+        (tmp_path / f"{hz}.json").write_text(
+            json.dumps({"meta": {"setting": {"physics_hz": hz}}, "rows": r})
+        )
+    ladder = print_ladder([tmp_path / "240.json", tmp_path / "480.json"], ref)
+    assert ladder["serpenoid/scripted"][480.0]["within"]
+    assert ladder["serpenoid/scripted"][240.0]["metric"] == "speed"
+    assert not ladder["serpenoid/scripted"][240.0]["within"]
+    assert "| serpenoid/scripted | speed -100.0 % ✗ |" in capsys.readouterr().out

@@ -11,18 +11,19 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import snake_env
 from snake_env.curves import IntegratedCurve
-from snake_env.env import RESET_CLEARANCE
+from snake_env.env import RESET_CLEARANCE, SnakeEnv
 from snake_env.metrics import episode_metrics
+from snake_env.shapes import default_physics_hz
 
 IDS = [f"snake_env:{i}" for i in snake_env.ENV_IDS]
 
 
-def make(env_id="snake_env:SnakeForward-v5", **kw):
+def make(env_id="snake_env:SnakeForward-v6", **kw):
     return gym.make(env_id, **kw)
 
 
 def test_ids_and_shapes_are_exported():
-    assert snake_env.ENV_IDS == ("SnakeForward-v5", "SnakeGoal-v5", "SnakePath-v5", "SnakePole-v5")
+    assert snake_env.ENV_IDS == ("SnakeForward-v6", "SnakeGoal-v6", "SnakePath-v6", "SnakePole-v6")
     assert snake_env.SHAPES == (
         "serpenoid", "sidewinding", "rolling", "bezier", "modes", "helix", "joint"
     )  # fmt: skip
@@ -35,7 +36,7 @@ ID_SHAPES = [
     (env_id, shape)
     for env_id in IDS
     for shape in snake_env.SHAPES
-    if env_id != "snake_env:SnakePole-v5" or shape == "helix"
+    if env_id != "snake_env:SnakePole-v6" or shape == "helix"
 ]
 
 
@@ -73,10 +74,60 @@ def test_spaces_info_and_reward_terms(shape):
     if "slip_ratio" in info:
         assert info["slip_ratio"] == pytest.approx(info["horizontal_speed"] / info["wave_speed"])
     assert info["horizontal_speed"] >= abs(info["forward_velocity"]) - 1e-12
-    assert env.unwrapped.frame_skip == 48  # 480 Hz physics, 10 Hz control
+    # each family's own physics rate (v6), 10 Hz control
+    assert env.unwrapped.frame_skip == round(default_physics_hz(shape) / 10)
     assert env.unwrapped.metadata["render_fps"] == 10
     assert env.unwrapped.client is not None
     env.close()
+
+
+def test_each_family_has_its_own_default_rate_and_the_old_ids_keep_theirs():
+    # v6: rolling 1920 Hz and sidewinding 960 Hz (their gaits converge there), the rest 480
+    rates = {"serpenoid": 480.0, "sidewinding": 960.0, "rolling": 1920.0, "bezier": 480.0}
+    rates |= {"modes": 480.0, "helix": 480.0, "joint": 480.0}
+    assert {s: default_physics_hz(s) for s in snake_env.SHAPES} == rates
+    for shape, hz in rates.items():
+        env = make(shape=shape, n_segments=4)
+        assert env.unwrapped.physics_hz == hz
+        env.close()
+    env = make(shape="rolling", n_segments=4, physics_hz=240.0)  # an explicit rate wins
+    assert env.unwrapped.physics_hz == 240.0 and env.unwrapped.frame_skip == 24
+    env.close()
+    # the earlier ids stay registered with their physics (v5: 480 Hz for every family)
+    for env_id, hz, fv in (
+        ("SnakeForward-v5", 480.0, "midpoint"),
+        ("SnakePole-v4", 120.0, "predicted"),
+    ):
+        assert env_id in snake_env.LEGACY_IDS and env_id not in snake_env.ENV_IDS
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # gymnasium: "the environment is out of date"
+            env = gym.make(
+                f"snake_env:{env_id}", shape="rolling" if "Forward" in env_id else "helix"
+            )
+        assert (env.unwrapped.physics_hz, env.unwrapped.friction_velocity) == (hz, fv)
+        env.close()
+
+
+@pytest.mark.parametrize(("shape", "same"), [("serpenoid", True), ("sidewinding", False)])
+def test_v6_changes_only_the_families_with_their_own_rate(shape, same):
+    # v6 gives sidewinding and rolling finer steps; every other family's rollout is v5's
+    def rollout(env_id):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # gymnasium: "the environment is out of date"
+            env = gym.make(f"snake_env:{env_id}", shape=shape, n_segments=4)
+        obs, _ = env.reset(seed=5)
+        a = np.full(env.action_space.shape, 0.4, dtype=np.float32)
+        out = [obs] + [env.step(a)[0] for _ in range(3)]
+        env.close()
+        return np.array(out)
+
+    assert np.array_equal(rollout("SnakeForward-v6"), rollout("SnakeForward-v5")) == same
+
+
+@pytest.mark.parametrize("bad", ["480", True, [480.0]])
+def test_a_physics_rate_that_is_not_a_number_is_refused(bad):
+    with pytest.raises(ValueError, match="physics_hz must be a number"):
+        SnakeEnv(physics_hz=bad)
 
 
 def test_action_dims_do_not_depend_on_length_for_shapes_only():
@@ -98,8 +149,8 @@ def test_fixed_obs_segments_keeps_the_observation_size():
 
 #: Every task id with its usual family, and the joint-space family.
 BAD_INPUT_CASES = [
-    *((env_id, "helix" if env_id == "snake_env:SnakePole-v5" else "serpenoid") for env_id in IDS),
-    ("snake_env:SnakeForward-v5", "joint"),
+    *((env_id, "helix" if env_id == "snake_env:SnakePole-v6" else "serpenoid") for env_id in IDS),
+    ("snake_env:SnakeForward-v6", "joint"),
 ]
 
 
@@ -159,7 +210,7 @@ def test_bad_actions_raise_and_leave_the_state_untouched(env_id, shape):
     ],
 )
 def test_bad_reset_options_raise_and_leave_the_state_untouched(options, match):
-    env, twin, a = _twins("snake_env:SnakeForward-v5", "serpenoid")
+    env, twin, a = _twins("snake_env:SnakeForward-v6", "serpenoid")
     try:
         with pytest.raises(ValueError, match=match):
             env.reset(seed=9, options=options)  # the seed is not taken either
@@ -266,7 +317,7 @@ def test_unfittable_curve_keeps_the_last_targets():
 
 
 def test_goal_task_terminates_on_success():
-    env = make("snake_env:SnakeGoal-v5")
+    env = make("snake_env:SnakeGoal-v6")
     obs, info = env.reset(seed=4)
     assert info == {"is_success": False}
     task = env.unwrapped.task
@@ -382,7 +433,7 @@ def test_subproc_vec_env_children_make_the_prefixed_id():
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     venv = make_vec_env(
-        "snake_env:SnakeForward-v5",
+        "snake_env:SnakeForward-v6",
         n_envs=2,
         seed=0,
         vec_env_cls=SubprocVecEnv,
@@ -400,7 +451,7 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
     # no part of the body starts inside the ground, which would launch it (before this test:
     # up to 6 m/s upwards at 8 segments, 77 m/s at 32): the lowest point sits at the
     # clearance and the first steps only let the body settle (fall), never throw it up
-    env = gym.make("snake_env:SnakeForward-v5", shape=shape, n_segments=n_segments)
+    env = gym.make("snake_env:SnakeForward-v6", shape=shape, n_segments=n_segments)
     for seed in range(3):
         env.reset(seed=seed)
         u = env.unwrapped
@@ -410,15 +461,17 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
         for _ in range(2):
             _, _, _, truncated, info = env.step(np.zeros(env.action_space.shape, np.float32))
             assert not info["physics_blowup"] and not truncated
-            # a settle, not a launch: at 120 Hz a 32-segment body that falls at up to 1.1 m/s
-            # rebounds at most ~0.06 m/s (0.01 at 240 Hz)
-            assert u._state.com_velocity[2] < 0.1
+            # a settle, not a launch (6-77 m/s before): at 120 Hz a 32-segment body that falls
+            # at up to 1.1 m/s rebounds at most ~0.06 m/s; the 8-segment rolling arc's settle
+            # reads 0.09 / 0.105 / 0.12 m/s at 480 / 1920 / 3840 Hz (reset seed 1, the
+            # instantaneous velocity at the step's end)
+            assert u._state.com_velocity[2] < 0.2
     env.close()
 
 
 def test_rolling_starts_with_its_arc_flat_on_the_ground():
     # the rolling phase is the head's roll: the arc lies on the ground whatever the phase
-    env = gym.make("snake_env:SnakeForward-v5", shape="rolling")
+    env = gym.make("snake_env:SnakeForward-v6", shape="rolling")
     heights = []
     for phase in (0.0, np.pi / 2, np.pi, 4.0):
         env.reset(seed=0, options={"phase": phase, "joint_noise": 0.0})
@@ -428,11 +481,11 @@ def test_rolling_starts_with_its_arc_flat_on_the_ground():
     env.close()
 
 
-#: The cases v5's 480 Hz misses (benchmarks/results/physics_convergence.json, 2026-12-19).
+#: The cases v6's defaults miss (benchmarks/results/physics_convergence.json, 2026-12-19).
 _NOT_CONVERGED = {
-    "rolling/bend1.75": "rolling's direction converges slowly: 135 deg at 480 Hz, 119 at 3840",
-    "rolling/learned": "the learned rolling policy: 8 deg off its direction, power -13 %",
-    "sidewinding/scripted": "its turning rate 7 % fast at 480 Hz (10.2 vs 9.5 deg/s)",
+    c: "rolling's power does not converge with the step (scripted gait 2.88 / 3.01 / 3.22 W at "
+    "1920 / 3840 / 15360 Hz, its travel the same): 10.6 / 10.0 % short at 1920 Hz"
+    for c in ("rolling/scripted", "rolling/learned")
 }
 
 
@@ -453,7 +506,7 @@ def _convergence_cases():
 def test_default_physics_is_converged_against_8x_the_rate(case):
     # issue 29's tolerance at the defaults, every case (each family's scripted gait, fastest
     # learned policy and a second gait; the rolling arc at bend 1.75; the helix on the pole)
-    # against the committed reference at 8x the rate: no expected failures
+    # against the committed reference at 8x the family's rate
     from benchmarks.physics.convergence import (
         cases,
         compare,
@@ -463,8 +516,8 @@ def test_default_physics_is_converged_against_8x_the_rate(case):
     )
 
     ref = load_reference()
-    assert ref["setting"] == reference_setting()  # made at 8x today's default rate
     spec = cases()[case]
+    assert ref[case]["setting"] == reference_setting(spec)  # 8x the family's default rate
     result = compare(run_case(spec), ref[case], spec.get("metrics"))
     assert result["within"], (case, result["errors"], result["ok"])
 
@@ -472,7 +525,7 @@ def test_default_physics_is_converged_against_8x_the_rate(case):
 @pytest.mark.parametrize("shape", ["bezier", "modes"])
 def test_a_frozen_centre_family_moves_from_its_starting_gait(shape):
     # the centre of the box is a straight body: the starting gait is where a search begins
-    env = gym.make("snake_env:SnakeForward-v5", shape=shape)
+    env = gym.make("snake_env:SnakeForward-v6", shape=shape)
     gait = env.unwrapped.controller.family.starting_gait().astype(np.float32)
     travelled = {}
     for label, action in (("centre", np.zeros_like(gait)), ("gait", gait)):
@@ -488,7 +541,7 @@ def test_a_frozen_centre_family_moves_from_its_starting_gait(shape):
 def test_speeds_are_the_distance_travelled_per_second(shape):
     # v4: an episode's mean forward velocity is its displacement along the heading over its
     # duration (v3's end-of-step velocity sample read +14 % for rolling)
-    env = gym.make("snake_env:SnakeForward-v5", shape=shape)
+    env = gym.make("snake_env:SnakeForward-v6", shape=shape)
     snake = env.unwrapped
     env.reset(seed=3)
     robot = snake.robot

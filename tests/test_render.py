@@ -11,7 +11,7 @@ from snake_env.terrain import TERRAINS
 SERPENOID = np.array([0.0, -0.3, 0.0, 0.6], np.float32)
 
 
-def _env(env_id="SnakeForward-v5", **kwargs):
+def _env(env_id="SnakeForward-v6", **kwargs):
     return gym.make(f"snake_env:{env_id}", **kwargs)
 
 
@@ -62,7 +62,7 @@ def test_frame_shows_the_grid_the_head_and_the_trail():
 
 
 def test_goal_marker_is_drawn_where_the_goal_is():
-    env = _env("SnakeGoal-v5", render_mode="rgb_array", camera="top")
+    env = _env("SnakeGoal-v6", render_mode="rgb_array", camera="top")
     env.reset(seed=0)
     goal = env.unwrapped.task.goal
     view, proj = _view(env)
@@ -80,11 +80,11 @@ TASK_TERRAINS = [
     *(
         (env_id, terrain)
         for env_id in snake_env.ENV_IDS
-        if env_id != "SnakePole-v5"
+        if env_id != "SnakePole-v6"
         for terrain in TERRAINS
         if terrain != "pole"
     ),
-    ("SnakePole-v5", "pole"),
+    ("SnakePole-v6", "pole"),
 ]
 
 
@@ -116,7 +116,7 @@ from gymnasium.utils.env_checker import check_env
 import snake_env  # noqa: F401
 
 try:
-    check_env(gym.make("snake_env:SnakeForward-v5", n_segments=4))
+    check_env(gym.make("snake_env:SnakeForward-v6", n_segments=4))
 except RuntimeError as err:
     print("error:", err)
 """
@@ -162,7 +162,7 @@ import gymnasium as gym
 import numpy as np
 import snake_env  # noqa: F401
 
-env = gym.make("snake_env:SnakeGoal-v5", render_mode="human")
+env = gym.make("snake_env:SnakeGoal-v6", render_mode="human")
 obs, _ = env.reset(seed=0)
 for _ in range(5):
     obs, reward, term, trunc, info = env.step(env.action_space.sample())

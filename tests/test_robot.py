@@ -107,7 +107,7 @@ def test_every_segment_has_the_documented_friction_coefficient(client):
 def _velocity_at_heading(friction, degrees, steps=40):
     """Mean COM velocity of a fixed serpenoid gait turned by ``degrees`` about z at reset,
     expressed back in the unturned frame."""
-    env = gym.make("snake_env:SnakeForward-v5", shape="serpenoid", friction=friction)
+    env = gym.make("snake_env:SnakeForward-v6", shape="serpenoid", friction=friction)
     action = np.array([-0.26, -0.32, 0.0, 0.83], dtype=np.float32)
     env.reset(seed=3)
     robot = env.unwrapped.robot
@@ -127,7 +127,7 @@ def test_coulomb_friction_is_the_same_in_every_direction():
 
 
 def _mean_forward_velocity(frequency):
-    env = gym.make("snake_env:SnakeForward-v5", shape="serpenoid")
+    env = gym.make("snake_env:SnakeForward-v6", shape="serpenoid")
     family = env.unwrapped.controller.family
     action = family.to_normalized(np.array([0.7, 1.0, 0.0, frequency])).astype(np.float32)
     env.reset(seed=0)
@@ -210,7 +210,7 @@ def test_a_friction_hook_runs_in_place_of_the_friction_and_only_inside_its_block
     from snake_env.robot import use_friction
 
     def rollout():
-        env = gym.make("snake_env:SnakeForward-v5", shape="serpenoid")
+        env = gym.make("snake_env:SnakeForward-v6", shape="serpenoid")
         env.reset(seed=3)
         action = np.array([-0.26, -0.32, 0.0, 0.83], dtype=np.float32)
         obs = [env.step(action)[0] for _ in range(15)]

@@ -24,14 +24,14 @@ def test_kernels_lists_every_numba_dispatcher():
 
 
 def test_warm_up_runs_each_id_and_each_shape_on_forward():
-    runs = warmup.warm_up(env_ids=["SnakeForward-v5", "SnakeGoal-v5"], shapes=["rolling"], steps=1)
+    runs = warmup.warm_up(env_ids=["SnakeForward-v6", "SnakeGoal-v6"], shapes=["rolling"], steps=1)
     assert runs == [
-        ("SnakeForward-v5", None),
-        ("SnakeGoal-v5", None),
-        ("SnakeForward-v5", "rolling"),
+        ("SnakeForward-v6", None),
+        ("SnakeGoal-v6", None),
+        ("SnakeForward-v6", "rolling"),
     ]
-    assert warmup.warm_up(env_ids=["SnakeGoal-v5"], shapes=["rolling"], steps=1) == [
-        ("SnakeGoal-v5", None)
+    assert warmup.warm_up(env_ids=["SnakeGoal-v6"], shapes=["rolling"], steps=1) == [
+        ("SnakeGoal-v6", None)
     ]  # no forward id: no shape runs
 
 

@@ -6,9 +6,11 @@ The cases (:data:`CASES`): each shape family's committed scripted gait (docs/RES
 (:data:`VARIANTS`, chosen to move, not tuned); the rolling arc at bend 1.75 rad and 1.5 Hz (the
 gait v4 was furthest off on); and the helix coiled round SnakePole's pole (the grid's best
 peak in ``results/pole_climb.json``; it does not climb). Each runs from 5 reset seeds for 200
-steps, at the env's defaults and at the reference: 8x the default rate
-(:data:`REF_MULTIPLIER`), 100 solver iterations, the start-of-substep friction velocity (plain
-explicit friction, the scheme with the fewest assumptions).
+steps, at the env's defaults and at the reference: 8x the default rate of the case's family
+(:data:`REF_MULTIPLIER`; each family has its own, ``ShapeFamily.physics_hz``: 480 Hz, sidewinding
+960 Hz, rolling 1920 Hz, so the references run at 3840, 7680 and 15360 Hz), 100 solver
+iterations, the start-of-substep friction velocity (plain explicit friction, the scheme with the
+fewest assumptions).
 
 Per run, the means over the seeds of (:func:`run_case`): the mean step speed (``info
 ["horizontal_speed"]``), the net travel speed (start-to-end COM displacement per second), the
@@ -22,13 +24,15 @@ its turning rate (5 %) instead of its net travel and direction, which are ill-co
 circling gait. The helix on the pole neither travels nor climbs (its COM jiggles at the pole's
 foot), so only its power and climb rate are held (``"metrics"`` in its case).
 
-The reference is expensive (8 x 48 substeps per step), so it is committed
-(``results/physics_convergence_reference.json``, ``--reference`` recomputes it) and the default
-run, the table and the slow test (``tests/test_benchmark_scripts.py``) compare against it.
+The reference is expensive (8 x 48 to 8 x 192 substeps per step), so it is committed
+(``results/physics_convergence_reference.json``, each case with its setting and provenance;
+``--reference`` recomputes the cases named) and the default run, the table and the slow test
+(``tests/test_env.py``, ``make test-convergence``) compare against it.
 
     python -m benchmarks.physics.convergence               # -> results/physics_convergence.json
-    python -m benchmarks.physics.convergence --reference   # the 8x runs too (about 1 h per core)
+    python -m benchmarks.physics.convergence --reference   # the 8x runs too (hours)
     python -m benchmarks.physics.convergence --cases serpenoid/scripted --setting physics_hz=240
+    python -m benchmarks.physics.convergence --ladder results/convergence_rates/*.json
 """
 
 from __future__ import annotations
@@ -56,6 +60,7 @@ from benchmarks.common import (
 )
 from snake_env.env import SnakeEnv
 from snake_env.metrics import net_travel
+from snake_env.shapes import default_physics_hz
 
 SEEDS = (0, 1, 2, 3, 4)
 STEPS = 200
@@ -126,11 +131,23 @@ def run_gait(
     return {"per_seed": rows, **mean, "steps_per_s": result["steps_per_s"]}
 
 
-def reference_setting() -> dict[str, object]:
-    """The reference's env kwargs: 8x the default rate, 100 iterations, start-of-substep."""
-    hz = float(env_defaults("physics_hz")["physics_hz"])
+def case_shape(case: Mapping[str, Any]) -> str:
+    """The shape family a case runs (its ``shape``, or the one its env id registers)."""
+    if "shape" in case:
+        return str(case["shape"])
+    spec = gym.spec(str(case["env_id"]).rpartition(":")[2])  # snake_env is imported: no prefix
+    return str((spec.kwargs or {}).get("shape", env_defaults("shape")["shape"]))
+
+
+def default_rate(case: Mapping[str, Any]) -> float:
+    """The env's default physics rate (Hz) for the case's family (``ShapeFamily.physics_hz``)."""
+    return default_physics_hz(case_shape(case))
+
+
+def reference_setting(case: Mapping[str, Any]) -> dict[str, object]:
+    """The case's reference env kwargs: 8x its default rate, 100 iterations, start-of-substep."""
     return {
-        "physics_hz": REF_MULTIPLIER * hz,
+        "physics_hz": REF_MULTIPLIER * default_rate(case),
         "solver_iterations": REF_ITERATIONS,
         "friction_velocity": "start",
     }
@@ -323,10 +340,53 @@ def print_table(rows: list[dict[str, Any]]) -> None:
 
 
 def load_reference(path: Path = REFERENCE) -> dict[str, Any]:
-    """The committed reference runs by case name (and their setting under ``"setting"``)."""
+    """The committed reference runs by case name (each with its ``"setting"`` and ``"meta"``)."""
     if not path.is_file():
         raise SystemExit(f"no reference at {path}: run with --reference first")
     return json.loads(path.read_text(encoding="utf-8"))
+
+
+def run_rate(path: Path, row: Mapping[str, Any]) -> float:
+    """The physics rate (Hz) a row of a written table was run at."""
+    setting = row.get("setting") or json.loads(path.read_text(encoding="utf-8"))["meta"]["setting"]
+    return float(setting["physics_hz"])
+
+
+def print_ladder(paths: list[Path], ref: Mapping[str, Any]) -> dict[str, dict[float, Any]]:
+    """Markdown table: each case's worst held error at every rate the tables ``paths`` ran.
+
+    Each row is compared again against ``ref`` (today's reference), so tables written against
+    an older one still count. A cell is the held metric furthest out of (or nearest to) its
+    tolerance, as a fraction of the tolerance (``<= 1`` is within), with ✓ / ✗.
+    """
+    tol = {"speed": SPEED_TOL, "net": NET_TOL, "angle": ANGLE_TOL_DEG, "power": POWER_TOL}
+    tol |= {"turn": TURN_TOL, "rise": CLIMB_TOL}
+    all_cases = cases()
+    ladder: dict[str, dict[float, Any]] = {}
+    for path in paths:
+        for row in json.loads(path.read_text(encoding="utf-8"))["rows"]:
+            name = row["case"]
+            c = compare(row["default"], ref[name], all_cases[name].get("metrics"))
+            worst = max(c["ok"], key=lambda m, c=c: abs(c["errors"][m]) / tol[m])
+            ladder.setdefault(name, {})[run_rate(path, row)] = {
+                "metric": worst,
+                "error": c["errors"][worst],
+                "share": abs(c["errors"][worst]) / tol[worst],
+                "within": c["within"],
+            }
+    rates = sorted({hz for by_rate in ladder.values() for hz in by_rate})
+    print("| case | " + " | ".join(f"{hz:.0f} Hz" for hz in rates) + " |")
+    print("|---|" + "---|" * len(rates))
+    for name in sorted(ladder):
+        cells = []
+        for hz in rates:
+            r = ladder[name].get(hz)
+            mark = "" if r is None else "✓" if r["within"] else "✗"
+            cells.append(
+                "" if r is None else f"{r['metric']} {_fmt(r['metric'], r['error'])} {mark}"
+            )
+        print(f"| {name} | " + " | ".join(cells) + " |")
+    return ladder
 
 
 def main() -> None:
@@ -341,7 +401,16 @@ def main() -> None:
         help="env kwargs for the run instead of the defaults, e.g. physics_hz=240",
     )
     ap.add_argument("--out", type=Path, default=RESULTS / "physics_convergence.json")
+    ap.add_argument(
+        "--ladder",
+        nargs="+",
+        type=Path,
+        help="print the worst held error per case and rate of these written tables, and stop",
+    )
     args = ap.parse_args()
+    if args.ladder:
+        print_ladder(args.ladder, load_reference())
+        return
     all_cases = cases()
     names = args.cases or list(all_cases)
     unknown = sorted(set(names) - set(all_cases))
@@ -355,14 +424,16 @@ def main() -> None:
         except json.JSONDecodeError:
             setting[key] = value
     if args.reference:
-        ref_setting = reference_setting()
-        ref = {"setting": ref_setting, "meta": run_meta(env_id=ENV_ID, seeds=list(SEEDS))}
-        if REFERENCE.is_file():
-            ref = {**load_reference(), **ref}
+        ref = load_reference() if REFERENCE.is_file() else {}
         for name in names:
+            ref_setting = reference_setting(all_cases[name])
             print(f"reference {name} at {ref_setting} ...", flush=True)
-            ref[name] = run_case(all_cases[name], **ref_setting)
-        REFERENCE.write_text(json.dumps(ref, indent=1))
+            ref[name] = {
+                **run_case(all_cases[name], **ref_setting),
+                "setting": ref_setting,
+                "meta": run_meta(env_id=all_cases[name]["env_id"], seeds=list(SEEDS)),
+            }
+            REFERENCE.write_text(json.dumps(ref, indent=1))  # each case as it finishes
     ref = load_reference()
     rows = []
     for name in names:
@@ -371,14 +442,15 @@ def main() -> None:
         rows.append(
             {
                 "case": name,
+                "setting": setting or {"physics_hz": default_rate(case)},
                 "default": result,
                 "reference": ref[name],
                 "compare": compare(result, ref[name], case.get("metrics")),
             }
         )
     print(
-        f"\nsetting: {setting or env_defaults('physics_hz', 'friction_velocity')}; reference: "
-        f"{ref['setting']}"
+        f"\nsetting: {setting or 'the defaults (each family its own physics_hz)'}; reference: "
+        "8x the default rate, 100 iterations, the start-of-substep velocity"
     )
     print_table(rows)
     within = all(r["compare"]["within"] for r in rows)
@@ -387,9 +459,9 @@ def main() -> None:
         env_id=ENV_ID,
         seeds=list(SEEDS),
         steps=STEPS,
-        setting=setting or env_defaults("physics_hz", "friction_velocity", "solver_iterations"),
-        reference=ref["setting"],
-        reference_meta=ref.get("meta"),
+        setting=setting or env_defaults("friction_velocity", "solver_iterations"),
+        physics_hz={name: default_rate(all_cases[name]) for name in names},
+        reference={name: ref[name]["setting"] for name in names},
     )
     args.out.write_text(json.dumps({"meta": meta, "rows": rows}, indent=1))
     print(f"wrote {args.out}")

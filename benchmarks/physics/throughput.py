@@ -1,12 +1,12 @@
 """Env steps/s of this checkout's default physics against v4's, side by side, every family.
 
-Two worker processes, one importing this checkout's ``snake_env`` (``SnakeForward-v5`` at its
-defaults) and one importing the v4 release's (``SnakeForward-v4`` as it shipped, at
-:data:`V4_COMMIT`, checked out into a temporary git worktree unless ``--v4-source`` names one),
-each build one env per family at its committed scripted gait (8 segments) and run blocks of
-``--steps`` env steps on command. The blocks alternate between the two (the order flips every
-round), ``--rounds`` rounds, so both see the same machine; the table gives each side's median
-steps/s and the median of the paired ratios (v5 / v4).
+Two worker processes, one importing this checkout's ``snake_env`` (``SnakeForward-v6`` at its
+defaults, each family at its own rate) and one importing the v4 release's (``SnakeForward-v4``
+as it shipped, at :data:`V4_COMMIT`, checked out into a temporary git worktree unless
+``--v4-source`` names one), each build one env per family at its committed scripted gait (8
+segments) and run blocks of ``--steps`` env steps on command. The blocks alternate between the
+two (the order flips every round), ``--rounds`` rounds, so both see the same machine; the table
+gives each side's median steps/s and the median of the paired ratios (v6 / v4).
 
 Then, per side and family, one block under cProfile splits an env step's time into
 ``stepSimulation``, the friction (the contact query, base state, kernel and force pushes of
@@ -15,7 +15,7 @@ Then, per side and family, one block under cProfile splits an env step's time in
 time per physics substep (cProfile's overhead inflates the Python parts: read the shares, not
 the absolute figures).
 
-    python -m benchmarks.physics.throughput        # -> results/env_throughput_v5.json
+    python -m benchmarks.physics.throughput        # -> results/env_throughput_v6.json
 """
 
 from __future__ import annotations
@@ -29,7 +29,18 @@ import sys
 import tempfile
 from pathlib import Path
 
-from benchmarks.common import ENV_ID, FAMILIES, REPO, RESULTS, env_id, run_meta, scripted_gaits
+from benchmarks.common import (
+    ENV_ID,
+    ENV_VERSION,
+    FAMILIES,
+    REPO,
+    RESULTS,
+    env_id,
+    run_meta,
+    scripted_gaits,
+)
+
+NOW = ENV_VERSION
 
 #: The v4 release: the last commit whose default physics was v4's.
 V4_COMMIT = "a91e0e7"
@@ -148,13 +159,13 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--families", nargs="+", default=list(FAMILIES))
     ap.add_argument("--v4-source", type=Path, help="a checkout of the v4 release")
-    ap.add_argument("--out", type=Path, default=RESULTS / "env_throughput_v5.json")
+    ap.add_argument("--out", type=Path, default=RESULTS / f"env_throughput_{NOW}.json")
     args = ap.parse_args()
     gaits = scripted_gaits(tuple(args.families))
     source = args.v4_source or v4_checkout(Path(tempfile.gettempdir()) / "snake_env_v4")
     sides = {
         "v4": Worker(source, env_id("Forward", "v4"), gaits),
-        "v5": Worker(None, ENV_ID, gaits),
+        NOW: Worker(None, ENV_ID, gaits),
     }
     rates: dict[str, dict[str, list[float]]] = {f: {s: [] for s in sides} for f in args.families}
     for f in args.families:  # warm-up: the envs are built and stepped once
@@ -166,13 +177,13 @@ def main() -> None:
             for s in order:
                 rates[f][s].append(args.steps / sides[s].ask("run", f, args.steps)["seconds"])
     table = {}
-    print("| family | v4 steps/s | v5 steps/s | v5 / v4 (median of pairs, min-max) |")
+    print(f"| family | v4 steps/s | {NOW} steps/s | {NOW} / v4 (median of pairs, min-max) |")
     print("|---|---:|---:|---|")
     for f in args.families:
-        pairs = [b / a for a, b in zip(rates[f]["v4"], rates[f]["v5"], strict=True)]
+        pairs = [b / a for a, b in zip(rates[f]["v4"], rates[f][NOW], strict=True)]
         table[f] = {
             "v4_steps_per_s": statistics.median(rates[f]["v4"]),
-            "v5_steps_per_s": statistics.median(rates[f]["v5"]),
+            f"{NOW}_steps_per_s": statistics.median(rates[f][NOW]),
             "ratio": statistics.median(pairs),
             "ratio_min": min(pairs),
             "ratio_max": max(pairs),
@@ -180,21 +191,20 @@ def main() -> None:
         }
         t = table[f]
         print(
-            f"| {f} | {t['v4_steps_per_s']:.0f} | {t['v5_steps_per_s']:.0f} | {t['ratio']:.2f} "
+            f"| {f} | {t['v4_steps_per_s']:.0f} | {t[f'{NOW}_steps_per_s']:.0f} | {t['ratio']:.2f} "
             f"({t['ratio_min']:.2f}-{t['ratio_max']:.2f}) |",
             flush=True,
         )
     profile = {f: {s: sides[s].ask("profile", f, args.steps) for s in sides} for f in args.families}
     cats = list(next(iter(profile.values()))["v4"]["us_per_substep"])
-    print("\nTime per physics substep (us, cProfile), v4 -> v5:")
+    print(f"\nTime per physics substep (us, cProfile), v4 -> {NOW}:")
     print("| family | substeps per step | " + " | ".join(cats) + " |")
     print("|---|---|" + "---:|" * len(cats))
     for f, p in profile.items():
         cells = [
-            f"{p['v4']['us_per_substep'][c]:.0f} -> {p['v5']['us_per_substep'][c]:.0f}"
-            for c in cats
+            f"{p['v4']['us_per_substep'][c]:.0f} -> {p[NOW]['us_per_substep'][c]:.0f}" for c in cats
         ]
-        print(f"| {f} | {p['v4']['frame_skip']} -> {p['v5']['frame_skip']} | {' | '.join(cells)} |")
+        print(f"| {f} | {p['v4']['frame_skip']} -> {p[NOW]['frame_skip']} | {' | '.join(cells)} |")
     for w in sides.values():
         w.close()
     meta = run_meta(

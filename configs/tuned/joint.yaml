@@ -1,11 +1,11 @@
 # joint: configs/forward_joint_ppo.yaml with shape joint, its PPO settings tuned by `snake tune`
-# (agents/tune_families.py, issue 12): 8 Optuna trials of 32768 env steps on snake_env:SnakeForward-v5,
+# (agents/tune_families.py, issue 12): 8 Optuna trials of 32768 env steps on snake_env:SnakeForward-v4,
 # TPE after 4 trials (the first two are the base and the quieter base, then random), median pruning after 4 trials at
 # every 8192-step evaluation, training seed 0; 5 complete, 2 fail, 1 pruned. Score: mean return of
 # 3 deterministic episodes. Best: trial 1, -3.491; the base config scored -3.795, the base with log_std_init -2 scored -3.491.
 # The policy starts at SB3's initialisation (joint space has no scripted gait).
 # Record of the study: benchmarks/results/tuned/joint.json.
-env_id: snake_env:SnakeForward-v5
+env_id: snake_env:SnakeForward-v6
 env_kwargs:
   shape: joint
   n_segments: 8

@@ -1,11 +1,11 @@
 # sidewinding: configs/forward_ppo.yaml with shape sidewinding, its PPO settings tuned by `snake tune`
-# (agents/tune_families.py, issue 12): 6 Optuna trials of 32768 env steps on snake_env:SnakeForward-v5,
+# (agents/tune_families.py, issue 12): 6 Optuna trials of 32768 env steps on snake_env:SnakeForward-v4,
 # TPE after 4 trials (the first two are the base and the quieter base, then random), median pruning after 4 trials at
 # every 8192-step evaluation, training seed 0; 5 complete, 1 pruned. Score: mean return of
 # 3 deterministic episodes. Best: trial 1, 25.81; the base config scored -21.93, the base with log_std_init -3 scored 25.81.
 # The policy starts at the family's scripted gait (benchmarks/results/sweeps/scripted).
 # Record of the study: benchmarks/results/tuned/sidewinding.json.
-env_id: snake_env:SnakeForward-v5
+env_id: snake_env:SnakeForward-v6
 env_kwargs:
   shape: sidewinding
   n_segments: 8
