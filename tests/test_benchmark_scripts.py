@@ -276,3 +276,20 @@ def test_convergence_references_are_8x_each_familys_own_rate_and_the_ladder_read
     assert ladder["serpenoid/scripted"][240.0]["metric"] == "speed"
     assert not ladder["serpenoid/scripted"][240.0]["within"]
     assert "| serpenoid/scripted | speed -100.0 % ✗ |" in capsys.readouterr().out
+
+
+def test_frequency_limit_is_the_speed_limit_over_the_peak_joint_slope():
+    # rolling's joints turn by the arc's bend per segment once per roll: twice the bend, half
+    # the frequency the joints can follow (small bends: the discretizer's chord fit is linear)
+    import numpy as np
+
+    from benchmarks.gaits.frequency_limits import controller, follow_limit
+
+    ctrl = controller("rolling")
+    small, large = (follow_limit(ctrl, np.array([b, 1.0])) for b in (0.5, 1.0))
+    assert small["f_follow_hz"] / large["f_follow_hz"] == pytest.approx(2.0, rel=0.1)
+    assert small["f_follow_hz"] * 2 * np.pi * small["peak_dq_dphase"] == pytest.approx(2.209)
+    # the gait's own frequency does not enter: the limit is a property of the shape
+    assert follow_limit(ctrl, np.array([0.5, -1.5]))["f_follow_hz"] == pytest.approx(
+        small["f_follow_hz"]
+    )
