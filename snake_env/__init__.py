@@ -46,6 +46,9 @@ register_task(
 V5_PHYSICS = {"physics_hz": 480.0}
 V4_PHYSICS = {"physics_hz": 120.0, "friction_velocity": "predicted"}
 LEGACY_PHYSICS = {"v5": V5_PHYSICS, "v4": V4_PHYSICS}
+#: Task rules the later ids changed, per task: before v6 a SnakePath episode that arrived was a
+#: success wherever the COM had been (v6: only inside the corridor).
+LEGACY_TASK_KWARGS = {"SnakePath": {"corridor": float("inf")}}
 #: The registered ids of earlier versions; not in :data:`ENV_IDS`.
 LEGACY_IDS = tuple(
     f"Snake{task}-{version}"
@@ -64,7 +67,11 @@ def _register_legacy() -> None:
             register(
                 id=old,
                 entry_point=spec.entry_point,
-                kwargs={**spec.kwargs, **LEGACY_PHYSICS[version]},
+                kwargs={
+                    **spec.kwargs,
+                    **LEGACY_PHYSICS[version],
+                    **LEGACY_TASK_KWARGS.get(name, {}),
+                },
                 max_episode_steps=spec.max_episode_steps,
             )
 

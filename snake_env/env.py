@@ -251,7 +251,11 @@ class SnakeEnv(gym.Env, EzPickle):
       The serpenoid, Bezier, modes, helix and joint dynamics are v5's to the last bit; spaces,
       rewards and info are unchanged; the ids are ``Snake*-v6``. The v5 ids stay registered
       with v5's physics (``physics_hz=480`` for every family, ``snake_env.V5_PHYSICS``), the v4
-      ids with v4's; neither is in ``ENV_IDS``.
+      ids with v4's; neither is in ``ENV_IDS``. SnakePath: arriving at the path's end still
+      ends the episode, but it is a success (and pays the bonus) only if the COM stayed within
+      ``corridor`` body lengths (default 0.5) of the path the whole way; before, arriving 3 m
+      off a 2-5 body-length path counted (``info`` adds ``max_lateral_error`` and
+      ``in_corridor``); the v4 and v5 SnakePath ids keep the old rule (``corridor=inf``).
     - v5 (2026-12-19): the physics is converged for every curve family but rolling's
       direction of travel (see "Physics"; issue 29). The default rate is 480 Hz (v4: 120 Hz)
       and the Coulomb friction is computed for the contact velocity halfway through each

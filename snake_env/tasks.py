@@ -270,8 +270,13 @@ class PathTask(Task):
     one), the lateral error ``e`` the horizontal distance to it.
 
     ``reward = progress_weight * (p - p_prev) / dt - lateral_weight * e
-    + success_bonus * [success] - energy_weight * power``; success (which ends the episode)
-    when ``p`` is within ``success_tolerance`` body lengths of the path's end.
+    + success_bonus * [success] - energy_weight * power``. The episode ends when ``p`` is within
+    ``success_tolerance`` body lengths of the path's end (arrival); it is a success when the COM
+    also stayed inside the **corridor**, within ``corridor`` body lengths of the path, the whole
+    way (v6; before, arriving was success, even 3 m off a 2-5 body-length path). The default
+    half-width, half a body length, keeps the path under the body (which spans half a body
+    length either side of its COM) the whole way, and is half the smallest arc radius a path
+    turns with (1 body length).
 
     Observation: the next ``lookahead`` points of the path, ``spacing`` body lengths apart
     from the COM's projection on, as vectors from the head in the head frame (m; points past
@@ -286,6 +291,8 @@ class PathTask(Task):
         lateral_weight: weight of the lateral error (per m).
         success_bonus: reward given once on success.
         success_tolerance: distance short of the end that counts as arrived, body lengths.
+        corridor: the corridor's half-width round the path, body lengths (``inf``: arriving is
+            success, the rule before v6 and of the v4 and v5 ids).
     """
 
     name = "path"
@@ -302,6 +309,7 @@ class PathTask(Task):
         lateral_weight: float = 1.0,
         success_bonus: float = 10.0,
         success_tolerance: float = 0.1,
+        corridor: float = 0.5,
     ) -> None:
         super().__init__(energy_weight)
         lo, hi = positive_range("path_length", path_length)
@@ -309,6 +317,13 @@ class PathTask(Task):
             raise ValueError(f"lookahead must be an integer >= 1, got {lookahead!r}")
         positive("spacing", spacing)
         positive("success_tolerance", success_tolerance)
+        if (
+            isinstance(corridor, bool)
+            or not isinstance(corridor, int | float | np.number)
+            or not corridor > 0
+        ):
+            raise ValueError(f"corridor must be a positive number or inf, got {corridor!r}")
+        self.corridor = float(corridor)
         self.path_length = (lo, hi)
         self.lookahead = int(lookahead)
         self.obs_dim = 3 * self.lookahead
@@ -322,6 +337,7 @@ class PathTask(Task):
         self._progress = 0.0
         self._prev = 0.0
         self._error = 0.0
+        self._max_error = 0.0
 
     def reset(self, np_random: np.random.Generator, state: SnakeState) -> None:
         """Draw the path from the COM along the body axis."""
@@ -333,10 +349,12 @@ class PathTask(Task):
         self.path = random_path(np_random, state.com[:2], heading, length, unit)
         self._progress, self._error = self.path.project(state.com[:2], 0.0, unit)
         self._prev = self._progress
+        self._max_error = self._error
 
     def _update(self, state: SnakeState) -> None:
         self._prev = self._progress
         self._progress, self._error = self.path.project(state.com[:2], self._progress, self._unit)
+        self._max_error = max(self._max_error, self._error)
 
     def observation(self, state: SnakeState) -> ArrayF:
         """The next path points from the head, in the head frame (m)."""
@@ -356,15 +374,29 @@ class PathTask(Task):
         }
         return float(sum(terms.values())), terms
 
-    def is_success(self, state: SnakeState) -> bool:
+    def arrived(self) -> bool:
         """The COM's projection is within ``success_tolerance`` body lengths of the end."""
         return self._progress >= self.path.length - self.success_tolerance * self._unit
 
+    def in_corridor(self) -> bool:
+        """The COM has stayed within ``corridor`` body lengths of the path so far."""
+        return self._max_error <= self.corridor * self._unit
+
+    def is_success(self, state: SnakeState) -> bool:
+        """Arrived, and never left the corridor."""
+        return self.arrived() and self.in_corridor()
+
+    def terminated(self, state: SnakeState) -> bool:
+        """On arrival, inside the corridor or not."""
+        return self.arrived()
+
     def info(self, state: SnakeState) -> dict:
-        """``lateral_error`` (m), ``path_progress`` (0..1) and ``is_success``."""
+        """Lateral and largest lateral error (m), progress (0..1), corridor and success."""
         return {
             "lateral_error": self._error,
+            "max_lateral_error": self._max_error,
             "path_progress": self._progress / self.path.length,
+            "in_corridor": self.in_corridor(),
             "is_success": self.is_success(state),
         }
 

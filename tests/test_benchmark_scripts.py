@@ -293,3 +293,29 @@ def test_frequency_limit_is_the_speed_limit_over_the_peak_joint_slope():
     assert follow_limit(ctrl, np.array([0.5, -1.5]))["f_follow_hz"] == pytest.approx(
         small["f_follow_hz"]
     )
+
+
+def test_the_goal_seeker_and_the_path_follower_steer_toward_their_targets():
+    # the yardsticks' law: a target to the left of the body axis turns the serpenoid left
+    # (a negative turn parameter), and the goal seeker reaches a goal 0.6 m away, 3 deg off
+    # the body axis at reset (seed 10003)
+    import gymnasium as gym
+    import numpy as np
+
+    from benchmarks.common import env_id, forward_gait
+    from benchmarks.gaits.goal_seeking import seeking_policy
+    from benchmarks.gaits.path_steering import bearing_policy
+    from snake_env.metrics import rollout
+
+    env = gym.make(env_id("Goal"), goal_distance=(0.6, 0.6))
+    try:
+        env.reset(seed=10003)
+        base = env.unwrapped
+        axis = base._state.head[:2] - base._state.com[:2]
+        left = base._state.com[:2] + np.array([-axis[1], axis[0]])
+        turn = bearing_policy(env, forward_gait(), 2.0, lambda b: left)(None)[2]
+        assert turn == pytest.approx(-1.0)  # 90 deg to the left, clipped
+        record = rollout(env, seeking_policy(env, forward_gait(), 2.0), 10003)
+        assert record["is_success"] and record["length"] < 200
+    finally:
+        env.close()

@@ -1,5 +1,7 @@
 """SnakePath: seeded planar paths, their projection, and the path-following task in the env."""
 
+import warnings
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -99,6 +101,32 @@ def test_reaching_the_end_pays_the_bonus_and_ends_the_episode():
         env.close()
 
 
+def test_arriving_outside_the_corridor_ends_the_episode_without_success():
+    # the same short path and gait as above, with a corridor narrower than the COM's sway: the
+    # snake arrives, the episode ends, and it is not a success (nor paid the bonus)
+    env = gym.make(ID, path_length=(0.3, 0.3), success_tolerance=0.05, corridor=1e-4)
+    try:
+        env.reset(seed=1)
+        for _ in range(100):
+            _, _, terminated, truncated, info = env.step(GAIT)
+            if terminated or truncated:
+                break
+        assert terminated and not info["is_success"] and not info["in_corridor"]
+        assert info["reward_success"] == 0.0
+        assert info["path_progress"] >= 1.0 - 0.05 / 0.3
+        unit = env.unwrapped.body_length
+        assert info["max_lateral_error"] > 1e-4 * unit >= 0.0
+        assert info["max_lateral_error"] >= info["lateral_error"]
+    finally:
+        env.close()
+    # the v4 and v5 ids keep the old rule: arriving is success (results made on them re-run)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # gymnasium: "the environment is out of date"
+        old = gym.make("snake_env:SnakePath-v5")
+    assert old.unwrapped.task.corridor == float("inf")
+    old.close()
+
+
 @pytest.mark.parametrize(
     ("kwargs", "fragment"),
     [
@@ -106,6 +134,9 @@ def test_reaching_the_end_pays_the_bonus_and_ends_the_episode():
         ({"lookahead": 0}, "lookahead"),
         ({"spacing": -1.0}, "spacing"),
         ({"success_tolerance": float("nan")}, "success_tolerance"),
+        ({"corridor": 0.0}, "corridor"),
+        ({"corridor": float("nan")}, "corridor"),
+        ({"corridor": "wide"}, "corridor"),
     ],
 )
 def test_bad_path_arguments_are_clear_errors(kwargs, fragment):

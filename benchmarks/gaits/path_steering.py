@@ -7,8 +7,11 @@ only its ``turn`` parameter is set each step, ``turn_u = -gain * bearing`` (clip
 (COM -> head tip) to the path point ``LOOKAHEAD`` body lengths ahead of the COM's projection
 (a positive ``turn`` turns the serpenoid clockwise: measured, +0.3 turned it 54 deg to the
 right in 5 s). The controller reads the env's state directly, which a policy cannot; it is a
-yardstick for learned path followers, not one of them. Every gain runs the same reset seeds;
-metrics come from ``snake_env.metrics.rollout`` (one definition).
+yardstick for learned path followers, not one of them. Every gain runs the same reset seeds
+(20 from :data:`FIRST_SEED`, which no training run resets with); metrics come from
+``snake_env.metrics.rollout`` (one definition). Success is the env's: arriving without the COM
+ever leaving the corridor (v6, half a body length). The tuned gain (``"best"``) is the one with
+the most successes, then the smallest mean lateral error.
 
     .venv/bin/python -m benchmarks.gaits.path_steering   # -> results/path_steering.json
 """
@@ -30,18 +33,23 @@ from snake_env.metrics import rollout
 ENV_ID = PATH_ENV_ID
 SCRIPTED = FORWARD_GAIT
 LOOKAHEAD = 0.75  # body lengths
-GAINS = (0.5, 1.0, 2.0)
+GAINS = (0.5, 1.0, 2.0, 4.0)
+#: The path seeds: from here on, beyond any a training run resets with (the evaluation's).
+FIRST_SEED = 10000
 
 
-def steering_policy(env: gym.Env, gait: np.ndarray, gain: float):
-    """``obs -> action``: the gait with its turn set from the bearing to the path ahead."""
+def bearing_policy(env: gym.Env, gait: np.ndarray, gain: float, target):
+    """``obs -> action``: the gait with its turn set from the bearing to ``target(env)`` (xy).
+
+    ``bearing`` (rad, counter-clockwise positive) is the angle from the body axis (COM -> head
+    tip) to the target seen from the COM; ``turn_u = -gain * bearing``, clipped to [-1, 1].
+    """
     base = env.unwrapped
 
     def policy(obs: np.ndarray) -> np.ndarray:
-        state, task = base._state, base.task
+        state = base._state
         axis = state.head[:2] - state.com[:2]
-        ahead = task.path.point_at(task._progress + LOOKAHEAD * base.body_length)
-        to = ahead - state.com[:2]
+        to = np.asarray(target(base))[:2] - state.com[:2]
         bearing = np.arctan2(axis[0] * to[1] - axis[1] * to[0], axis @ to)
         action = gait.copy()
         action[2] = np.clip(-gain * bearing, -1.0, 1.0)
@@ -50,10 +58,20 @@ def steering_policy(env: gym.Env, gait: np.ndarray, gain: float):
     return policy
 
 
+def steering_policy(env: gym.Env, gait: np.ndarray, gain: float):
+    """``obs -> action``: the gait steered at the path point :data:`LOOKAHEAD` ahead."""
+
+    def ahead(base):
+        return base.task.path.point_at(base.task._progress + LOOKAHEAD * base.body_length)
+
+    return bearing_policy(env, gait, gain, ahead)
+
+
 def main() -> None:
     """Run every gain on the same seeds; write the JSON and print a table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--episodes", type=int, default=10)
+    ap.add_argument("--episodes", type=int, default=20)
+    ap.add_argument("--first-seed", type=int, default=FIRST_SEED)
     ap.add_argument("--out", type=Path, default=RESULTS / "path_steering.json")
     args = ap.parse_args()
     gait = forward_gait()
@@ -62,7 +80,8 @@ def main() -> None:
     try:
         for gain in GAINS:
             policy = steering_policy(env, gait, gain)
-            records = [rollout(env, policy, seed) for seed in range(args.episodes)]
+            seeds = range(args.first_seed, args.first_seed + args.episodes)
+            records = [rollout(env, policy, seed) for seed in seeds]
             final = [r.pop("final_info")["path_progress"] for r in records]
             summary = summarize(records, ENV_ID, {})  # the episode means snake evaluate reports
             m = summary["metrics"]
@@ -88,8 +107,18 @@ def main() -> None:
             )
     finally:
         env.close()
-    meta = run_meta(env_id=ENV_ID, episodes=args.episodes, lookahead=LOOKAHEAD, gait=SCRIPTED.name)
-    args.out.write_text(json.dumps({"meta": meta, "gains": results}, indent=1) + "\n")
+    best = max(results, key=lambda g: (results[g]["success_rate"], -results[g]["lateral_error"]))
+    print(f"tuned gain: {best}")
+    meta = run_meta(
+        env_id=ENV_ID,
+        episodes=args.episodes,
+        first_seed=args.first_seed,
+        lookahead=LOOKAHEAD,
+        gait=SCRIPTED.name,
+        corridor_body_lengths=env.unwrapped.task.corridor,
+    )
+    out = {"meta": meta, "gains": results, "best": best}
+    args.out.write_text(json.dumps(out, indent=1) + "\n")
     print(f"wrote {args.out}")
 
 

@@ -34,7 +34,10 @@ def _path(sweep: SweepResult | None) -> list[str]:
         out += [
             "Scripted yardstick (`benchmarks/gaits/path_steering.py`): the `make train` serpenoid "
             f"gait ({meta.get('gait')}) with a proportional turn law on the heading error to the "
-            f"path point {meta.get('lookahead')} m ahead, {meta.get('episodes')} episodes "
+            f"path point {meta.get('lookahead')} body lengths ahead, {meta.get('episodes')} "
+            f"episodes from path seed {meta.get('first_seed', 0)}; success: arrived with the COM "
+            f"never more than {meta.get('corridor_body_lengths', 'inf')} body lengths off the "
+            f"path; tuned gain {steering.get('best', 'n/a')} "
             f"(`benchmarks/results/path_steering.json`, {_made(meta)}):",
             "",
             "| turn gain | success | lateral error (m) | max lateral error (m) "

@@ -1,0 +1,89 @@
+"""A scripted reference for SnakeGoal: the tuned serpenoid turned toward the goal (issue 30).
+
+The gait is the committed ``make train`` serpenoid (``benchmarks/results/scripted/
+forward_serpenoid.json``); only its ``turn`` parameter is set each step, proportional to the
+bearing from the body axis to the goal (:func:`benchmarks.gaits.path_steering.bearing_policy`,
+the path follower's law with the goal as its target). It reads the env's state, which a policy
+cannot: a yardstick for learned goal seekers, not one of them. Every gain runs the same 20
+goals (reset seeds from :data:`FIRST_SEED`, which no training run resets with); metrics from
+``snake_env.metrics.rollout``. The tuned gain (``"best"``) has the most successes, then the
+shortest mean time to the goal.
+
+    .venv/bin/python -m benchmarks.gaits.goal_seeking   # -> results/goal_seeking.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import snake_env  # noqa: F401
+from agents.episodes import summarize
+from benchmarks.common import FORWARD_GAIT, RESULTS, env_id, forward_gait, run_meta
+from benchmarks.gaits.path_steering import FIRST_SEED, GAINS, bearing_policy
+from snake_env.metrics import rollout
+
+ENV_ID = env_id("Goal")
+
+
+def seeking_policy(env: gym.Env, gait: np.ndarray, gain: float):
+    """``obs -> action``: the gait turned toward the goal."""
+    return bearing_policy(env, gait, gain, lambda base: base.task.goal)
+
+
+def main() -> None:
+    """Run every gain on the same goals; write the JSON and print a table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--episodes", type=int, default=20)
+    ap.add_argument("--first-seed", type=int, default=FIRST_SEED)
+    ap.add_argument("--out", type=Path, default=RESULTS / "goal_seeking.json")
+    args = ap.parse_args()
+    gait = forward_gait()
+    env = gym.make(ENV_ID)
+    results = {}
+    try:
+        for gain in GAINS:
+            policy = seeking_policy(env, gait, gain)
+            seeds = range(args.first_seed, args.first_seed + args.episodes)
+            records = [rollout(env, policy, seed) for seed in seeds]
+            for r in records:
+                r.pop("final_info")
+            summary = summarize(records, ENV_ID, {})
+            ct = summary["metrics"]["completion_time"]
+            row = {
+                "success_rate": summary["success_rate"],
+                "completion_time": None if np.isnan(ct) else ct,
+                "per_episode": [
+                    {"seed": r["seed"], "is_success": r["is_success"], "length": r["length"]}
+                    for r in records
+                ],
+            }
+            results[str(gain)] = row
+            print(
+                f"gain {gain}: success {row['success_rate']:.0%}, time to the goal "
+                f"{ct if np.isnan(ct) else round(ct, 2)} s",
+                flush=True,
+            )
+    finally:
+        env.close()
+
+    def rank(g: str) -> tuple[float, float]:
+        t = results[g]["completion_time"]
+        return results[g]["success_rate"], -(np.inf if t is None else t)
+
+    best = max(results, key=rank)
+    print(f"tuned gain: {best}")
+    meta = run_meta(
+        env_id=ENV_ID, episodes=args.episodes, first_seed=args.first_seed, gait=FORWARD_GAIT.name
+    )
+    out = {"meta": meta, "gains": results, "best": best}
+    args.out.write_text(json.dumps(out, indent=1) + "\n")
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
