@@ -492,8 +492,12 @@ _NOT_CONVERGED = {
 def _convergence_cases():
     from benchmarks.physics.convergence import cases
 
+    # the learned policy's power is at the tolerance's edge (-10.02 %): another CPU may pass it
     return [
-        pytest.param(c, marks=pytest.mark.xfail(strict=True, reason=_NOT_CONVERGED[c]))
+        pytest.param(
+            c,
+            marks=pytest.mark.xfail(strict=c != "rolling/learned", reason=_NOT_CONVERGED[c]),
+        )
         if c in _NOT_CONVERGED
         else c
         for c in sorted(cases())
