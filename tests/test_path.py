@@ -86,39 +86,36 @@ def test_the_scripted_gait_follows_a_path_that_starts_straight_and_reports_its_m
         env.close()
 
 
-def test_reaching_the_end_pays_the_bonus_and_ends_the_episode():
-    env = gym.make(ID, path_length=(0.3, 0.3), success_tolerance=0.05)
+def _walk_short_path(**kwargs):
+    """The gait on a 0.3 body-length path (seed 1) until the episode ends: its last step."""
+    env = gym.make(ID, path_length=(0.3, 0.3), success_tolerance=0.05, **kwargs)
     try:
         env.reset(seed=1)
         for _ in range(100):
             _, reward, terminated, truncated, info = env.step(GAIT)
             if terminated or truncated:
                 break
-        assert terminated and info["is_success"]
-        assert info["reward_success"] == 10.0 and reward > 9.0
-        assert info["path_progress"] >= 1.0 - 0.05 / 0.3
+        return reward, terminated, info, env.unwrapped.body_length
     finally:
         env.close()
+
+
+def test_reaching_the_end_pays_the_bonus_and_ends_the_episode():
+    reward, terminated, info, _ = _walk_short_path()
+    assert terminated and info["is_success"]
+    assert info["reward_success"] == 10.0 and reward > 9.0
+    assert info["path_progress"] >= 1.0 - 0.05 / 0.3
 
 
 def test_arriving_outside_the_corridor_ends_the_episode_without_success():
     # the same short path and gait as above, with a corridor narrower than the COM's sway: the
     # snake arrives, the episode ends, and it is not a success (nor paid the bonus)
-    env = gym.make(ID, path_length=(0.3, 0.3), success_tolerance=0.05, corridor=1e-4)
-    try:
-        env.reset(seed=1)
-        for _ in range(100):
-            _, _, terminated, truncated, info = env.step(GAIT)
-            if terminated or truncated:
-                break
-        assert terminated and not info["is_success"] and not info["in_corridor"]
-        assert info["reward_success"] == 0.0
-        assert info["path_progress"] >= 1.0 - 0.05 / 0.3
-        unit = env.unwrapped.body_length
-        assert info["max_lateral_error"] > 1e-4 * unit >= 0.0
-        assert info["max_lateral_error"] >= info["lateral_error"]
-    finally:
-        env.close()
+    _, terminated, info, unit = _walk_short_path(corridor=1e-4)
+    assert terminated and not info["is_success"] and not info["in_corridor"]
+    assert info["reward_success"] == 0.0
+    assert info["path_progress"] >= 1.0 - 0.05 / 0.3
+    assert info["max_lateral_error"] > 1e-4 * unit >= 0.0
+    assert info["max_lateral_error"] >= info["lateral_error"]
     # the v4 and v5 ids keep the old rule: arriving is success (results made on them re-run)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # gymnasium: "the environment is out of date"

@@ -22,10 +22,8 @@ import gymnasium as gym
 import numpy as np
 
 import snake_env  # noqa: F401
-from agents.episodes import summarize
 from benchmarks.common import FORWARD_GAIT, RESULTS, env_id, forward_gait, run_meta
-from benchmarks.gaits.path_steering import FIRST_SEED, GAINS, bearing_policy
-from snake_env.metrics import rollout
+from benchmarks.gaits.path_steering import FIRST_SEED, bearing_policy, episode_rows, gain_runs
 
 ENV_ID = env_id("Goal")
 
@@ -46,21 +44,14 @@ def main() -> None:
     env = gym.make(ENV_ID)
     results = {}
     try:
-        for gain in GAINS:
-            policy = seeking_policy(env, gait, gain)
-            seeds = range(args.first_seed, args.first_seed + args.episodes)
-            records = [rollout(env, policy, seed) for seed in seeds]
-            for r in records:
-                r.pop("final_info")
-            summary = summarize(records, ENV_ID, {})
+        seeds = range(args.first_seed, args.first_seed + args.episodes)
+        runs = gain_runs(env, ENV_ID, lambda gain: seeking_policy(env, gait, gain), seeds)
+        for gain, records, _, summary in runs:
             ct = summary["metrics"]["completion_time"]
             row = {
                 "success_rate": summary["success_rate"],
                 "completion_time": None if np.isnan(ct) else ct,
-                "per_episode": [
-                    {"seed": r["seed"], "is_success": r["is_success"], "length": r["length"]}
-                    for r in records
-                ],
+                "per_episode": episode_rows(records),
             }
             results[str(gain)] = row
             print(

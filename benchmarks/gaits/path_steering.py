@@ -67,6 +67,25 @@ def steering_policy(env: gym.Env, gait: np.ndarray, gain: float):
     return bearing_policy(env, gait, gain, ahead)
 
 
+def gain_runs(env: gym.Env, env_id: str, policy_for, seeds: range):
+    """For every gain of :data:`GAINS`: ``(gain, records, final infos, summary)``.
+
+    ``policy_for(gain)`` is the yardstick's policy; every gain runs ``seeds``; the summary is
+    the episode means ``snake evaluate`` reports (``agents.episodes.summarize``).
+    """
+    for gain in GAINS:
+        records = [rollout(env, policy_for(gain), seed) for seed in seeds]
+        finals = [r.pop("final_info") for r in records]
+        yield gain, records, finals, summarize(records, env_id, {})
+
+
+def episode_rows(records: list[dict]) -> list[dict]:
+    """Each episode's seed, success and length, as the yardsticks' JSON lists them."""
+    return [
+        {"seed": r["seed"], "is_success": r["is_success"], "length": r["length"]} for r in records
+    ]
+
+
 def main() -> None:
     """Run every gain on the same seeds; write the JSON and print a table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -78,23 +97,17 @@ def main() -> None:
     env = gym.make(ENV_ID)
     results = {}
     try:
-        for gain in GAINS:
-            policy = steering_policy(env, gait, gain)
-            seeds = range(args.first_seed, args.first_seed + args.episodes)
-            records = [rollout(env, policy, seed) for seed in seeds]
-            final = [r.pop("final_info")["path_progress"] for r in records]
-            summary = summarize(records, ENV_ID, {})  # the episode means snake evaluate reports
+        seeds = range(args.first_seed, args.first_seed + args.episodes)
+        runs = gain_runs(env, ENV_ID, lambda gain: steering_policy(env, gait, gain), seeds)
+        for gain, records, finals, summary in runs:
             m = summary["metrics"]
             row = {
                 "success_rate": summary["success_rate"],
                 "lateral_error": m["lateral_error"],
                 "lateral_error_max": m["lateral_error_max"],
                 "completion_time": None if np.isnan(m["completion_time"]) else m["completion_time"],
-                "path_progress_final": float(np.mean(final)),
-                "per_episode": [
-                    {"seed": r["seed"], "is_success": r["is_success"], "length": r["length"]}
-                    for r in records
-                ],
+                "path_progress_final": float(np.mean([f["path_progress"] for f in finals])),
+                "per_episode": episode_rows(records),
             }
             results[str(gain)] = row
             ct = row["completion_time"]
