@@ -346,10 +346,9 @@ def load_reference(path: Path = REFERENCE) -> dict[str, Any]:
     return json.loads(path.read_text(encoding="utf-8"))
 
 
-def run_rate(path: Path, row: Mapping[str, Any]) -> float:
-    """The physics rate (Hz) a row of a written table was run at."""
-    setting = row.get("setting") or json.loads(path.read_text(encoding="utf-8"))["meta"]["setting"]
-    return float(setting["physics_hz"])
+def run_rate(table: Mapping[str, Any], row: Mapping[str, Any]) -> float:
+    """The physics rate (Hz) a row of a written table was run at (its own, else the table's)."""
+    return float((row.get("setting") or table["meta"]["setting"])["physics_hz"])
 
 
 def print_ladder(paths: list[Path], ref: Mapping[str, Any]) -> dict[str, dict[float, Any]]:
@@ -364,11 +363,12 @@ def print_ladder(paths: list[Path], ref: Mapping[str, Any]) -> dict[str, dict[fl
     all_cases = cases()
     ladder: dict[str, dict[float, Any]] = {}
     for path in paths:
-        for row in json.loads(path.read_text(encoding="utf-8"))["rows"]:
+        table = json.loads(path.read_text(encoding="utf-8"))
+        for row in table["rows"]:
             name = row["case"]
             c = compare(row["default"], ref[name], all_cases[name].get("metrics"))
             worst = max(c["ok"], key=lambda m, c=c: abs(c["errors"][m]) / tol[m])
-            ladder.setdefault(name, {})[run_rate(path, row)] = {
+            ladder.setdefault(name, {})[run_rate(table, row)] = {
                 "metric": worst,
                 "error": c["errors"][worst],
                 "share": abs(c["errors"][worst]) / tol[worst],
