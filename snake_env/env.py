@@ -116,6 +116,11 @@ class SnakeEnv(gym.Env, EzPickle):
     | phase (sin, cos)              | 2 if phase | 1     | 1     |
     | forward: target heading, head frame | 3    | 1     | 1     |
     | goal: goal vector, head frame | 3          | m     | 50    |
+    | path: next path points        | 3 lookahead| m     | 20    |
+
+    The goal and path tasks take ``frame="body"``: their vectors then start at the centre of
+    mass and are expressed in the body-axis frame (x from the COM to the head tip, z up), which
+    does not swing with the gait phase as the head frame does.
 
     ``K = n_segments``, or ``fixed_obs_segments`` when given: the joint profile is then
     resampled along the body to ``K`` segments, so a policy trained on one length runs on

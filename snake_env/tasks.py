@@ -51,6 +51,40 @@ def body_axis(state: SnakeState) -> ArrayF:
     return d / n if n > 0.01 else heading_of(state.head_rotation)
 
 
+def body_frame(state: SnakeState) -> ArrayF:
+    """The body-axis frame: a rotation whose columns are the body axis, its left, and up.
+
+    ``x`` is :func:`body_axis` (COM -> head tip, horizontal), ``y = z x x`` (to the body's
+    left) and ``z`` the world's vertical, so ``R.T @ v`` is a world vector ``v`` seen from the
+    body. Unlike the head frame it does not swing with the gait phase.
+    """
+    x = body_axis(state)
+    return np.array([[x[0], -x[1], 0.0], [x[1], x[0], 0.0], [0.0, 0.0, 1.0]])
+
+
+#: ``frame`` argument of the goal and path tasks: where their observation vectors start and
+#: which axes they are expressed in.
+OBS_FRAMES = ("head", "body")
+
+
+def check_frame(frame: str) -> str:
+    """``frame`` if it is one of :data:`OBS_FRAMES`, else a one-line ValueError."""
+    if frame not in OBS_FRAMES:
+        raise ValueError(f"frame must be one of {OBS_FRAMES}, got {frame!r}")
+    return frame
+
+
+def observed(state: SnakeState, frame: str, points: ArrayF) -> ArrayF:
+    """World points ``(n, 3)`` as vectors seen from the task's observation frame (rows).
+
+    ``"head"``: from the head tip, in the head frame (they swing with the gait); ``"body"``:
+    from the centre of mass, in :func:`body_frame`.
+    """
+    if frame == "head":
+        return (points - state.head) @ state.head_rotation
+    return (points - state.com) @ body_frame(state)
+
+
 def heading_of(rotation: ArrayF) -> ArrayF:
     """Horizontal unit vector the head points to (the head frame's -x projected on the ground)."""
     fwd = -rotation[:, 0]
@@ -189,6 +223,9 @@ class GoalTask(Task):
         success_radius: the goal counts as reached within this distance (m).
         progress_weight: weight of the progress rate (per m/s).
         success_bonus: reward given once on success.
+        frame: the observation's frame: ``"head"`` (the goal from the head tip in the head
+            frame, which swings with the gait) or ``"body"`` (from the centre of mass in the
+            body-axis frame, :func:`body_frame`).
     """
 
     name = "goal"
@@ -203,8 +240,10 @@ class GoalTask(Task):
         success_radius: float = 0.15,
         progress_weight: float = 1.0,
         success_bonus: float = 10.0,
+        frame: str = "head",
     ) -> None:
         super().__init__(energy_weight)
+        self.frame = check_frame(frame)
         lo, hi = positive_range("goal_distance", goal_distance)
         if not success_radius > 0:
             raise ValueError("success_radius must be positive")
@@ -230,8 +269,8 @@ class GoalTask(Task):
         self._prev = self.distance(state)
 
     def observation(self, state: SnakeState) -> ArrayF:
-        """Goal vector in the head frame (m)."""
-        return state.head_rotation.T @ (self.goal - state.head)
+        """The goal vector (m) in the observation frame (``frame``)."""
+        return observed(state, self.frame, self.goal[None, :])[0]
 
     def reward(self, state: SnakeState) -> tuple[float, dict]:
         """Progress, success and energy terms."""
@@ -280,7 +319,7 @@ class PathTask(Task):
 
     Observation: the next ``lookahead`` points of the path, ``spacing`` body lengths apart
     from the COM's projection on, as vectors from the head in the head frame (m; points past
-    the end repeat the end).
+    the end repeat the end), or with ``frame="body"`` from the COM in the body-axis frame.
 
     Args:
         energy_weight: weight of the mechanical power (per W).
@@ -293,6 +332,9 @@ class PathTask(Task):
         success_tolerance: distance short of the end that counts as arrived, body lengths.
         corridor: the corridor's half-width round the path, body lengths (``inf``: arriving is
             success, the rule before v6 and of the v4 and v5 ids).
+        frame: the observation's frame: ``"head"`` (the points from the head tip in the head
+            frame, which swings with the gait) or ``"body"`` (from the centre of mass in the
+            body-axis frame, :func:`body_frame`).
     """
 
     name = "path"
@@ -310,8 +352,10 @@ class PathTask(Task):
         success_bonus: float = 10.0,
         success_tolerance: float = 0.1,
         corridor: float = 0.5,
+        frame: str = "head",
     ) -> None:
         super().__init__(energy_weight)
+        self.frame = check_frame(frame)
         lo, hi = positive_range("path_length", path_length)
         if int(lookahead) != lookahead or lookahead < 1:
             raise ValueError(f"lookahead must be an integer >= 1, got {lookahead!r}")
@@ -357,11 +401,10 @@ class PathTask(Task):
         self._max_error = max(self._max_error, self._error)
 
     def observation(self, state: SnakeState) -> ArrayF:
-        """The next path points from the head, in the head frame (m)."""
+        """The next path points (m, on the ground) in the observation frame (``frame``)."""
         ahead = self._progress + self.spacing * self._unit * np.arange(1, self.lookahead + 1)
         xy = self.path.point_at(ahead)
-        rel = np.column_stack([xy - state.head[:2], -np.full(len(xy), state.head[2])])
-        return (rel @ state.head_rotation).ravel()  # rows: R^T (p - head)
+        return observed(state, self.frame, np.column_stack([xy, np.zeros(len(xy))])).ravel()
 
     def reward(self, state: SnakeState) -> tuple[float, dict]:
         """Progress, lateral-error, success and energy terms (updates the projection)."""

@@ -316,6 +316,18 @@ def test_unfittable_curve_keeps_the_last_targets():
     assert not env.step(np.full(4, -0.5, np.float32))[4]["fit_failed"]
 
 
+def test_goal_in_the_body_frame_is_seen_from_the_com_along_the_body_axis():
+    env = make("snake_env:SnakeGoal-v6", frame="body")
+    obs, _ = env.reset(seed=4)
+    state, goal = env.unwrapped._state, env.unwrapped.task.goal
+    axis = (state.head - state.com)[:2] / np.linalg.norm((state.head - state.com)[:2])
+    rel = (goal - state.com)[:2]
+    assert obs[-3:-1] == pytest.approx([rel @ axis, axis[0] * rel[1] - axis[1] * rel[0]], abs=1e-5)
+    assert obs[-1] == pytest.approx(-state.com[2], abs=1e-6)
+    with pytest.raises(ValueError, match="frame must be one of"):
+        make("snake_env:SnakeGoal-v6", frame="world")
+
+
 def test_goal_task_terminates_on_success():
     env = make("snake_env:SnakeGoal-v6")
     obs, info = env.reset(seed=4)

@@ -124,6 +124,29 @@ def test_arriving_outside_the_corridor_ends_the_episode_without_success():
     old.close()
 
 
+def test_body_frame_observation_sees_the_path_from_the_com_along_the_body_axis():
+    """``frame="body"``: the points from the COM, x along the body axis, z up; the same path."""
+    env = gym.make(ID, frame="body")
+    head = gym.make(ID)
+    try:
+        obs, _ = env.reset(seed=5)
+        head.reset(seed=5)
+        task, state = env.unwrapped.task, env.unwrapped._state
+        np.testing.assert_array_equal(task.path.points, head.unwrapped.task.path.points)
+        pts = obs[-3 * task.lookahead :].reshape(-1, 3).astype(float)
+        axis = (state.head - state.com)[:2] / np.linalg.norm((state.head - state.com)[:2])
+        left = np.array([-axis[1], axis[0]])
+        world = state.com[:2] + pts[:, :1] * axis + pts[:, 1:2] * left
+        ahead = task.path.point_at(task.spacing * env.unwrapped.body_length * np.arange(1, 9))
+        np.testing.assert_allclose(world, ahead, atol=1e-4)
+        np.testing.assert_allclose(pts[:, 2], -state.com[2], atol=1e-6)
+        # the path starts along the body axis, so its first points lie ahead, on the x axis
+        assert pts[0, 0] > 0 and abs(pts[0, 1]) < 0.02
+    finally:
+        env.close()
+        head.close()
+
+
 @pytest.mark.parametrize(
     ("kwargs", "fragment"),
     [
@@ -134,6 +157,7 @@ def test_arriving_outside_the_corridor_ends_the_episode_without_success():
         ({"corridor": 0.0}, "corridor"),
         ({"corridor": float("nan")}, "corridor"),
         ({"corridor": "wide"}, "corridor"),
+        ({"frame": "world"}, "frame"),
     ],
 )
 def test_bad_path_arguments_are_clear_errors(kwargs, fragment):
