@@ -15,6 +15,8 @@ into mappings: ``env_kwargs.shape``, ``algo_kwargs.learning_rate``)::
     overrides:
       total_timesteps: 100000
     episodes: 10                        # final evaluation episodes (default: 10)
+    eval_seed: 10000                    # their first reset seed (default: each trial's seed
+                                        # + 10000); one value: every trial on the same episodes
     transfer:                           # optional: the same episodes on other snake lengths
       n_segments: [5, 12, 16]
     run: train                          # or baseline: tune a scripted gait (snake baseline)
@@ -83,7 +85,7 @@ from agents.formatting import json_ready
 from agents.run import RunDir
 
 #: Top-level keys of a sweep file.
-SWEEP_KEYS = ("name", "base", "grid", "overrides", "episodes", "transfer", "run")
+SWEEP_KEYS = ("name", "base", "grid", "overrides", "episodes", "eval_seed", "transfer", "run")
 #: What a trial does: ``snake train`` + final evaluation, or ``snake baseline``.
 RUN_KINDS = ("train", "baseline")
 #: Final metrics each trial reports and ``results.csv`` has (from the trial's ``eval.json``).
@@ -120,6 +122,8 @@ class Sweep:
     trials: list[Trial]
     run: str = "train"
     transfer: tuple[int, ...] = ()
+    #: first reset seed of the final evaluation (None: each trial's seed + 10000)
+    eval_seed: int | None = None
 
     def folder(self, storage: Path) -> Path:
         """The sweep's folder under ``storage``."""
@@ -194,12 +198,19 @@ def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
     episodes = raw.get("episodes", 10)
     if not _positive_int(episodes):
         raise ConfigError(f"{src}: 'episodes' must be an integer >= 1")
+    eval_seed = raw.get("eval_seed")
+    if eval_seed is not None and (type(eval_seed) is not int or eval_seed < 0):
+        raise ConfigError(f"{src}: 'eval_seed' must be an integer >= 0")
     run = raw.get("run", "train")
     if run not in RUN_KINDS:
         raise ConfigError(f"{src}: 'run' must be one of {', '.join(RUN_KINDS)}, got {run!r}")
     transfer = _transfer_segments(raw.get("transfer"), src)
     if transfer and run != "train":
         raise ConfigError(f"{src}: 'transfer' evaluates trained policies; run {run!r} has none")
+    if eval_seed is not None and run != "train":
+        raise ConfigError(
+            f"{src}: 'eval_seed' seeds trained policies' evaluation; run {run!r} has none"
+        )
 
     bases: dict[str | None, dict[str, Any]] = {}
 
@@ -249,7 +260,7 @@ def load_sweep(path: str | Path, *, check_envs: bool = True) -> Sweep:
             except (ConfigError, SnakeCLIError) as exc:
                 raise ConfigError(f"{src}, trial {t.name}: {exc}") from None
     return Sweep(name, path, base or "(embedded default)", dict(grid), dict(overrides),
-                 episodes, trials, run, transfer)  # fmt: skip
+                 episodes, trials, run, transfer, eval_seed)  # fmt: skip
 
 
 def _keys_set_by_grid(grid: Mapping[str, list[Any]], src: str) -> dict[str, str]:
@@ -327,7 +338,9 @@ def transfer_path(run: RunDir) -> Path:
     return run.root / "transfer.json"
 
 
-def run_transfer(run: RunDir, segments: Sequence[int], episodes: int) -> dict[str, Any]:
+def run_transfer(
+    run: RunDir, segments: Sequence[int], episodes: int, seed: int | None = None
+) -> dict[str, Any]:
     """Evaluate ``run``'s policy on each of ``segments`` (what ``--n-segments`` does).
 
     Lengths already in ``transfer.json`` are not run again. An action space whose size depends
@@ -344,7 +357,7 @@ def run_transfer(run: RunDir, segments: Sequence[int], episodes: int) -> dict[st
         if data.get("not_transferable"):
             break
         try:
-            result = evaluate_run(run.root, episodes=episodes, n_segments=m)
+            result = evaluate_run(run.root, episodes=episodes, n_segments=m, seed=seed)
         except LengthTransferError as exc:
             data["not_transferable"] = f"the action space changes with the length: {exc}"
             break
@@ -365,13 +378,15 @@ def run_trial(
     *,
     run_kind: str = "train",
     transfer: Sequence[int] = (),
+    eval_seed: int | None = None,
 ) -> dict:
     """Train (or finish training) one trial into ``run_dir``, evaluate it, return its metrics.
 
     A completed run with an ``eval.json`` is not trained again; an interrupted one resumes
     from its newest checkpoint; anything else starts over. ``report(metrics)`` (Ray Tune's
     ``tune.report`` in a sweep) gets every periodic evaluation and the final metrics. With
-    ``transfer``, the policy is then evaluated on those snake lengths (``transfer.json``).
+    ``transfer``, the policy is then evaluated on those snake lengths (``transfer.json``). The
+    evaluations start at reset seed ``eval_seed`` (None: the config's seed + 10000).
     ``run_kind="baseline"`` tunes the config's scripted gait instead (``baseline.json``).
     """
     if run_kind == "baseline":
@@ -402,11 +417,11 @@ def run_trial(
         raise SnakeCLIError(f"trial {run.root.name} stopped (exit code {code})")
     metrics = _trial_metrics(run)
     if metrics is None:
-        result = evaluate_run(run.root, episodes=episodes)
+        result = evaluate_run(run.root, episodes=episodes, seed=eval_seed)
         write_json(result, run.eval_json)
         metrics = _trial_metrics(run)
     if transfer:
-        run_transfer(run, transfer, episodes)
+        run_transfer(run, transfer, episodes, eval_seed)
     final = {**metrics, "timesteps": int(run.read_state().get("num_timesteps") or 0)}
     final = {k: v for k, v in json_ready(final).items() if v is not None}
     if report is not None:
@@ -445,6 +460,7 @@ def _tune_trial(config: dict[str, Any], specs: dict[str, dict[str, Any]]) -> Non
         report=tune.report,
         run_kind=spec["run"],
         transfer=spec["transfer"],
+        eval_seed=spec.get("eval_seed"),
     )
 
 
@@ -458,6 +474,8 @@ def _manifest(sweep: Sweep) -> dict[str, Any]:
         "run": sweep.run,
         "transfer": {"n_segments": list(sweep.transfer)} if sweep.transfer else None,
         "trials": [t.name for t in sweep.trials],
+        # only when set: the manifests of sweeps written before it compare equal
+        **({"eval_seed": sweep.eval_seed} if sweep.eval_seed is not None else {}),
     }
 
 
@@ -595,6 +613,7 @@ def run_sweep(
             "episodes": sweep.episodes,
             "run": sweep.run,
             "transfer": sweep.transfer,
+            "eval_seed": sweep.eval_seed,
         }
         for t in sweep.trials
     }

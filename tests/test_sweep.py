@@ -123,6 +123,9 @@ def test_a_case_may_name_its_own_base_config(tmp_path):
         ({"grid": {"env_kwargs.shape": ["nope"]}}, "trial 000_shape=nope"),
         ({"grid": {"algo_kwargs.n_stepz": [8]}}, "n_stepz"),
         ({"episodes": 0}, "'episodes' must be an integer >= 1"),
+        ({"eval_seed": -1}, "'eval_seed' must be an integer >= 0"),
+        ({"eval_seed": True}, "'eval_seed' must be an integer >= 0"),
+        ({"run": "baseline", "eval_seed": 10000}, "'eval_seed' seeds trained policies"),
         ({"grid": {"start": [{"seed": 0}, 5]}}, "grid key 'start' mixes mappings (cases)"),
         ({"grid": {"start": [{}]}}, "every case must map config keys to values"),
         ({"grid": {"seed": [0], "start": [{"seed": 1}]}}, "'seed' is set by grid keys"),
@@ -267,6 +270,19 @@ def test_a_trial_evaluates_its_policy_on_other_lengths(tmp_path):
     rows = trial_rows(sweep, storage)
     assert set(rows[0]["transfer_body_lengths_per_s"]) == {"3", "5"}
     assert "not_transferable" in rows[1]["transfer_body_lengths_per_s"]
+
+
+def test_eval_seed_puts_every_trial_on_the_same_evaluation_episodes(tmp_path):
+    """``eval_seed``: the final evaluation (and transfer) start there, whatever the seed."""
+    sweep = load_sweep(write_sweep(tmp_path, eval_seed=42, transfer={"n_segments": [3]}))
+    assert sweep.eval_seed == 42
+    t, storage = sweep.trials[0], tmp_path / "out"
+    run_trial(t.config, str(sweep.run_dir(storage, t)), 2, transfer=(3,), eval_seed=42)
+    run = sweep.run_dir(storage, t)
+    assert json.loads((run / "eval.json").read_text())["first_seed"] == 42
+    moved = json.loads((run / "transfer.json").read_text())["by_segments"]["3"]
+    assert moved["first_seed"] == 42
+    assert load_sweep(write_sweep(tmp_path)).eval_seed is None  # default: seed + 10000
 
 
 def test_a_baseline_sweep_tunes_a_scripted_gait_per_trial(tmp_path):
