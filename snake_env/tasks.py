@@ -335,6 +335,9 @@ class PathTask(Task):
         frame: the observation's frame: ``"head"`` (the points from the head tip in the head
             frame, which swings with the gait) or ``"body"`` (from the centre of mass in the
             body-axis frame, :func:`body_frame`).
+        end_off_corridor: also end the episode (terminated, not a success) as soon as the COM
+            leaves the corridor, from where it can no longer succeed (for training: the
+            steps a lost episode would wander are spent on new paths instead).
     """
 
     name = "path"
@@ -353,6 +356,7 @@ class PathTask(Task):
         success_tolerance: float = 0.1,
         corridor: float = 0.5,
         frame: str = "head",
+        end_off_corridor: bool = False,
     ) -> None:
         super().__init__(energy_weight)
         self.frame = check_frame(frame)
@@ -368,6 +372,9 @@ class PathTask(Task):
         ):
             raise ValueError(f"corridor must be a positive number or inf, got {corridor!r}")
         self.corridor = float(corridor)
+        if not isinstance(end_off_corridor, bool | np.bool_):
+            raise ValueError(f"end_off_corridor must be True or False, got {end_off_corridor!r}")
+        self.end_off_corridor = bool(end_off_corridor)
         self.path_length = (lo, hi)
         self.lookahead = int(lookahead)
         self.obs_dim = 3 * self.lookahead
@@ -430,8 +437,8 @@ class PathTask(Task):
         return self.arrived() and self.in_corridor()
 
     def terminated(self, state: SnakeState) -> bool:
-        """On arrival, inside the corridor or not."""
-        return self.arrived()
+        """On arrival, inside the corridor or not; with ``end_off_corridor`` also on leaving it."""
+        return self.arrived() or (self.end_off_corridor and not self.in_corridor())
 
     def info(self, state: SnakeState) -> dict:
         """Lateral and largest lateral error (m), progress (0..1), corridor and success."""

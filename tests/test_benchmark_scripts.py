@@ -319,3 +319,27 @@ def test_the_goal_seeker_and_the_path_follower_steer_toward_their_targets():
         assert record["is_success"] and record["length"] < 200
     finally:
         env.close()
+
+
+def test_the_steering_show_runs_a_policy_and_its_yardstick_on_the_same_path(tmp_path):
+    import yaml
+    from PIL import Image
+    from tiny import tiny_config
+
+    from agents import cli
+    from benchmarks.gaits.steering_show import show
+
+    cfg = tiny_config(env_id="snake_env:SnakePath-v6", total_timesteps=128, eval_freq=0)
+    cfg["env_kwargs"]["frame"] = "body"
+    run, config = tmp_path / "run", tmp_path / "path.yaml"
+    config.write_text(yaml.safe_dump(cfg))
+    assert cli.main(["train", str(config), "--run-dir", str(run), "--no-progress"]) == 0
+    data = show("path", run, seed=10001, fig_dir=tmp_path / "fig")
+    assert data["yardstick_gain"] == 4.0  # benchmarks/results/path_steering.json's "best"
+    for name in ("steering_path.png", "steering_path.gif", "steering_path.json"):
+        assert (tmp_path / "fig" / name).stat().st_size > 0
+    steps = [e["steps"] for e in data["episodes"].values()]
+    assert all(0 < n <= 32 for n in steps)
+    gif = Image.open(tmp_path / "fig" / "steering_path.gif")
+    assert gif.n_frames == (max(steps) + 1 + 1) // 2  # every 2nd frame of the longer episode
+    assert gif.size[0] > 2 * 320  # the two panels side by side

@@ -116,6 +116,10 @@ def test_arriving_outside_the_corridor_ends_the_episode_without_success():
     assert info["path_progress"] >= 1.0 - 0.05 / 0.3
     assert info["max_lateral_error"] > 1e-4 * unit >= 0.0
     assert info["max_lateral_error"] >= info["lateral_error"]
+    # end_off_corridor: the same walk ends at the first step out of the corridor, short of the end
+    _, terminated, info, _ = _walk_short_path(corridor=1e-4, end_off_corridor=True)
+    assert terminated and not info["is_success"] and not info["in_corridor"]
+    assert info["path_progress"] < 0.5
     # the v4 and v5 ids keep the old rule: arriving is success (results made on them re-run)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # gymnasium: "the environment is out of date"
@@ -158,6 +162,7 @@ def test_body_frame_observation_sees_the_path_from_the_com_along_the_body_axis()
         ({"corridor": float("nan")}, "corridor"),
         ({"corridor": "wide"}, "corridor"),
         ({"frame": "world"}, "frame"),
+        ({"end_off_corridor": "yes"}, "end_off_corridor"),
     ],
 )
 def test_bad_path_arguments_are_clear_errors(kwargs, fragment):
