@@ -5,7 +5,9 @@ anything starts: an unknown key, a wrong type or an unknown algorithm raises
 :class:`~agents.errors.ConfigError` with a one-line message that names the key.
 
 Keys: ``env_id``, ``env_kwargs`` (passed to ``gym.make``, so ``max_episode_steps`` works there
-too), ``algo`` (one of :data:`ALGO_NAMES`), ``policy``, ``algo_kwargs`` (constructor arguments
+too), ``eval_env_kwargs`` (what the evaluation envs set differently: the periodic evaluation,
+``snake evaluate`` and a sweep's final one, e.g. a training-only termination off; same spaces),
+``algo`` (one of :data:`ALGO_NAMES`), ``policy``, ``algo_kwargs`` (constructor arguments
 of the algorithm, checked against its signature; ``policy_kwargs`` as plain YAML with
 ``activation_fn`` by name; ``"lin_<x>"`` for linear schedules; ``action_noise`` as
 ``{type, sigma}``), ``n_envs``, ``vec_env`` (``auto``, ``dummy`` or ``subproc``),
@@ -173,6 +175,7 @@ _BASELINE_FIELDS: dict[str, _Field] = {
 _FIELDS: dict[str, _Field] = {
     "env_id": _Field("a non-empty string", lambda v: isinstance(v, str) and bool(v.strip())),
     "env_kwargs": _Field("a mapping", lambda v: isinstance(v, Mapping), {}),
+    "eval_env_kwargs": _Field("a mapping", lambda v: isinstance(v, Mapping), {}),
     "algo": _Field("a string", lambda v: isinstance(v, str)),
     "policy": _Field("a string", lambda v: isinstance(v, str), "MlpPolicy"),
     "algo_kwargs": _Field("a mapping", lambda v: isinstance(v, Mapping), {}),
@@ -435,12 +438,13 @@ def validate_config(raw: Any, source: str = "config") -> dict[str, Any]:
             raise ConfigError(f"{source}: keys must be strings, got {key!r}")
     cfg = _check_mapping(source, "", raw, _FIELDS)
 
-    for key in cfg["env_kwargs"]:
-        if not isinstance(key, str):
-            raise ConfigError(f"{source}: env_kwargs keys must be strings, got {key!r}")
-    if not _is_plain(cfg["env_kwargs"]):
-        raise _bad(source, "env_kwargs", "a mapping of plain YAML values", cfg["env_kwargs"])
-    cfg["env_kwargs"] = dict(cfg["env_kwargs"])
+    for name in ("env_kwargs", "eval_env_kwargs"):
+        for key in cfg[name]:
+            if not isinstance(key, str):
+                raise ConfigError(f"{source}: {name} keys must be strings, got {key!r}")
+        if not _is_plain(cfg[name]):
+            raise _bad(source, name, "a mapping of plain YAML values", cfg[name])
+        cfg[name] = dict(cfg[name])
 
     if cfg["algo"].upper() not in ALGO_NAMES:
         raise ConfigError(

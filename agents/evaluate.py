@@ -50,7 +50,7 @@ def _env_attrs(env_id: str, env_kwargs: Mapping[str, Any], *names: str) -> tuple
 def eval_env_kwargs(
     cfg: Mapping[str, Any], n_segments: int | None, shape: str | None
 ) -> dict[str, Any]:
-    """The training env kwargs with ``--n-segments`` / ``--shape`` applied.
+    """The training env kwargs with ``eval_env_kwargs`` and ``--n-segments`` / ``--shape`` applied.
 
     For another snake length the env gets ``fixed_obs_segments`` equal to the trained number
     of segments, so the observation keeps the size the policy was trained on.
@@ -58,7 +58,7 @@ def eval_env_kwargs(
     Raises:
         LengthTransferError: The action space changes with the length (joint space).
     """
-    kwargs = dict(cfg["env_kwargs"])
+    kwargs = {**cfg["env_kwargs"], **(cfg.get("eval_env_kwargs") or {})}
     if shape is not None:
         kwargs["shape"] = shape
     if n_segments is not None:

@@ -77,7 +77,8 @@ def _make_eval_env(cfg: Mapping[str, Any], seed: int | None) -> Any:
         return None
     from stable_baselines3.common.vec_env import VecNormalize
 
-    env = make_vec_env(cfg["env_id"], cfg["env_kwargs"], 1, vec_env="dummy")
+    kwargs = {**cfg["env_kwargs"], **cfg.get("eval_env_kwargs", {})}
+    env = make_vec_env(cfg["env_id"], kwargs, 1, vec_env="dummy")
     if seed is not None:
         env.seed(first_eval_seed(seed))
     norm = vecnormalize_kwargs(cfg)

@@ -52,9 +52,11 @@ def test_shipped_config_validates(path):
     assert cfg["algo"] in ALGO_NAMES
     assert cfg["env_id"].startswith("snake_env:")
     assert set(cfg) == set(CONFIG_KEYS)
-    # Every top-level key is written explicitly in the shipped files (nothing hidden).
+    # Every top-level key is written explicitly in the shipped files (nothing hidden), but for
+    # eval_env_kwargs where a config evaluates on its training env (the default, {}).
     raw = yaml.safe_load(path.read_text())
-    assert set(raw) - {"baseline"} == set(CONFIG_KEYS) - {"baseline"}
+    optional = {"baseline"} | ({"eval_env_kwargs"} if not cfg["eval_env_kwargs"] else set())
+    assert set(raw) - optional == set(CONFIG_KEYS) - optional
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
@@ -346,3 +348,30 @@ def test_rl_zoo3_trains_with_the_shipped_file(tmp_path):
     assert model.num_timesteps >= 256
     # normalize: true in the file, so the zoo saved VecNormalize statistics next to the model.
     assert (models[0].parent / "SnakeForward-v6" / "vecnormalize.pkl").is_file()
+
+
+def test_eval_env_kwargs_set_what_the_evaluation_envs_do_differently():
+    """The periodic and final evaluations build the training env with these on top."""
+    from agents.evaluate import eval_env_kwargs
+    from agents.train import _make_eval_env
+
+    raw = {
+        **copy.deepcopy(DEFAULT_CONFIG),
+        "env_id": "snake_env:SnakePath-v6",
+        "env_kwargs": {"shape": "serpenoid", "n_segments": 4, "end_off_corridor": True},
+        "eval_env_kwargs": {"end_off_corridor": False},
+    }
+    cfg = validate_config(raw)
+    assert eval_env_kwargs(cfg, None, None) == {
+        "shape": "serpenoid",
+        "n_segments": 4,
+        "end_off_corridor": False,
+    }
+    env = _make_eval_env(cfg, seed=0)
+    try:
+        assert env.get_attr("task")[0].end_off_corridor is False
+    finally:
+        env.close()
+    assert validate_config(copy.deepcopy(DEFAULT_CONFIG))["eval_env_kwargs"] == {}
+    with pytest.raises(ConfigError, match="eval_env_kwargs"):
+        validate_config({**copy.deepcopy(DEFAULT_CONFIG), "eval_env_kwargs": [1, 2]})
