@@ -1,13 +1,25 @@
-# PPO on SnakePath-v6 (follow a seeded path: lines, arcs, S-bends) with the serpenoid gait family.
-# Evaluation reports success_rate, lateral error (mean, max) and completion time.
-# Started at the scripted forward gait (init_action) with make train's PPO settings and a lateral
-# weight of 0.25 per m (the task's default 1.0 made every run slow down or stand still): seeds 0
-# and 1 reached the end in 80 % and 100 % of episodes (README, "SnakePath").
+# PPO on SnakePath-v6 (follow a seeded path: lines, arcs, S-bends) with the serpenoid gait family
+# (issue 30). Evaluation reports the corridor success rate, the lateral error (mean, max) and the
+# time to the end of the path.
+# - frame: body -- the path points are observed from the COM in the body-axis frame, which does
+#   not swing with the gait (the head frame swings 40 deg with the make-train gait's phase).
+# - end_off_corridor: true in training only (eval_env_kwargs turns it off): an episode whose COM
+#   left the corridor cannot succeed any more, so it ends instead of wandering for 400 steps.
+#   Without it the first v6 pilot (head-frame weights 1/1) learned to stand still by 65k steps:
+#   a lost episode's lateral penalty grows with the distance, standing still costs nothing.
+# - progress_weight 5, lateral_weight 5 (per m/s, per m): the progress over a whole path pays
+#   about 5 x its length / dt, a lateral error of 5 cm costs 0.25 per step.
+# Starts at the scripted forward gait (init_action) with make train's PPO settings.
 env_id: snake_env:SnakePath-v6
 env_kwargs:
   shape: serpenoid
   n_segments: 8
-  lateral_weight: 0.25   # reward per m of lateral error (task default 1.0)
+  frame: body
+  lateral_weight: 5.0
+  progress_weight: 5.0
+  end_off_corridor: true
+eval_env_kwargs:
+  end_off_corridor: false   # scored on whole episodes, as the yardstick is
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:
@@ -25,11 +37,11 @@ algo_kwargs:
     log_std_init: -1.6
 n_envs: 2
 vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
-total_timesteps: 49152
+total_timesteps: 98304
 seed: 0
-eval_freq: 16384
+eval_freq: 32768
 eval_episodes: 5
-checkpoint_freq: 16384
+checkpoint_freq: 32768
 normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
 device: cpu
 torch_threads: 1

@@ -199,6 +199,8 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | pole `radius`/`height` (m)                         |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
+    |                      |               | `frame`; path: `corridor`, `lateral_weight`,        |
+    |                      |               | `frame`, `end_off_corridor` (`snake_env.tasks`)    |
 
     ## Physics
     Ground friction (``friction="coulomb"``, default) is anisotropic Coulomb friction in each

@@ -23,6 +23,7 @@ SWEEP_FILES = {
     "families_tuned": ROOT / "configs" / "sweeps" / "families_tuned.yaml",
     "goal": ROOT / "configs" / "sweeps" / "goal.yaml",
     "path": ROOT / "configs" / "sweeps" / "path.yaml",
+    "path_v6": ROOT / "configs" / "sweeps" / "path_v6.yaml",
     "terrain": ROOT / "configs" / "sweeps" / "terrain.yaml",
     "terrain_slope": ROOT / "configs" / "sweeps" / "terrain_slope.yaml",
     "terrain_tuned": ROOT / "configs" / "sweeps" / "terrain_tuned.yaml",

@@ -191,7 +191,11 @@ def setup_line(sweep: SweepResult) -> str:
         f"Sweep `{sweep.name}` (`configs/sweeps/{sweep.name}.yaml`): {bases}, "
         f"grid {', '.join(f'`{k}`' for k in s.get('grid') or {})}, overrides {over or 'none'}; "
         f"each finished policy evaluated on {s.get('episodes')} deterministic episodes from "
-        "reset seed 10000 + training seed."
+        + (
+            f"reset seed {s['eval_seed']} (every seed on the same episodes)."
+            if s.get("eval_seed") is not None
+            else "reset seed 10000 + training seed."
+        )
     )
 
 

@@ -26,7 +26,7 @@ def _made(meta: Mapping[str, Any]) -> str:
     return f"`{meta.get('env_id', 'n/a')}`, {str(meta.get('date', 'n/a'))[:10]}, commit {commit}"
 
 
-def _path(sweep: SweepResult | None) -> list[str]:
+def _path(sweep: SweepResult | None, v6: SweepResult | None = None) -> list[str]:
     out = ["### SnakePath", ""]
     steering = read_json(RESULTS / "path_steering.json")
     if steering is not None:
@@ -50,11 +50,22 @@ def _path(sweep: SweepResult | None) -> list[str]:
                 f"| {fmt(r['lateral_error_max'])} | {fmt(r['completion_time'], 2)} |"
             )
         out.append("")
+    best = (steering or {}).get("gains", {}).get(str((steering or {}).get("best")))
+    if v6 is None:
+        out += ["The v6 path sweep (`configs/sweeps/path_v6.yaml`) has not been collected yet.", ""]
+    else:
+        out += _path_learned(v6, "Learned on v6")
+        if best is not None:
+            out += [*_against(v6, best, steering["best"]), ""]
     if sweep is None:
-        return [*out, "The path sweep (`configs/sweeps/path.yaml`) has not been collected yet.", ""]
+        return [*out, "The v4 path sweep (`configs/sweeps/path.yaml`) has not been collected.", ""]
+    return [*out, *_path_learned(sweep, "History, learned on v4 (success: arrival)")]
+
+
+def _path_learned(sweep: SweepResult, label: str) -> list[str]:
     done = sorted(sweep.done(), key=lambda t: t.seed)
-    out += [
-        f"Learned: {setup_line(sweep)} {len(done)} of {len(sweep.trials)} trials finished. "
+    out = [
+        f"{label}: {setup_line(sweep)} {len(done)} of {len(sweep.trials)} trials finished. "
         "Lateral error and its maximum: means over the episodes; time to the end: the mean over "
         "the successful episodes:",
         "",
@@ -71,6 +82,29 @@ def _path(sweep: SweepResult | None) -> list[str]:
             f"| {fmt(m.get('completion_time'), 2)} | {fmt(r.get('power'))} |"
         )
     out.append("")
+    return out
+
+
+def _against(sweep: SweepResult, yardstick: Mapping[str, Any], gain: Any) -> list[str]:
+    """Issue 30's bars for each v6 trial against the tuned yardstick on the same seeds."""
+    lat, time = yardstick["lateral_error"], yardstick["completion_time"]
+    out = [
+        f"Against the tuned yardstick (gain {gain}: success {fmt(yardstick['success_rate'], 2)}, "
+        f"lateral error {fmt(lat)} m, {fmt(time, 2)} s) on the same seeds, issue 30's bars: "
+        f"corridor success >= 0.95, lateral error <= {fmt(lat)} m, time <= 1.1x = "
+        f"{fmt(1.1 * time, 2)} s:",
+        "",
+    ]
+    for t in sorted(sweep.done(), key=lambda t: t.seed):
+        r, m = t.result, t.result.get("metrics") or {}
+        checks = {
+            "success": (r.get("success_rate") or 0.0) >= 0.95,
+            "lateral error": (m.get("lateral_error") or float("inf")) <= lat,
+            "time": (m.get("completion_time") or float("inf")) <= 1.1 * time,
+        }
+        missed = [k for k, ok in checks.items() if not ok]
+        verdict = "meets all three" if not missed else f"misses {', '.join(missed)}"
+        out.append(f"- {t.name}: {verdict}.")
     return out
 
 
@@ -243,14 +277,17 @@ def _pole() -> list[str]:
 
 
 def section(
-    path: SweepResult | None = None, terrain: list[SweepResult | None] | None = None
+    path: SweepResult | None = None,
+    terrain: list[SweepResult | None] | None = None,
+    path_v6: SweepResult | None = None,
 ) -> list[str]:
-    """Section 8 of the report (``path``: the collected path sweep; ``terrain``: the collected
-    sweeps of :data:`TERRAIN_SWEEPS`, ``None`` for one not collected)."""
+    """Section 8 of the report (``path``: the collected v4 path sweep, ``path_v6`` issue 30's;
+    ``terrain``: the collected sweeps of :data:`TERRAIN_SWEEPS`, ``None`` for one not
+    collected)."""
     return [
-        "## 8. Other tasks and terrain (issue 13)",
+        "## 8. Other tasks and terrain (issues 13, 30)",
         "",
-        *_path(path),
+        *_path(path, path_v6),
         *_terrain(),
         *_terrain_learned(terrain or []),
         *_pole(),

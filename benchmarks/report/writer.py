@@ -85,7 +85,9 @@ def build(source: Path = SWEEP_RESULTS, fig_dir: Path = FIGURES) -> str:
         *transfer.section(fam, fig_dir),
         *goal.section(gol),
         *discussion.section(scr, fam, gol),
-        *tasks.section(loaded["path"], [loaded[name] for name in tasks.TERRAIN_SWEEPS]),
+        *tasks.section(
+            loaded["path"], [loaded[name] for name in tasks.TERRAIN_SWEEPS], loaded["path_v6"]
+        ),
         *runs.section(sweeps),
     ]
     return "\n".join(lines)
