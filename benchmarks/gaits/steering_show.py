@@ -153,18 +153,21 @@ def show(task: str, run_dir: Path, seed: int = SEED, fig_dir: Path = FIGURES) ->
     frames = [side_by_side([p[min(i, len(p) - 1)] for p in panels]) for i in range(0, n, 2)]
     gif = fig_dir / f"steering_{task}.gif"
     write_video(frames, gif, 10.0 / 2)
+    # the episode's last info: success, and the errors where it ended (the path's largest)
     keys = ("is_success", "lateral_error", "max_lateral_error", "distance_to_goal")
     data = {
         "meta": run_meta(env_id=cfg["env_id"], seeds=[seed]),
         "task": task,
-        "run": str(run_dir),
+        "run": str(run_dir.resolve().relative_to(ROOT))
+        if run_dir.resolve().is_relative_to(ROOT)
+        else str(run_dir),
         "yardstick_gain": gain,
         "figure": png.name,
         "gif": gif.name,
         "episodes": {
             label: {
                 "steps": len(r["params"]),
-                **{k: r["final"][k] for k in keys if k in r["final"]},
+                **{f"{k}_at_end": r["final"][k] for k in keys if k in r["final"]},
             }
             for label, r in runs.items()
         },
