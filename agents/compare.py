@@ -30,7 +30,7 @@ from agents.errors import SnakeCLIError
 from agents.evaluate import load_model, make_policy
 from agents.formatting import write_json
 from agents.run import RunDir
-from agents.video import check_video_path, side_by_side, titled, write_video
+from agents.video import check_video_path, side_by_side_movie, titled, write_video
 
 
 @dataclass
@@ -170,8 +170,7 @@ def compare(
         )
     if stride < 1:
         raise SnakeCLIError(f"--stride must be >= 1, got {stride}")
-    n = max(len(p) for p in panels)
-    frames = [side_by_side([p[min(i, len(p) - 1)] for p in panels]) for i in range(0, n, stride)]
+    frames = side_by_side_movie(panels, stride)
     n = len(frames)
     writer = write_video(frames, video, fps or (rate or 10.0) / stride)
     if still is not None:

@@ -586,6 +586,11 @@ def apply_settings(cfg: Mapping[str, Any], settings: list[str] | tuple[str, ...]
     return validate_config(out, source="--set")
 
 
+def evaluation_env_kwargs(cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """The kwargs of a config's evaluation envs: ``env_kwargs`` with ``eval_env_kwargs`` on top."""
+    return {**cfg["env_kwargs"], **(cfg.get("eval_env_kwargs") or {})}
+
+
 def dump_config(cfg: Mapping[str, Any]) -> str:
     """Return the config as YAML text (keys in schema order)."""
     return yaml.safe_dump(_plain(dict(cfg)), sort_keys=False, default_flow_style=False)

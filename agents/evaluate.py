@@ -22,7 +22,7 @@ import gymnasium as gym
 import numpy as np
 
 from agents.arguments import frame_size, nonnegative_int, positive_int
-from agents.config import algo_class
+from agents.config import algo_class, evaluation_env_kwargs
 from agents.envs import make_env
 from agents.episodes import Policy, run_episodes, summarize
 from agents.errors import LengthTransferError, SnakeCLIError
@@ -58,7 +58,7 @@ def eval_env_kwargs(
     Raises:
         LengthTransferError: The action space changes with the length (joint space).
     """
-    kwargs = {**cfg["env_kwargs"], **(cfg.get("eval_env_kwargs") or {})}
+    kwargs = evaluation_env_kwargs(cfg)
     if shape is not None:
         kwargs["shape"] = shape
     if n_segments is not None:

@@ -35,6 +35,7 @@ from agents.config import (
     algo_class,
     build_algo_kwargs,
     dump_config,
+    evaluation_env_kwargs,
     resolve_init_action,
     validate_config,
     vecnormalize_kwargs,
@@ -77,8 +78,7 @@ def _make_eval_env(cfg: Mapping[str, Any], seed: int | None) -> Any:
         return None
     from stable_baselines3.common.vec_env import VecNormalize
 
-    kwargs = {**cfg["env_kwargs"], **cfg.get("eval_env_kwargs", {})}
-    env = make_vec_env(cfg["env_id"], kwargs, 1, vec_env="dummy")
+    env = make_vec_env(cfg["env_id"], evaluation_env_kwargs(cfg), 1, vec_env="dummy")
     if seed is not None:
         env.seed(first_eval_seed(seed))
     norm = vecnormalize_kwargs(cfg)

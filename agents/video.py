@@ -69,6 +69,17 @@ def side_by_side(panels: Sequence[np.ndarray], gap: int = 4) -> np.ndarray:
     return np.hstack(row)
 
 
+def side_by_side_movie(
+    episodes: Sequence[Sequence[np.ndarray]], stride: int = 1
+) -> list[np.ndarray]:
+    """The episodes' frames as one row per time step (every ``stride``-th), each episode a panel.
+
+    A shorter episode holds its last frame until the longest one ends.
+    """
+    n = max(len(p) for p in episodes)
+    return [side_by_side([p[min(i, len(p) - 1)] for p in episodes]) for i in range(0, n, stride)]
+
+
 def write_video(frames: Sequence[np.ndarray], path: Path, fps: float) -> str:
     """Write frames as ``.gif`` (Pillow) or ``.mp4`` (imageio with imageio-ffmpeg).
 

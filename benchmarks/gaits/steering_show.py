@@ -30,10 +30,11 @@ from agents.envs import make_env
 from agents.evaluate import load_model, make_policy
 from agents.formatting import write_json
 from agents.run import RunDir
-from agents.video import side_by_side, titled, write_video
+from agents.video import side_by_side_movie, titled, write_video
 from benchmarks.common import RESULTS, forward_gait, run_meta
 from benchmarks.gaits.goal_seeking import seeking_policy
 from benchmarks.gaits.path_steering import FIRST_SEED, steering_policy
+from snake_env.metrics import rollout
 
 ROOT = Path(__file__).resolve().parents[2]
 FIGURES = ROOT / "docs" / "figures"
@@ -46,24 +47,23 @@ YARDSTICKS = {
 SIZE = (320, 240)
 
 
-def trace(env: Any, policy: Any, seed: int, frames: bool = True) -> dict[str, Any]:
-    """One episode: COM track, physical shape parameters per step, frames, the final info."""
+def trace(env: Any, policy: Any, seed: int) -> dict[str, Any]:
+    """One episode (:func:`snake_env.metrics.rollout`): COM track, physical shape parameters per
+    step, frames, the final info."""
     base = env.unwrapped
-    obs, _ = env.reset(seed=seed)
     family = base.controller.family
-    com, params, shots = [base._state.com[:2].copy()], [], []
-    if frames:
-        shots.append(env.render())
-    info: dict[str, Any] = {}
-    done = False
-    while not done:
+    com, params, shots = [], [], []
+
+    def acting(obs: np.ndarray) -> np.ndarray:
         action = np.asarray(policy(obs), dtype=np.float64)
         params.append(family.from_normalized(np.clip(action, -1.0, 1.0)))
-        obs, _, term, trunc, info = env.step(action.astype(np.float32))
+        return action.astype(np.float32)
+
+    def seen(*_: Any) -> None:
         com.append(base._state.com[:2].copy())
-        if frames:
-            shots.append(env.render())
-        done = term or trunc
+        shots.append(env.render())
+
+    record = rollout(env, acting, seed, on_reset=seen, on_step=seen)
     task = base.task
     target = (
         task.path.point_at(np.linspace(0.0, task.path.length, 200))
@@ -77,7 +77,7 @@ def trace(env: Any, policy: Any, seed: int, frames: bool = True) -> dict[str, An
         "frames": shots,
         "target": target,
         "radius": getattr(task, "success_radius", None),
-        "final": info,
+        "final": record["final_info"],
         "dt": 1.0 / base.control_hz,
     }
 
@@ -149,8 +149,7 @@ def show(task: str, run_dir: Path, seed: int = SEED, fig_dir: Path = FIGURES) ->
         [titled(f, title) for f in r["frames"]]
         for r, title in zip(runs.values(), titles, strict=True)
     ]
-    n = max(len(p) for p in panels)
-    frames = [side_by_side([p[min(i, len(p) - 1)] for p in panels]) for i in range(0, n, 2)]
+    frames = side_by_side_movie(panels, stride=2)
     gif = fig_dir / f"steering_{task}.gif"
     write_video(frames, gif, 10.0 / 2)
     # the episode's last info: success, and the errors where it ended (the path's largest)
