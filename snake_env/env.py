@@ -219,7 +219,8 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | (isotropic skin-on-pole coefficient; 0: ground's)  |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
-    |                      |               | `frame`; path: `corridor`, `lateral_weight`,        |
+    |                      |               | `frame`, `goal_bearing`; path: `corridor`,          |
+    |                      |               | `lateral_weight`,                                   |
     |                      |               | `frame`, `end_off_corridor` (`snake_env.tasks`)    |
 
     ## Physics

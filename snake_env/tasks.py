@@ -226,6 +226,10 @@ class GoalTask(Task):
         frame: the observation's frame: ``"head"`` (the goal from the head tip in the head
             frame, which swings with the gait) or ``"body"`` (from the centre of mass in the
             body-axis frame, :func:`body_frame`).
+        goal_bearing: half-width (rad, in (0, pi]) of the goals' bearing range about the body
+            axis at reset: ``pi / 2`` puts every goal ahead of the head, a curriculum's first
+            stage (``configs/goal_ppo_ahead.yaml``). ``None`` (default, v6): any bearing, drawn
+            in the world frame as before, so the default's goals are v6's to the bit.
     """
 
     name = "goal"
@@ -241,9 +245,13 @@ class GoalTask(Task):
         progress_weight: float = 1.0,
         success_bonus: float = 10.0,
         frame: str = "head",
+        goal_bearing: float | None = None,
     ) -> None:
         super().__init__(energy_weight)
         self.frame = check_frame(frame)
+        if goal_bearing is not None and not 0.0 < goal_bearing <= np.pi:
+            raise ValueError(f"goal_bearing must be in (0, pi] rad or None, got {goal_bearing!r}")
+        self.goal_bearing = None if goal_bearing is None else float(goal_bearing)
         lo, hi = positive_range("goal_distance", goal_distance)
         if not success_radius > 0:
             raise ValueError("success_radius must be positive")
@@ -262,7 +270,11 @@ class GoalTask(Task):
         """Place the goal at a seeded distance and bearing from the head."""
         super().reset(np_random, state)
         d = np_random.uniform(*self.goal_distance)
-        bearing = np_random.uniform(-np.pi, np.pi)
+        if self.goal_bearing is None:
+            bearing = np_random.uniform(-np.pi, np.pi)
+        else:
+            axis = float(np.arctan2(self.heading[1], self.heading[0]))
+            bearing = axis + np_random.uniform(-self.goal_bearing, self.goal_bearing)
         self.goal = np.array(
             [state.head[0] + d * np.cos(bearing), state.head[1] + d * np.sin(bearing), 0.0]
         )

@@ -337,6 +337,23 @@ def test_goal_in_the_body_frame_is_seen_from_the_com_along_the_body_axis():
         make("snake_env:SnakeGoal-v6", frame="world")
 
 
+def test_goal_bearing_keeps_every_goal_within_its_angle_of_the_body_axis():
+    def bearings(env):
+        out = []
+        for seed in range(12):
+            env.reset(seed=seed)
+            state, goal = env.unwrapped._state, env.unwrapped.task.goal
+            axis, to = (state.head - state.com)[:2], (goal - state.head)[:2]
+            assert 0.5 <= np.linalg.norm(to) <= 1.0
+            out.append(np.arctan2(axis[0] * to[1] - axis[1] * to[0], axis @ to))
+        return np.abs(out)
+
+    assert bearings(make("snake_env:SnakeGoal-v6")).max() > np.pi / 2  # default: any bearing
+    assert bearings(make("snake_env:SnakeGoal-v6", goal_bearing=np.pi / 4)).max() <= np.pi / 4
+    with pytest.raises(ValueError, match=r"goal_bearing must be in \(0, pi\]"):
+        make("snake_env:SnakeGoal-v6", goal_bearing=0.0)
+
+
 def test_goal_task_terminates_on_success():
     env = make("snake_env:SnakeGoal-v6")
     obs, info = env.reset(seed=4)
