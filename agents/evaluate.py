@@ -27,7 +27,7 @@ from agents.envs import make_env
 from agents.episodes import Policy, run_episodes, summarize
 from agents.errors import LengthTransferError, SnakeCLIError
 from agents.formatting import format_table, write_json
-from agents.run import RunDir
+from agents.run import Checkpoint, RunDir
 from agents.seeds import first_eval_seed
 from agents.video import check_video_path, write_video
 
@@ -99,24 +99,49 @@ def _check_spaces(env: gym.Env, model: Any, env_kwargs: Mapping[str, Any]) -> No
             )
 
 
-def load_model(run: RunDir, cfg: Mapping[str, Any]) -> Any:
-    """Load the run's final ``model.zip`` on the CPU (a pickle: load only your own runs)."""
-    if not run.model.is_file():
-        raise SnakeCLIError(f"{run.root}: no model.zip (has training finished or been stopped?)")
-    return algo_class(cfg["algo"]).load(str(run.model), device="cpu")
+def saved_model(run: RunDir, checkpoint: int | None = None) -> Checkpoint:
+    """The run's final model, or its checkpoint at ``checkpoint`` timesteps.
+
+    Raises:
+        SnakeCLIError: the model is not there (a checkpoint's message lists the saved ones).
+    """
+    if checkpoint is None:
+        if not run.model.is_file():
+            raise SnakeCLIError(
+                f"{run.root}: no model.zip (has training finished or been stopped?)"
+            )
+        return Checkpoint(0, run.model, run.vecnormalize, None)
+    ckpt = run.checkpoint_paths(checkpoint)
+    if not ckpt.model.is_file():
+        saved = [c.num_timesteps for c in run.saved_models() if c.model != run.model]
+        raise SnakeCLIError(
+            f"{run.root}: no checkpoint at {checkpoint} timesteps (saved: {saved or 'none'})"
+        )
+    return ckpt
 
 
-def make_policy(run: RunDir, model: Any, env: gym.Env) -> Policy:
+def load_model(run: RunDir, cfg: Mapping[str, Any], checkpoint: int | None = None) -> Any:
+    """Load the run's final ``model.zip``, or a checkpoint, on the CPU.
+
+    A pickle: load only your own runs.
+    """
+    path = saved_model(run, checkpoint).model
+    return algo_class(cfg["algo"]).load(str(path), device="cpu")
+
+
+def make_policy(run: RunDir, model: Any, env: gym.Env, checkpoint: int | None = None) -> Policy:
     """Deterministic policy on raw observations of ``env``.
 
-    If the run has ``vecnormalize.pkl``, observations are normalized with those statistics,
-    loaded with ``training=False`` and ``norm_reward=False`` so evaluation never changes them.
+    If the run has ``vecnormalize.pkl`` (the checkpoint's own statistics with
+    ``checkpoint``), observations are normalized with those statistics, loaded with
+    ``training=False`` and ``norm_reward=False`` so evaluation never changes them.
     """
     vec_normalize = None
-    if run.vecnormalize.is_file():
+    stats = saved_model(run, checkpoint).vecnormalize
+    if stats is not None and stats.is_file():
         from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-        vec_normalize = VecNormalize.load(str(run.vecnormalize), DummyVecEnv([lambda: env]))
+        vec_normalize = VecNormalize.load(str(stats), DummyVecEnv([lambda: env]))
         vec_normalize.training = False
         vec_normalize.norm_reward = False
 
@@ -141,8 +166,9 @@ def evaluate_run(
     fps: float | None = None,
     size: tuple[int, int] | None = None,
     stride: int = 1,
+    checkpoint: int | None = None,
 ) -> dict[str, Any]:
-    """Evaluate a run's final model on deterministic episodes.
+    """Evaluate a run's final model (or a checkpoint) on deterministic episodes.
 
     The run's ``model.zip`` and ``vecnormalize.pkl`` are pickles, which run code as they load:
     evaluate only run folders you made or trust.
@@ -158,6 +184,8 @@ def evaluate_run(
         fps: The video's frames per second (default: real time, the env's control rate).
         size: The video's frame size ``(width, height)`` in pixels (default: the env's).
         stride: Keep every ``stride``-th frame of the video (the default fps stays real time).
+        checkpoint: Evaluate the checkpoint saved at this many timesteps (with its own
+            VecNormalize statistics) instead of the final model.
 
     Returns:
         The evaluation result (see :func:`summarize`) plus run information.
@@ -171,7 +199,7 @@ def evaluate_run(
     run = RunDir(run_dir).require()
     cfg = run.load_config()
     kwargs = eval_env_kwargs(cfg, n_segments, shape)
-    model = load_model(run, cfg)
+    model = load_model(run, cfg, checkpoint)
     if video is not None:
         kwargs_env = {**kwargs, "render_mode": "rgb_array"}
         if camera is not None:
@@ -183,7 +211,7 @@ def evaluate_run(
     env = make_env(cfg["env_id"], kwargs_env)
     try:
         _check_spaces(env, model, kwargs)
-        policy = make_policy(run, model, env)
+        policy = make_policy(run, model, env, checkpoint)
         first_seed = seed if seed is not None else first_eval_seed(cfg["seed"])
         t0 = time.monotonic()
         records, frames = run_episodes(env, policy, episodes, first_seed, video is not None)
@@ -191,7 +219,7 @@ def evaluate_run(
         result = summarize(records, cfg["env_id"], kwargs)
         result.update(
             {
-                "policy": f"{cfg['algo']} {run.model}",
+                "policy": f"{cfg['algo']} {saved_model(run, checkpoint).model}",
                 "run_dir": str(run.root),
                 "algo": cfg["algo"],
                 "model_num_timesteps": int(model.num_timesteps),
@@ -269,6 +297,12 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         type=nonnegative_int,
         help="seed of the first episode (default: config seed + 10000)",
     )
+    parser.add_argument(
+        "--checkpoint",
+        type=nonnegative_int,
+        metavar="STEPS",
+        help="evaluate the checkpoint saved at STEPS timesteps (checkpoints/) instead of model.zip",
+    )
     parser.set_defaults(run=run_command)
     return parser
 
@@ -286,6 +320,7 @@ def run_command(args: argparse.Namespace, command: Sequence[str]) -> int:
         fps=args.fps,
         size=args.size,
         stride=args.stride,
+        checkpoint=args.checkpoint,
     )
     title = (
         f"{result['algo']} policy of {args.run_dir} on {result['env_id']} "

@@ -340,6 +340,24 @@ def test_evaluate_writes_json_with_the_schema(trained_run, tmp_path, capsys):
     assert json.loads(again.read_text())["returns"] == data["returns"]
 
 
+def test_evaluate_a_checkpoint_loads_its_own_model_and_statistics(trained_run, tmp_path, capsys):
+    run = RunDir(trained_run)
+    ckpt = run.checkpoint_paths(128)
+    assert ckpt.model.is_file() and ckpt.vecnormalize.is_file()
+    out = tmp_path / "ckpt.json"
+    args = ("--episodes", "1", "--seed", "3", "--json", out)
+    assert run_cli("evaluate", trained_run, "--checkpoint", "128", *args) == 0
+    data = json.loads(out.read_text())
+    assert data["model_num_timesteps"] == 128 and data["policy"].endswith(ckpt.model.name)
+    from agents.evaluate import evaluate_run
+
+    final = evaluate_run(trained_run, episodes=1, seed=3)
+    assert final["model_num_timesteps"] == 256 and final["policy"].endswith("model.zip")
+    capsys.readouterr()
+    code = run_cli("evaluate", trained_run, "--checkpoint", "100")
+    assert_one_line_error(capsys, code, "evaluate", "no checkpoint at 100 timesteps (saved: [128")
+
+
 def test_evaluate_matches_sb3_with_vecnormalize_in_eval_mode(trained_run, tmp_path):
     from stable_baselines3.common.evaluation import evaluate_policy
     from stable_baselines3.common.monitor import Monitor
