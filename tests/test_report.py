@@ -284,3 +284,38 @@ def test_the_per_seed_table_says_how_far_a_rerun_reproduced_it(committed):
     assert f"differ by up to {fmt(0.25)} BL/s ({b.name})" in text
     (plain,) = _reproduced(fam, None)
     assert "Re-run" not in plain and "last digit" not in plain
+
+
+def test_the_slope_section_sets_each_learned_climb_beside_the_scripted_one(tmp_path, monkeypatch):
+    from benchmarks.report import tasks
+    from benchmarks.report.data import SweepResult, TrialResult
+
+    def row(v, episodes):
+        return {"uphill_velocity": v, "uphill_body_lengths_per_s": v, "per_episode": episodes}
+
+    fixed = {
+        "backward_friction_0.3": row(0.06, [0.05]),
+        "backward_friction_none": row(-0.1, [-0.2]),
+    }
+    meta = {"env_id": "snake_env:SnakeSlope-v6", "seeds": [10000, 10001], "commit": "abc"}
+    gains = {"0.0": row(-0.02, [-0.03, -0.01]), "3.0": row(0.04, [0.03, 0.05])}
+    serpenoid = {"meta": meta, "gains": gains, "best": "3.0", "fixed_heading": fixed}
+    (tmp_path / "slope_climb.json").write_text(json.dumps({"families": {"serpenoid": serpenoid}}))
+    monkeypatch.setattr(tasks, "RESULTS", tmp_path)
+    lines = tasks._slope(None)
+    scripted = next(x for x in lines if x.startswith("| ") and "(-0.030)" in x)
+    assert scripted.endswith(
+        "| -0.020 (-0.030) | +0.040 (+0.030) | +0.060 (+0.050) | -0.100 (-0.200) |"
+    )
+    assert "2 seeds from 10000" in "\n".join(lines) and "has not been collected" in lines[-2]
+    per_episode = [{"metrics": {"forward_velocity": v}} for v in (0.05, 0.07)]
+    result = {"forward_velocity": 0.06, "body_lengths_per_s": 0.059, "power": 6.0}
+    trial = TrialResult({"trial": "000_seed=0", "status": "completed"}, None,
+                        eval={**result, "per_episode": per_episode})  # fmt: skip
+    sweep = {"base": "configs/slope_ppo_serpenoid.yaml", "grid": {"seed": [0]}, "episodes": 2}
+    sweep["eval_seed"] = 10000
+    lines = tasks._slope(SweepResult("slope_v6_serpenoid", sweep, {}, [trial]))
+    assert "| 000_seed=0 | +0.060 (+0.050) | 0.059 | 1.50\u00d7 | 6.000 |" in lines
+    sweep["episodes"] = 5  # other episodes than the scripted climb's: no ratio
+    lines = tasks._slope(SweepResult("slope_v6_serpenoid", sweep, {}, [trial]))
+    assert "| 000_seed=0 | +0.060 (+0.050) | 0.059 | n/a | 6.000 |" in lines

@@ -292,21 +292,101 @@ def _pole() -> list[str]:
     return out
 
 
+def _slope(sweep: SweepResult | None = None) -> list[str]:
+    """SnakeSlope (issue 31 item 5): the scripted climbs per family, then the learned policies."""
+    out = ["### SnakeSlope", ""]
+    data = read_json(RESULTS / "slope_climb.json")
+    if data is None or not data.get("families"):
+        return [*out, "`benchmarks/results/slope_climb.json` is not there "
+                "(`python -m benchmarks.gaits.slope_climb`).", ""]  # fmt: skip
+    families = data["families"]
+
+    def made(fam: str, rows: Mapping[str, Any]) -> str:
+        seeds = rows["meta"].get("seeds") or []
+        first = seeds[0] if seeds else "n/a"
+        return f"{LABEL.get(fam, fam)}: {len(seeds)} seeds from {first}, {_made(rows['meta'])}"
+
+    runs = [made(fam, rows) for fam, rows in families.items()]
+    gains = list(next(iter(families.values()))["gains"])
+    out += [
+        "Scripted (`benchmarks/gaits/slope_climb.py`, `benchmarks/results/slope_climb.json`; "
+        f"{'; '.join(runs)}): each family's gait (its training config's `init_action`) with its "
+        "`turn` set by the proportional law on the bearing from the body axis to uphill (gain "
+        "0: the constant gait), from the seeded start headings, 20 s each; then started head "
+        "uphill (heading 0), with the id's `backward_friction` 0.3 and with none. Uphill "
+        "velocity of the COM, m/s (worst episode):",
+        "",
+        "| family | " + " | ".join(f"gain {g}" for g in gains)
+        + " | heading 0 | heading 0, no backward friction |",
+        "|---|" + "---:|" * (len(gains) + 2),
+    ]  # fmt: skip
+
+    def cell(r: Mapping[str, Any] | None) -> str:
+        if r is None:
+            return "n/a"
+        return f"{r['uphill_velocity']:+.3f} ({min(r['per_episode']):+.3f})"
+
+    for fam, rows in families.items():
+        fixed = rows["fixed_heading"]
+        cells = [cell(rows["gains"].get(g)) for g in gains]
+        cells += [cell(fixed["backward_friction_0.3"]), cell(fixed["backward_friction_none"])]
+        out.append(f"| {LABEL.get(fam, fam)} | " + " | ".join(cells) + " |")
+    out.append("")
+    if sweep is None:
+        return [*out, f"The learned sweep (`configs/sweeps/{SLOPE_SWEEP}.yaml`) has not been "
+                "collected.", ""]  # fmt: skip
+    family = "serpenoid"
+    scripted = families.get(family)
+    best = scripted["gains"][scripted["best"]] if scripted else None
+    seeds = (scripted or {}).get("meta", {}).get("seeds") or []
+    same_seeds = bool(seeds) and (sweep.sweep.get("eval_seed"), sweep.sweep.get("episodes")) == (
+        seeds[0],
+        len(seeds),
+    )
+    out += [
+        f"Learned: {setup_line(sweep)} {len(sweep.done())} of {len(sweep.trials)} trials "
+        "finished. Uphill velocity, m/s (worst episode), and body lengths/s, against the "
+        f"scripted {family} at its tuned gain ({scripted['best'] if scripted else 'n/a'}) "
+        + ("on the same episodes:" if same_seeds else "(on other episodes: no ratio):"),
+        "",
+        "| trial | uphill (worst) | BL/s | / scripted | power (W) |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for t in sorted(sweep.done(), key=lambda t: t.name):
+        r = t.result
+        ratio = (
+            f"{r['forward_velocity'] / best['uphill_velocity']:.2f}\u00d7"
+            if same_seeds and best and best["uphill_velocity"] > 0
+            else "n/a"
+        )
+        out.append(
+            f"| {t.name} | {r['forward_velocity']:+.3f} ({min(episode_velocities(r)):+.3f}) "
+            f"| {fmt(r['body_lengths_per_s'])} | {ratio} | {fmt(r['power'])} |"
+        )
+    return [*out, ""]
+
+
+#: The learned slope sweep of :func:`_slope`.
+SLOPE_SWEEP = "slope_v6_serpenoid"
+
+
 def section(
     path: SweepResult | None = None,
     terrain: list[SweepResult | None] | None = None,
     path_v6: SweepResult | None = None,
     path_v6_tracking: SweepResult | None = None,
+    slope: SweepResult | None = None,
 ) -> list[str]:
     """Section 8 of the report (``path``: the collected v4 path sweep, ``path_v6`` issue 30's,
-    ``path_v6_tracking`` its second stage;
+    ``path_v6_tracking`` its second stage, ``slope`` issue 31's learned climb;
     ``terrain``: the collected sweeps of :data:`TERRAIN_SWEEPS`, ``None`` for one not
     collected)."""
     return [
-        "## 8. Other tasks and terrain (issues 13, 30)",
+        "## 8. Other tasks and terrain (issues 13, 30, 31)",
         "",
         *_path(path, path_v6, path_v6_tracking),
         *_terrain(),
         *_terrain_learned(terrain or []),
+        *_slope(slope),
         *_pole(),
     ]

@@ -90,6 +90,7 @@ def build(source: Path = SWEEP_RESULTS, fig_dir: Path = FIGURES) -> str:
             [loaded[name] for name in tasks.TERRAIN_SWEEPS],
             loaded["path_v6"],
             loaded["path_v6_tracking"],
+            loaded[tasks.SLOPE_SWEEP],
         ),
         *runs.section(sweeps),
     ]
