@@ -1,15 +1,17 @@
-"""A scripted climb for SnakeSlope: the scripted sidewinding gait steered uphill (issue 31 item 5).
+"""A scripted climb for SnakeSlope: each family's scripted gait steered uphill (issue 31 item 5).
 
-The gait is the scripted sweep's sidewinding gait (``configs/slope_ppo.yaml``'s ``init_action``,
-turn 0); its ``turn`` is set each step by the path follower's proportional law on the bearing
-from the body axis to uphill (:func:`benchmarks.gaits.path_steering.bearing_policy`, the
-target a point far up the slope). ``SnakeSlope-v6`` starts each episode at a heading drawn from
-its seed, so the gains are compared on the same seeds (from :data:`FIRST_SEED`, beyond any a
-training run resets with); gain 0 is the constant gait. Two references at a fixed start
-heading (the body along the fall line, head uphill, where the gait travels up the slope): the
-gait with the id's ``backward_friction`` 0.3 and with none (one axial coefficient, 0.03, both
-ways), which says what lets it hold. Metrics are ``snake evaluate``'s: ``forward_velocity`` is
-the COM's travel uphill (the task's heading).
+Per family, the gait is its training config's ``init_action`` (sidewinding:
+``configs/slope_ppo.yaml``, the scripted sweep's gait with turn 0; serpenoid:
+``configs/slope_ppo_serpenoid.yaml``, the best of a grid steered uphill), run with the config's
+``env_kwargs`` on ``SnakeSlope-v6``; its ``turn`` is set each step by the path follower's
+proportional law on the bearing from the body axis to uphill
+(:func:`benchmarks.gaits.path_steering.bearing_policy`, the target a point far up the slope).
+``SnakeSlope-v6`` starts each episode at a heading drawn from its seed, so the gains are
+compared on the same seeds (from :data:`FIRST_SEED`, beyond any a training run resets with);
+gain 0 is the constant gait. Two references per family at a fixed start heading (the body
+along the fall line, head uphill): the gait with the id's ``backward_friction`` 0.3 and with
+none (one axial coefficient, 0.03, both ways), which says what lets it hold. Metrics are
+``snake evaluate``'s: ``forward_velocity`` is the COM's travel uphill (the task's heading).
 
     .venv/bin/python -m benchmarks.gaits.slope_climb   # -> results/slope_climb.json
 """
@@ -32,15 +34,24 @@ from snake_env.metrics import rollout
 
 ENV_ID = env_id("Slope")
 ROOT = REPO
-CONFIG = ROOT / "configs" / "slope_ppo.yaml"
 GAINS = (0.0, -1.0, 1.0, -3.0, 3.0)
 FIRST_SEED = 10000
-TURN = 4  # sidewinding's turn entry with shape_kwargs={"turn": True}
+#: family -> (its training config, the action entry of its turn)
+FAMILIES = {
+    "sidewinding": (ROOT / "configs" / "slope_ppo.yaml", 4),  # shape_kwargs={"turn": True}
+    "serpenoid": (ROOT / "configs" / "slope_ppo_serpenoid.yaml", 2),
+}
 
 
-def gait() -> np.ndarray:
-    """The starting gait of ``configs/slope_ppo.yaml`` (turn 0)."""
-    return np.asarray(load_config(CONFIG)["init_action"], dtype=np.float32)
+def gait(config: Path) -> np.ndarray:
+    """The starting gait (``init_action``) of a training config."""
+    return np.asarray(load_config(config)["init_action"], dtype=np.float32)
+
+
+def family_kwargs(config: Path) -> dict:
+    """The config's family settings (``shape``, ``shape_kwargs``, ``n_segments``)."""
+    kwargs = load_config(config)["env_kwargs"]
+    return {k: kwargs[k] for k in ("shape", "shape_kwargs", "n_segments") if k in kwargs}
 
 
 def uphill_target(base) -> np.ndarray:
@@ -48,11 +59,12 @@ def uphill_target(base) -> np.ndarray:
     return base._state.com[:2] + 100.0 * base.task.heading[:2]
 
 
-def run(env_kwargs: dict, gain: float, seeds: range) -> dict:
+def run(config: Path, turn: int, env_kwargs: dict, gain: float, seeds: range) -> dict:
     """``snake evaluate``'s summary of the steered gait on ``seeds``, and per-episode speeds."""
+    env_kwargs = {**family_kwargs(config), **env_kwargs}
     env = gym.make(ENV_ID, **env_kwargs)
     try:
-        policy = bearing_policy(env, gait(), gain, uphill_target, TURN)
+        policy = bearing_policy(env, gait(config), gain, uphill_target, turn)
         records = [rollout(env, policy, seed) for seed in seeds]
         summary = summarize(records, ENV_ID, env_kwargs)
         body = env.unwrapped.body_length
@@ -67,30 +79,47 @@ def run(env_kwargs: dict, gain: float, seeds: range) -> dict:
     }
 
 
-def main() -> None:
-    """Every gain on the same seeds, then the two fixed-heading references; JSON and table."""
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--episodes", type=int, default=5)
-    ap.add_argument("--out", type=Path, default=RESULTS / "slope_climb.json")
-    args = ap.parse_args()
-    seeds = range(FIRST_SEED, FIRST_SEED + args.episodes)
+def family_rows(config: Path, turn: int, seeds: range) -> dict:
+    """Every gain on ``seeds``, then the two fixed-heading references, for one family."""
     gains = {}
     for gain in GAINS:
-        gains[str(gain)] = r = run({}, gain, seeds)
-        print(f"gain {gain}: uphill {r['uphill_velocity']:+.3f} m/s "
+        gains[str(gain)] = r = run(config, turn, {}, gain, seeds)
+        print(f"  gain {gain}: uphill {r['uphill_velocity']:+.3f} m/s "
               f"({r['uphill_body_lengths_per_s']:+.3f} BL/s)", flush=True)  # fmt: skip
     fixed = {}
     for name, kwargs in (
         ("backward_friction_0.3", {"start_heading": 0.0}),
         ("backward_friction_none", {"start_heading": 0.0, "backward_friction": None}),
     ):
-        fixed[name] = r = run(kwargs, 0.0, seeds)
-        print(f"heading 0, {name}: uphill {r['uphill_velocity']:+.3f} m/s", flush=True)
+        fixed[name] = r = run(config, turn, kwargs, 0.0, seeds)
+        print(f"  heading 0, {name}: uphill {r['uphill_velocity']:+.3f} m/s", flush=True)
     best = max(gains, key=lambda g: gains[g]["uphill_velocity"])
-    print(f"tuned gain: {best}")
-    meta = run_meta(env_id=ENV_ID, seeds=list(seeds), gait=str(CONFIG.relative_to(ROOT)))
-    out = {"meta": meta, "gains": gains, "best": best, "fixed_heading": fixed}
-    args.out.write_text(json.dumps(out, indent=1) + "\n")
+    print(f"  tuned gain: {best}")
+    return {
+        "config": str(config.relative_to(ROOT)),
+        "gait": gait(config).tolist(),
+        "gains": gains,
+        "best": best,
+        "fixed_heading": fixed,
+    }
+
+
+def main() -> None:
+    """The rows of ``--families`` (each with its own ``meta``: seeds, commit, date) into the
+    JSON, keeping the other families' rows already there."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--episodes", type=int, default=5)
+    ap.add_argument("--families", nargs="+", choices=sorted(FAMILIES), default=list(FAMILIES))
+    ap.add_argument("--out", type=Path, default=RESULTS / "slope_climb.json")
+    args = ap.parse_args()
+    seeds = range(FIRST_SEED, FIRST_SEED + args.episodes)
+    old = json.loads(args.out.read_text()) if args.out.is_file() else {}
+    families = old.get("families", {})  # the families not run again keep their rows
+    for name in args.families:
+        print(name, flush=True)
+        rows = family_rows(*FAMILIES[name], seeds)
+        families[name] = {"meta": run_meta(env_id=ENV_ID, seeds=list(seeds)), **rows}
+        args.out.write_text(json.dumps({"families": families}, indent=1) + "\n")
     print(f"wrote {args.out}")
 
 
