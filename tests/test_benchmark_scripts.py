@@ -362,3 +362,13 @@ def test_the_steering_show_runs_a_policy_and_its_yardstick_on_the_same_path(tmp_
     gif = Image.open(tmp_path / "fig" / "steering_path.gif")
     assert gif.n_frames == (max(steps) + 1 + 1) // 2  # every 2nd frame of the longer episode
     assert gif.size[0] > 2 * 320  # the two panels side by side
+
+
+def test_the_serpenoid_steered_uphill_climbs_the_slope_and_the_constant_gait_does_not():
+    from benchmarks.gaits.slope_climb import FAMILIES, run
+
+    config, turn = FAMILIES["serpenoid"]
+    seeds = range(10003, 10004)  # slope_climb.json: +0.061 steered, -0.193 constant
+    steered = run(config, turn, {}, 1.0, seeds)["uphill_velocity"]
+    constant = run(config, turn, {}, 0.0, seeds)["uphill_velocity"]
+    assert steered > 0.03 and constant < 0.0
