@@ -315,7 +315,9 @@ def test_the_slope_section_sets_each_learned_climb_beside_the_scripted_one(tmp_p
     sweep = {"base": "configs/slope_ppo_serpenoid.yaml", "grid": {"seed": [0]}, "episodes": 2}
     sweep["eval_seed"] = 10000
     lines = tasks._slope(SweepResult("slope_v6_serpenoid", sweep, {}, [trial]))
-    assert "| 000_seed=0 | +0.060 (+0.050) | 0.059 | 1.50\u00d7 | 6.000 |" in lines
+    assert (
+        "| 000_seed=0 | +0.060 (+0.050) | 0.059 | -0.020 | +0.040 | 1.50\u00d7 | 6.000 |" in lines
+    )
     sweep["episodes"] = 5  # other episodes than the scripted climb's: no ratio
     lines = tasks._slope(SweepResult("slope_v6_serpenoid", sweep, {}, [trial]))
-    assert "| 000_seed=0 | +0.060 (+0.050) | 0.059 | n/a | 6.000 |" in lines
+    assert "| 000_seed=0 | +0.060 (+0.050) | 0.059 | n/a | n/a | n/a | 6.000 |" in lines

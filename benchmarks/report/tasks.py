@@ -337,7 +337,9 @@ def _slope(sweep: SweepResult | None = None) -> list[str]:
                 "collected.", ""]  # fmt: skip
     family = "serpenoid"
     scripted = families.get(family)
-    best = scripted["gains"][scripted["best"]] if scripted else None
+    tuned = scripted["best"] if scripted else None
+    best = scripted["gains"][tuned] if scripted else None
+    constant = scripted["gains"].get("0.0") if scripted else None
     seeds = (scripted or {}).get("meta", {}).get("seeds") or []
     same_seeds = bool(seeds) and (sweep.sweep.get("eval_seed"), sweep.sweep.get("episodes")) == (
         seeds[0],
@@ -345,13 +347,19 @@ def _slope(sweep: SweepResult | None = None) -> list[str]:
     )
     out += [
         f"Learned: {setup_line(sweep)} {len(sweep.done())} of {len(sweep.trials)} trials "
-        "finished. Uphill velocity, m/s (worst episode), and body lengths/s, against the "
-        f"scripted {family} at its tuned gain ({scripted['best'] if scripted else 'n/a'}) "
-        + ("on the same episodes:" if same_seeds else "(on other episodes: no ratio):"),
+        "finished. Uphill velocity, m/s (worst episode), and body lengths/s, beside the "
+        f"scripted {family}: its gait as a constant action (the policy's start) and steered at "
+        f"the tuned gain ({tuned or 'n/a'}), "
+        + ("on the same episodes:" if same_seeds else "on other episodes (no comparison):"),
         "",
-        "| trial | uphill (worst) | BL/s | / scripted | power (W) |",
-        "|---|---:|---:|---:|---:|",
+        f"| trial | uphill (worst) | BL/s | constant gait | steered, gain {tuned} "
+        "| / steered | power (W) |",
+        "|---|---:|---:|---:|---:|---:|---:|",
     ]
+
+    def ref(r: Mapping[str, Any] | None) -> str:
+        return f"{r['uphill_velocity']:+.3f}" if r is not None and same_seeds else "n/a"
+
     for t in sorted(sweep.done(), key=lambda t: t.name):
         r = t.result
         ratio = (
@@ -361,7 +369,8 @@ def _slope(sweep: SweepResult | None = None) -> list[str]:
         )
         out.append(
             f"| {t.name} | {r['forward_velocity']:+.3f} ({min(episode_velocities(r)):+.3f}) "
-            f"| {fmt(r['body_lengths_per_s'])} | {ratio} | {fmt(r['power'])} |"
+            f"| {fmt(r['body_lengths_per_s'])} | {ref(constant)} | {ref(best)} | {ratio} "
+            f"| {fmt(r['power'])} |"
         )
     return [*out, ""]
 
