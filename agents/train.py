@@ -10,6 +10,7 @@ counter, optimizer state, normalization statistics and TensorBoard run.
 from __future__ import annotations
 
 import argparse
+import json
 import platform
 import shlex
 import sys
@@ -37,7 +38,6 @@ from agents.config import (
     dump_config,
     evaluation_env_kwargs,
     resolve_init_action,
-    validate_config,
     vecnormalize_kwargs,
 )
 from agents.envs import check_env, make_vec_env
@@ -509,11 +509,13 @@ def run_command(args: argparse.Namespace, command: Sequence[str]) -> int:
         return resume(
             args.resume, command, timesteps=args.timesteps, progress=progress, verbose=verbose
         )
-    cfg, name = load_cfg(args.config, args.settings)
+    settings = list(args.settings or [])
+    if args.init_action is not None:  # applied with the --set values, so that together with
+        # --set init_model=RUN, --init-action none is one consistent start, not a conflict
+        none = args.init_action.strip().lower() == "none"
+        settings.insert(0, f"init_action={'null' if none else json.dumps(args.init_action)}")
+    cfg, name = load_cfg(args.config, settings)
     cfg = apply_overrides(cfg, total_timesteps=args.timesteps, seed=args.seed, n_envs=args.n_envs)
-    if args.init_action is not None:
-        start = None if args.init_action.strip().lower() == "none" else args.init_action
-        cfg = validate_config({**cfg, "init_action": start}, source="command line")
     run_dir = args.run_dir if args.run_dir is not None else Path("runs") / name
     return train(
         cfg, run_dir, command, overwrite=args.overwrite, progress=progress, verbose=verbose

@@ -230,3 +230,20 @@ def test_init_model_of_another_architecture_is_refused_before_training(tmp_path)
     with pytest.raises(ConfigError, match="does not fit PPO") as err:
         train(cfg, tmp_path / "next", ["test"], progress=False)
     assert "\n" not in str(err.value)
+
+
+def test_init_action_none_on_the_command_line_makes_way_for_a_set_init_model(tmp_path):
+    import yaml
+
+    from agents import cli
+    from agents.train import train
+
+    first = validate_config(tiny_config(total_timesteps=64))
+    assert train(first, tmp_path / "src", ["test"], progress=False) == 0
+    config = tmp_path / "start.yaml"
+    config.write_text(yaml.safe_dump(tiny_config(total_timesteps=64, init_action=START)))
+    args = ["train", str(config), "--run-dir", str(tmp_path / "next"), "--no-progress"]
+    args += ["--init-action", "none", "--set", f"init_model={tmp_path / 'src'}"]
+    assert cli.main(args) == 0
+    state = json.loads((tmp_path / "next" / "state.json").read_text())
+    assert state["init_model"] == str(tmp_path / "src" / "model.zip")
