@@ -120,24 +120,24 @@ def saved_model(run: RunDir, checkpoint: int | None = None) -> Checkpoint:
     return ckpt
 
 
-def load_model(run: RunDir, cfg: Mapping[str, Any], checkpoint: int | None = None) -> Any:
-    """Load the run's final ``model.zip``, or a checkpoint, on the CPU.
+def load_model(run: RunDir, cfg: Mapping[str, Any], saved: Checkpoint | None = None) -> Any:
+    """Load the run's final ``model.zip`` (or ``saved``'s model) on the CPU.
 
-    A pickle: load only your own runs.
+    ``saved`` comes from :func:`saved_model`. A pickle: load only your own runs.
     """
-    path = saved_model(run, checkpoint).model
+    path = (saved or saved_model(run)).model
     return algo_class(cfg["algo"]).load(str(path), device="cpu")
 
 
-def make_policy(run: RunDir, model: Any, env: gym.Env, checkpoint: int | None = None) -> Policy:
+def make_policy(run: RunDir, model: Any, env: gym.Env, saved: Checkpoint | None = None) -> Policy:
     """Deterministic policy on raw observations of ``env``.
 
-    If the run has ``vecnormalize.pkl`` (the checkpoint's own statistics with
-    ``checkpoint``), observations are normalized with those statistics, loaded with
-    ``training=False`` and ``norm_reward=False`` so evaluation never changes them.
+    If the run has ``vecnormalize.pkl`` (``saved``'s own statistics when given),
+    observations are normalized with those statistics, loaded with ``training=False`` and
+    ``norm_reward=False`` so evaluation never changes them.
     """
     vec_normalize = None
-    stats = saved_model(run, checkpoint).vecnormalize
+    stats = saved.vecnormalize if saved is not None else run.vecnormalize
     if stats is not None and stats.is_file():
         from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
@@ -199,7 +199,8 @@ def evaluate_run(
     run = RunDir(run_dir).require()
     cfg = run.load_config()
     kwargs = eval_env_kwargs(cfg, n_segments, shape)
-    model = load_model(run, cfg, checkpoint)
+    saved = saved_model(run, checkpoint)
+    model = load_model(run, cfg, saved)
     if video is not None:
         kwargs_env = {**kwargs, "render_mode": "rgb_array"}
         if camera is not None:
@@ -211,7 +212,7 @@ def evaluate_run(
     env = make_env(cfg["env_id"], kwargs_env)
     try:
         _check_spaces(env, model, kwargs)
-        policy = make_policy(run, model, env, checkpoint)
+        policy = make_policy(run, model, env, saved)
         first_seed = seed if seed is not None else first_eval_seed(cfg["seed"])
         t0 = time.monotonic()
         records, frames = run_episodes(env, policy, episodes, first_seed, video is not None)
@@ -219,7 +220,7 @@ def evaluate_run(
         result = summarize(records, cfg["env_id"], kwargs)
         result.update(
             {
-                "policy": f"{cfg['algo']} {saved_model(run, checkpoint).model}",
+                "policy": f"{cfg['algo']} {saved.model}",
                 "run_dir": str(run.root),
                 "algo": cfg["algo"],
                 "model_num_timesteps": int(model.num_timesteps),

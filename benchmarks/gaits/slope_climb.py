@@ -43,15 +43,13 @@ FAMILIES = {
 }
 
 
-def gait(config: Path) -> np.ndarray:
-    """The starting gait (``init_action``) of a training config."""
-    return np.asarray(load_config(config)["init_action"], dtype=np.float32)
-
-
-def family_kwargs(config: Path) -> dict:
-    """The config's family settings (``shape``, ``shape_kwargs``, ``n_segments``)."""
-    kwargs = load_config(config)["env_kwargs"]
-    return {k: kwargs[k] for k in ("shape", "shape_kwargs", "n_segments") if k in kwargs}
+def family_setup(config: Path) -> tuple[np.ndarray, dict]:
+    """A training config's starting gait (``init_action``) and its family settings
+    (``shape``, ``shape_kwargs``, ``n_segments`` of its ``env_kwargs``)."""
+    cfg = load_config(config)
+    kwargs = cfg["env_kwargs"]
+    family = {k: kwargs[k] for k in ("shape", "shape_kwargs", "n_segments") if k in kwargs}
+    return np.asarray(cfg["init_action"], dtype=np.float32), family
 
 
 def uphill_target(base) -> np.ndarray:
@@ -61,10 +59,11 @@ def uphill_target(base) -> np.ndarray:
 
 def run(config: Path, turn: int, env_kwargs: dict, gain: float, seeds: range) -> dict:
     """``snake evaluate``'s summary of the steered gait on ``seeds``, and per-episode speeds."""
-    env_kwargs = {**family_kwargs(config), **env_kwargs}
+    gait, family = family_setup(config)
+    env_kwargs = {**family, **env_kwargs}
     env = gym.make(ENV_ID, **env_kwargs)
     try:
-        policy = bearing_policy(env, gait(config), gain, uphill_target, turn)
+        policy = bearing_policy(env, gait, gain, uphill_target, turn)
         records = [rollout(env, policy, seed) for seed in seeds]
         summary = summarize(records, ENV_ID, env_kwargs)
         body = env.unwrapped.body_length
@@ -97,7 +96,7 @@ def family_rows(config: Path, turn: int, seeds: range) -> dict:
     print(f"  tuned gain: {best}")
     return {
         "config": str(config.relative_to(ROOT)),
-        "gait": gait(config).tolist(),
+        "gait": family_setup(config)[0].tolist(),
         "gains": gains,
         "best": best,
         "fixed_heading": fixed,

@@ -292,6 +292,10 @@ def _pole() -> list[str]:
     return out
 
 
+#: The learned slope sweep of :func:`_slope`.
+SLOPE_SWEEP = "slope_v6_serpenoid"
+
+
 def _slope(sweep: SweepResult | None = None) -> list[str]:
     """SnakeSlope (issue 31 item 5): the scripted climbs per family, then the learned policies."""
     out = ["### SnakeSlope", ""]
@@ -373,10 +377,6 @@ def _slope(sweep: SweepResult | None = None) -> list[str]:
             f"| {fmt(r['power'])} |"
         )
     return [*out, ""]
-
-
-#: The learned slope sweep of :func:`_slope`.
-SLOPE_SWEEP = "slope_v6_serpenoid"
 
 
 def section(
