@@ -36,7 +36,8 @@ from snake_env.robot import (
     check_segments,
 )
 from snake_env.shapes import default_physics_hz, resolve_family
-from snake_env.tasks import SnakeState, resolve_task
+from snake_env.steering import ResidualSteering, bearing
+from snake_env.tasks import SnakeState, body_axis, resolve_task
 from snake_env.terrain import GROUND_FRICTION, make_terrain
 
 ArrayF = np.ndarray
@@ -148,6 +149,8 @@ class SnakeEnv(gym.Env, EzPickle):
       ``reward_energy``; terminates on success.
 
     ``info`` also has ``forward_velocity`` (m/s), ``body_lengths_per_s``,
+    ``applied_action`` (with ``residual``: the action run, the policy's correction added to the
+    steered gait; the observation's previous action stays the policy's own),
     ``lateral_velocity`` (the COM's travel across the heading over the step / dt, m/s, to the
     left; with ``forward_velocity`` it gives the episode's net travel), ``power`` (W),
     ``cost_of_transport`` (``power / (m g |v|)``, ``inf`` when the snake does not move),
@@ -217,6 +220,12 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | stairs `rise`/`run` (m), pegs `radius`/`spacing`,  |
     |                      |               | pole `radius`/`height` (m), `skin_friction`        |
     |                      |               | (isotropic skin-on-pole coefficient; 0: ground's)  |
+    | `residual`           | None          | residual actions on the task's scripted steering: |
+    |                      |               | `{"gait": [...], "gain": 1.0, "scale": 0.25}`; the |
+    |                      |               | env runs `clip(steered + scale * action, -1, 1)`, |
+    |                      |               | `steered` the gait with its `turn` set by the      |
+    |                      |               | yardsticks' law (`snake_env.steering`), so a zero  |
+    |                      |               | action is the yardstick                            |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
     |                      |               | `frame`, `goal_bearing`; path: `corridor`,          |
@@ -287,7 +296,8 @@ class SnakeEnv(gym.Env, EzPickle):
       Later additions that leave the registered ids' dynamics as they were (2026-12-20): the
       kwargs ``backward_friction`` and ``start_heading``, the pole's ``skin_friction`` and
       SnakePath's ``tracking_scale`` (each off by default, the rollouts unchanged to the last
-      bit), and the id ``SnakeSlope-v6`` (task ``"uphill"``), which turns the first two on.
+      bit), and the id ``SnakeSlope-v6`` (task ``"uphill"``), which turns the first two on;
+      2026-12-22, the kwarg ``residual`` (off by default).
     - v5 (2026-12-19): the physics is converged for every curve family but rolling's
       direction of travel (see "Physics"; issue 29). The default rate is 480 Hz (v4: 120 Hz)
       and the Coulomb friction is computed for the contact velocity halfway through each
@@ -373,6 +383,7 @@ class SnakeEnv(gym.Env, EzPickle):
         terrain: str = "flat",
         terrain_kwargs: dict | None = None,
         start_heading: float | str | None = None,
+        residual: Mapping[str, Any] | None = None,
         **task_kwargs: Any,
     ) -> None:
         EzPickle.__init__(
@@ -399,6 +410,7 @@ class SnakeEnv(gym.Env, EzPickle):
             terrain=terrain,
             terrain_kwargs=terrain_kwargs,
             start_heading=start_heading,
+            residual=residual,
             **task_kwargs,
         )
         task_cls = resolve_task(task)
@@ -487,6 +499,15 @@ class SnakeEnv(gym.Env, EzPickle):
             robot.spec.max_speed,
             setpoints,
         )
+        family = getattr(self.controller, "family", None)
+        names = [p.name for p in family.params] if family is not None else []
+        try:
+            self.residual = (
+                None if residual is None else ResidualSteering.from_kwarg(residual, names)
+            )
+        except ValueError:
+            self.close()
+            raise
         k = self.controller.action_dim
         self.action_space = spaces.Box(-1.0, 1.0, (k,), np.float32)
         nj = 2 * (self._obs_segments - 1)
@@ -669,13 +690,24 @@ class SnakeEnv(gym.Env, EzPickle):
             raise ValueError(f"action has non-finite entries at indices {bad}")
         return np.minimum(np.maximum(a, -1.0), 1.0)
 
+    def _residual_action(self, action: ArrayF) -> ArrayF:
+        """The action run for the policy's ``action`` under ``residual``.
+
+        The steered gait (the bearing from the body axis to the task's steering target at the
+        step's start) plus the scaled action.
+        """
+        state = self._state
+        target = self.task.steering_target(state)
+        return self.residual.apply(action, bearing(body_axis(state), state.com, target))
+
     def step(self, action: Any) -> tuple[ArrayF, float, bool, bool, dict]:
         """Advance one control step (``frame_skip`` physics substeps)."""
         self._check_open()
         if self._state is None:
             raise RuntimeError("call reset() before step()")
         a = self._validate(action)
-        targets, cinfo = self.controller.step(a, self.dt)
+        run = a if self.residual is None else self._residual_action(a)
+        targets, cinfo = self.controller.step(run, self.dt)
         robot = self.robot
         power, q, dq = robot.run(*self.interp.plan(targets, self.controller.target_rate))
         self._prev_action = a
@@ -706,6 +738,8 @@ class SnakeEnv(gym.Env, EzPickle):
         if np.isfinite(wave):
             info["wave_speed"] = abs(wave)
             info["slip_ratio"] = slip_ratio(speed, wave)
+        if self.residual is not None:
+            info["applied_action"] = run
         if robot.grip:  # a pole the skin grips: the squeeze
             info["pole_normal_force"] = robot.take_grip_load()
             info["joint_torque_max"] = float(np.max(np.abs(robot.last_torques)))

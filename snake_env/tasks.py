@@ -65,6 +65,9 @@ def body_frame(state: SnakeState) -> ArrayF:
 #: ``frame`` argument of the goal and path tasks: where their observation vectors start and
 #: which axes they are expressed in.
 OBS_FRAMES = ("head", "body")
+#: How far (m) along its heading :meth:`Task.steering_target` puts the target of a task
+#: without a point of its own: far enough that the bearing is the heading's.
+STEERING_REACH = 100.0
 
 
 def check_frame(frame: str) -> str:
@@ -181,6 +184,15 @@ class Task:
     def markers(self) -> list[Marker]:
         """Visual-only bodies to draw for this episode (called after :meth:`reset`)."""
         return []
+
+    def steering_target(self, state: SnakeState) -> ArrayF:
+        """The point (world x, y, m) a scripted steering law turns the body toward.
+
+        The scripted yardsticks and the env's ``residual`` actions
+        (:mod:`snake_env.steering`) steer at it. Default: 100 m from the COM along the
+        episode's heading (the forward task's direction; uphill for ``SnakeSlope``).
+        """
+        return state.com[:2] + STEERING_REACH * self.heading[:2]
 
 
 class ForwardTask(Task):
@@ -303,6 +315,10 @@ class GoalTask(Task):
         """``distance_to_goal`` (m) and ``is_success``."""
         return {"distance_to_goal": self.distance(state), "is_success": self.is_success(state)}
 
+    def steering_target(self, state: SnakeState) -> ArrayF:
+        """The goal (x, y)."""
+        return self.goal[:2].copy()
+
     def markers(self) -> list[Marker]:
         """The goal: a red disc of ``success_radius`` and a pole above it."""
         xy = (float(self.goal[0]), float(self.goal[1]))
@@ -360,6 +376,8 @@ class PathTask(Task):
     name = "path"
     obs_bound = 20.0  # m
     ends_on_success = True
+    #: How far ahead (body lengths) of the COM's projection :meth:`steering_target` looks.
+    steering_lookahead = 0.75
 
     def __init__(
         self,
@@ -473,6 +491,12 @@ class PathTask(Task):
             "in_corridor": self.in_corridor(),
             "is_success": self.is_success(state),
         }
+
+    def steering_target(self, state: SnakeState) -> ArrayF:
+        """The path point :attr:`steering_lookahead` body lengths beyond the COM's projection."""
+        return np.asarray(
+            self.path.point_at(self._progress + self.steering_lookahead * self._unit), dtype=float
+        )
 
     def markers(self) -> list[Marker]:
         """The path as a dotted line of small blue discs every 5 cm, a pole at its end."""

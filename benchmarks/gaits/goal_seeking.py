@@ -23,14 +23,20 @@ import numpy as np
 
 import snake_env  # noqa: F401
 from benchmarks.common import FORWARD_GAIT, RESULTS, env_id, forward_gait, run_meta
-from benchmarks.gaits.path_steering import FIRST_SEED, bearing_policy, episode_rows, gain_runs
+from benchmarks.gaits.path_steering import (
+    FIRST_SEED,
+    bearing_policy,
+    episode_rows,
+    gain_runs,
+    task_target,
+)
 
 ENV_ID = env_id("Goal")
 
 
 def seeking_policy(env: gym.Env, gait: np.ndarray, gain: float):
     """``obs -> action``: the gait turned toward the goal."""
-    return bearing_policy(env, gait, gain, lambda base: base.task.goal)
+    return bearing_policy(env, gait, gain, task_target)
 
 
 def main() -> None:

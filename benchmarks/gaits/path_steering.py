@@ -29,10 +29,12 @@ import snake_env  # noqa: F401
 from agents.episodes import summarize
 from benchmarks.common import FORWARD_GAIT, PATH_ENV_ID, RESULTS, forward_gait, run_meta
 from snake_env.metrics import rollout
+from snake_env.steering import bearing, steered
+from snake_env.tasks import PathTask, body_axis
 
 ENV_ID = PATH_ENV_ID
 SCRIPTED = FORWARD_GAIT
-LOOKAHEAD = 0.75  # body lengths
+LOOKAHEAD = PathTask.steering_lookahead  # body lengths
 GAINS = (0.5, 1.0, 2.0, 4.0)
 #: The path seeds: from here on, beyond any a training run resets with (the evaluation's).
 FIRST_SEED = 10000
@@ -42,31 +44,32 @@ def bearing_policy(env: gym.Env, gait: np.ndarray, gain: float, target, turn_ind
     """``obs -> action``: the gait with its turn set from the bearing to ``target(env)`` (xy).
 
     ``bearing`` (rad, counter-clockwise positive) is the angle from the body axis (COM -> head
-    tip) to the target seen from the COM; ``turn_u = -gain * bearing``, clipped to [-1, 1], is
-    the action's entry ``turn_index`` (the serpenoid's ``turn``; sidewinding's with its turn
-    on: 4).
+    tip) to the target seen from the COM (:func:`snake_env.steering.bearing`);
+    ``turn_u = -gain * bearing``, clipped to [-1, 1], is the action's entry ``turn_index`` (the
+    serpenoid's ``turn``; sidewinding's with its turn on: 4) -- the law the env's ``residual``
+    actions start from (:func:`snake_env.steering.steered`).
     """
     base = env.unwrapped
+    gait = np.array(gait, dtype=np.float64)
+    gait[turn_index] = 0.0
 
     def policy(obs: np.ndarray) -> np.ndarray:
         state = base._state
-        axis = state.head[:2] - state.com[:2]
-        to = np.asarray(target(base))[:2] - state.com[:2]
-        bearing = np.arctan2(axis[0] * to[1] - axis[1] * to[0], axis @ to)
-        action = gait.copy()
-        action[turn_index] = np.clip(-gain * bearing, -1.0, 1.0)
-        return action
+        angle = bearing(body_axis(state), state.com, np.asarray(target(base)))
+        return steered(gait, turn_index, gain, angle)
 
     return policy
 
 
+def task_target(base) -> np.ndarray:
+    """The task's own steering target (:meth:`snake_env.tasks.Task.steering_target`)."""
+    return base.task.steering_target(base._state)
+
+
 def steering_policy(env: gym.Env, gait: np.ndarray, gain: float):
-    """``obs -> action``: the gait steered at the path point :data:`LOOKAHEAD` ahead."""
-
-    def ahead(base):
-        return base.task.path.point_at(base.task._progress + LOOKAHEAD * base.body_length)
-
-    return bearing_policy(env, gait, gain, ahead)
+    """``obs -> action``: the gait steered at the path point
+    (:attr:`snake_env.tasks.PathTask.steering_lookahead` body lengths ahead)."""
+    return bearing_policy(env, gait, gain, task_target)
 
 
 def gain_runs(env: gym.Env, env_id: str, policy_for, seeds: range):

@@ -5,7 +5,8 @@ Per family, the gait is its training config's ``init_action`` (sidewinding:
 ``configs/slope_ppo_serpenoid.yaml``, the best of a grid steered uphill), run with the config's
 ``env_kwargs`` on ``SnakeSlope-v6``; its ``turn`` is set each step by the path follower's
 proportional law on the bearing from the body axis to uphill
-(:func:`benchmarks.gaits.path_steering.bearing_policy`, the target a point far up the slope).
+(:func:`benchmarks.gaits.path_steering.bearing_policy`, the target the task's: a point 100 m up
+the slope).
 ``SnakeSlope-v6`` starts each episode at a heading drawn from its seed, so the gains are
 compared on the same seeds (from :data:`FIRST_SEED`, beyond any a training run resets with);
 gain 0 is the constant gait. Two references per family at a fixed start heading (the body
@@ -29,7 +30,7 @@ import snake_env  # noqa: F401
 from agents.config import load_config
 from agents.episodes import summarize
 from benchmarks.common import REPO, RESULTS, env_id, run_meta
-from benchmarks.gaits.path_steering import bearing_policy
+from benchmarks.gaits.path_steering import bearing_policy, task_target
 from snake_env.metrics import rollout
 
 ENV_ID = env_id("Slope")
@@ -52,18 +53,13 @@ def family_setup(config: Path) -> tuple[np.ndarray, dict]:
     return np.asarray(cfg["init_action"], dtype=np.float32), family
 
 
-def uphill_target(base) -> np.ndarray:
-    """A point 100 m up the slope from the COM."""
-    return base._state.com[:2] + 100.0 * base.task.heading[:2]
-
-
 def run(config: Path, turn: int, env_kwargs: dict, gain: float, seeds: range) -> dict:
     """``snake evaluate``'s summary of the steered gait on ``seeds``, and per-episode speeds."""
     gait, family = family_setup(config)
     env_kwargs = {**family, **env_kwargs}
     env = gym.make(ENV_ID, **env_kwargs)
     try:
-        policy = bearing_policy(env, gait, gain, uphill_target, turn)
+        policy = bearing_policy(env, gait, gain, task_target, turn)
         records = [rollout(env, policy, seed) for seed in seeds]
         summary = summarize(records, ENV_ID, env_kwargs)
         body = env.unwrapped.body_length

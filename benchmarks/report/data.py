@@ -29,6 +29,7 @@ SWEEP_FILES = {
     "terrain_slope": ROOT / "configs" / "sweeps" / "terrain_slope.yaml",
     "terrain_tuned": ROOT / "configs" / "sweeps" / "terrain_tuned.yaml",
     "slope_v6_serpenoid": ROOT / "configs" / "sweeps" / "slope_v6_serpenoid.yaml",
+    "slope_v6_residual": ROOT / "configs" / "sweeps" / "slope_v6_residual.yaml",
 }
 
 

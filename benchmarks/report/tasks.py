@@ -294,9 +294,11 @@ def _pole() -> list[str]:
 
 #: The learned slope sweep of :func:`_slope`.
 SLOPE_SWEEP = "slope_v6_serpenoid"
+#: The residual slope sweep of :func:`_slope` (a correction on the steered gait).
+SLOPE_RESIDUAL_SWEEP = "slope_v6_residual"
 
 
-def _slope(sweep: SweepResult | None = None) -> list[str]:
+def _slope(sweep: SweepResult | None = None, residual: SweepResult | None = None) -> list[str]:
     """SnakeSlope (issue 31 item 5): the scripted climbs per family, then the learned policies."""
     out = ["### SnakeSlope", ""]
     data = read_json(RESULTS / "slope_climb.json")
@@ -336,8 +338,35 @@ def _slope(sweep: SweepResult | None = None) -> list[str]:
         cells += [cell(fixed["backward_friction_0.3"]), cell(fixed["backward_friction_none"])]
         out.append(f"| {LABEL.get(fam, fam)} | " + " | ".join(cells) + " |")
     out.append("")
+    out += _slope_learned(
+        families,
+        SLOPE_SWEEP,
+        sweep,
+        "Learned",
+        "its gait as a constant action (the policy's start)",
+    )
+    out += _slope_learned(
+        families,
+        SLOPE_RESIDUAL_SWEEP,
+        residual,
+        "Learned, residual on the steered gait (the env's `residual`: a zero action is the "
+        "steered gait at gain 1, which the policy starts at)",
+        "its gait as a constant action",
+    )
+    return out
+
+
+def _slope_learned(
+    families: Mapping[str, Any],
+    name: str,
+    sweep: SweepResult | None,
+    label: str,
+    constant_note: str,
+) -> list[str]:
+    """One learned slope sweep's table beside the scripted serpenoid's climbs."""
+    out: list[str] = []
     if sweep is None:
-        return [*out, f"The learned sweep (`configs/sweeps/{SLOPE_SWEEP}.yaml`) has not been "
+        return [*out, f"The learned sweep (`configs/sweeps/{name}.yaml`) has not been "
                 "collected.", ""]  # fmt: skip
     family = "serpenoid"
     scripted = families.get(family)
@@ -350,9 +379,9 @@ def _slope(sweep: SweepResult | None = None) -> list[str]:
         len(seeds),
     )
     out += [
-        f"Learned: {setup_line(sweep)} {len(sweep.done())} of {len(sweep.trials)} trials "
+        f"{label}: {setup_line(sweep)} {len(sweep.done())} of {len(sweep.trials)} trials "
         "finished. Uphill velocity, m/s (worst episode), and body lengths/s, beside the "
-        f"scripted {family}: its gait as a constant action (the policy's start) and steered at "
+        f"scripted {family}: {constant_note} and steered at "
         f"the tuned gain ({tuned or 'n/a'}), "
         + ("on the same episodes:" if same_seeds else "on other episodes (no comparison):"),
         "",
@@ -385,9 +414,11 @@ def section(
     path_v6: SweepResult | None = None,
     path_v6_tracking: SweepResult | None = None,
     slope: SweepResult | None = None,
+    slope_residual: SweepResult | None = None,
 ) -> list[str]:
     """Section 8 of the report (``path``: the collected v4 path sweep, ``path_v6`` issue 30's,
-    ``path_v6_tracking`` its second stage, ``slope`` issue 31's learned climb;
+    ``path_v6_tracking`` its second stage, ``slope`` issue 31's learned climb and
+    ``slope_residual`` its residual one;
     ``terrain``: the collected sweeps of :data:`TERRAIN_SWEEPS`, ``None`` for one not
     collected)."""
     return [
@@ -396,6 +427,6 @@ def section(
         *_path(path, path_v6, path_v6_tracking),
         *_terrain(),
         *_terrain_learned(terrain or []),
-        *_slope(slope),
+        *_slope(slope, slope_residual),
         *_pole(),
     ]

@@ -1,0 +1,119 @@
+"""The steering law and the env's ``residual`` actions on it (``snake_env.steering``)."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import snake_env  # noqa: F401
+from snake_env.steering import ResidualSteering, bearing, steered
+
+GAIT = [1.0, -0.0666667, 0.0, 0.2666667]  # the slope's serpenoid (configs/slope_ppo_residual)
+SLOPE = "snake_env:SnakeSlope-v6"
+SERPENOID = {"shape": "serpenoid", "shape_kwargs": {}}
+
+
+def test_bearing_is_counter_clockwise_from_the_axis_and_ignores_height():
+    origin = np.array([1.0, 2.0, 0.3])
+    axis = np.array([0.0, 1.0, 0.0])
+    assert bearing(axis, origin, origin + np.array([0.0, 5.0, 9.0])) == pytest.approx(0.0)
+    assert bearing(axis, origin, origin + np.array([-1.0, 0.0, 0.0])) == pytest.approx(math.pi / 2)
+    assert bearing(axis, origin, origin + np.array([1.0, 1.0, 0.0])) == pytest.approx(-math.pi / 4)
+    assert abs(bearing(axis, origin, origin + np.array([0.0, -1.0, 0.0]))) == pytest.approx(math.pi)
+
+
+def test_steered_turns_against_the_bearing_and_clips():
+    gait = np.array([0.5, 0.1, 0.2, -0.3])
+    out = steered(gait, 2, 2.0, 0.25)
+    assert out.tolist() == pytest.approx([0.5, 0.1, -0.3, -0.3])
+    assert steered(gait, 2, 2.0, -3.0)[2] == 1.0
+    assert gait[2] == 0.2  # the gait itself is left alone
+
+
+def test_residual_adds_the_scaled_action_and_clips():
+    law = ResidualSteering.from_kwarg(
+        {"gait": GAIT, "gain": 1.0, "scale": 0.5}, ["amplitude", "waves", "turn", "frequency"]
+    )
+    out = law.apply(np.array([1.0, 0.5, 0.0, -1.0]), 0.1)
+    assert out.tolist() == pytest.approx([1.0, -0.0666667 + 0.25, -0.1, 0.2666667 - 0.5])
+
+
+def test_a_zero_residual_is_the_scripted_yardstick():
+    # the slope's scripted climb (benchmarks/gaits/slope_climb.py) and the env running it
+    from benchmarks.gaits.path_steering import bearing_policy, task_target
+
+    residual = gym.make(SLOPE, **SERPENOID, residual={"gait": GAIT, "gain": 1.0})
+    plain = gym.make(SLOPE, **SERPENOID)
+    try:
+        policy = bearing_policy(plain, np.array(GAIT), 1.0, task_target)
+        obs, _ = plain.reset(seed=10003)
+        residual.reset(seed=10003)
+        for _ in range(8):
+            expected = policy(obs)
+            obs, r_plain, *_, info_plain = plain.step(expected)
+            _, r_res, *_, info_res = residual.step(np.zeros(4, np.float32))
+            np.testing.assert_allclose(info_res["applied_action"], expected, atol=1e-7)
+            assert r_res == pytest.approx(r_plain, abs=1e-6)
+        assert info_res["forward_velocity"] == pytest.approx(
+            info_plain["forward_velocity"], abs=1e-6
+        )
+        assert "applied_action" not in info_plain
+    finally:
+        residual.close()
+        plain.close()
+
+
+@pytest.mark.parametrize("env_id", ["snake_env:SnakeGoal-v6", "snake_env:SnakePath-v6"])
+def test_goal_and_path_steer_at_their_own_targets(env_id):
+    env = gym.make(env_id)
+    try:
+        env.reset(seed=10001)
+        base = env.unwrapped
+        target = base.task.steering_target(base._state)
+        if env_id.endswith("Goal-v6"):
+            assert target.tolist() == pytest.approx(base.task.goal[:2].tolist())
+        else:  # on the path, 0.75 body lengths beyond the COM's projection
+            s = base.task._progress + 0.75 * base.body_length
+            assert target.tolist() == pytest.approx(base.task.path.point_at(s).tolist())
+    finally:
+        env.close()
+
+
+def test_the_residual_env_passes_the_checkers():
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    env = gym.make(SLOPE, **SERPENOID, residual={"gait": GAIT})
+    try:
+        check_env(env.unwrapped, skip_render_check=True)
+        sb3_check_env(env.unwrapped)
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize(
+    ("residual", "message"),
+    [
+        ([1, 2], "residual must be a mapping"),
+        ({"gain": 1.0}, "'gait' (the normalized action steered) is required"),
+        ({"gait": [0.0, 0.0]}, "gait needs 4 values (amplitude, waves, turn, frequency)"),
+        ({"gait": [0.0, 0.0, 2.0, 0.0]}, "gait values must be in [-1, 1]"),
+        ({"gait": ["a", 0, 0, 0]}, "gait must be numbers"),
+        ({"gait": GAIT, "scale": 0}, "scale must be a number in (0, 2]"),
+        ({"gait": GAIT, "gain": float("nan")}, "gain must be a finite number"),
+        ({"gait": GAIT, "turn": 1}, "unknown key(s) ['turn']"),
+    ],
+)
+def test_bad_residuals_are_one_line_errors(residual, message):
+    with pytest.raises(ValueError) as err:
+        gym.make(SLOPE, **SERPENOID, residual=residual)
+    text = str(err.value)
+    assert message in text and "\n" not in text
+
+
+def test_a_family_without_a_turn_cannot_be_steered():
+    with pytest.raises(ValueError, match="needs a family with a 'turn' parameter"):
+        gym.make("snake_env:SnakeForward-v6", shape="rolling", residual={"gait": [0.0, 0.0]})
