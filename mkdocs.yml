@@ -86,6 +86,7 @@ nav:
       - snake_env.tasks: api/tasks.md
       - snake_env.terrain: api/terrain.md
       - snake_env.paths: api/paths.md
+      - snake_env.steering: api/steering.md
       - snake_env.metrics: api/metrics.md
       - snake_env.plugins: api/plugins.md
       - snake_env.render: api/render.md

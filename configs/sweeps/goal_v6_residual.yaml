@@ -1,0 +1,9 @@
+# Issue 30, SnakeGoal: residual PPO on the goal-seeking yardstick (configs/goal_ppo_residual.yaml,
+# 131 072 steps), 3 training seeds, scored on the yardstick's 20 goals from reset seed 10000
+# (benchmarks/gaits/goal_seeking.py), which no training run resets with.
+name: goal_v6_residual
+base: configs/goal_ppo_residual.yaml
+grid:
+  seed: [0, 1, 2]
+episodes: 20
+eval_seed: 10000
