@@ -223,7 +223,8 @@ class SnakeEnv(gym.Env, EzPickle):
     | `residual`           | None          | residual actions on the task's scripted steering: |
     |                      |               | `{"gait": [...], "gain": 1.0, "scale": 0.25}`; the |
     |                      |               | env runs `clip(steered + scale * action, -1, 1)`, |
-    |                      |               | `steered` the gait with its `turn` set by the      |
+    |                      |               | `steered` the gait with its steering parameter     |
+    |                      |               | (`turn`; modes: `yaw0`) set by the                 |
     |                      |               | yardsticks' law (`snake_env.steering`), so a zero  |
     |                      |               | action is the yardstick                            |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
@@ -501,9 +502,10 @@ class SnakeEnv(gym.Env, EzPickle):
         )
         family = getattr(self.controller, "family", None)
         names = [p.name for p in family.params] if family is not None else []
+        steer = family.steering if family is not None else None
         try:
             self.residual = (
-                None if residual is None else ResidualSteering.from_kwarg(residual, names)
+                None if residual is None else ResidualSteering.from_kwarg(residual, names, steer)
             )
         except ValueError:
             self.close()

@@ -117,6 +117,17 @@ class ShapeFamily:
         self._use_params(self.make_params())
         self._index = {p.name: i for i, p in enumerate(self.params)}
 
+    @property
+    def steering(self) -> str | None:
+        """The parameter that turns the body, a positive value clockwise (seen from above).
+
+        The scripted yardsticks' steering law and the env's ``residual`` actions
+        (:mod:`snake_env.steering`) set it from the bearing to a target. Default: ``"turn"``
+        when the family has a parameter of that name, else ``None`` (no steering handle); a
+        family whose turning parameter has another name overrides this.
+        """
+        return "turn" if "turn" in self._index else None
+
     def _use_params(self, params: tuple[Param, ...]) -> None:
         """Make ``params`` the family's parameters, with the bound arrays the mapping uses."""
         self.params: tuple[Param, ...] = tuple(params)
@@ -559,6 +570,15 @@ class Modes(ShapeFamily):
         self.travelling = bool(travelling)
         self.has_phase = self.travelling
         super().__init__(n_segments, length)
+
+    @property
+    def steering(self) -> str:
+        """``"yaw0"``, the constant yaw curvature: a positive one turns the body clockwise.
+
+        Measured on the committed scripted gait (reset seed 0, 5 s): ``yaw0`` at +0.3 / -0.3
+        (normalized) turned the body axis by -119 / +127 deg, at 0 by +3 deg.
+        """
+        return "yaw0"
 
     def make_params(self) -> tuple[Param, ...]:
         """Parameters of the family, with bounds (see the module table)."""

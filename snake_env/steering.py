@@ -60,8 +60,10 @@ class ResidualSteering:
     bearing taken from the body axis to the task's steering target at the step's start.
 
     Attributes:
-        gait: the normalized action of the gait steered (its ``turn`` entry is the law's offset).
-        turn_index: the action entry of the family's ``turn`` parameter.
+        gait: the normalized action of the gait steered (its steering entry is the law's
+            offset).
+        turn_index: the action entry of the family's steering parameter (``turn``; modes:
+            ``yaw0``).
         gain: the law's gain (normalized turn per rad of bearing).
         scale: how far the policy's action in [-1, 1] moves each entry.
     """
@@ -72,7 +74,9 @@ class ResidualSteering:
     scale: float
 
     @classmethod
-    def from_kwarg(cls, spec: Any, param_names: Sequence[str]) -> ResidualSteering:
+    def from_kwarg(
+        cls, spec: Any, param_names: Sequence[str], steering: str | None = "turn"
+    ) -> ResidualSteering:
         """Check the env's ``residual`` argument against a family's parameters.
 
         Args:
@@ -80,6 +84,8 @@ class ResidualSteering:
                 [-1, 1]), and optionally ``gain`` (default 1.0, finite) and ``scale``
                 (default 0.25, in (0, 2]).
             param_names: the family's parameter names, in action order.
+            steering: the family's steering parameter
+                (:attr:`snake_env.shapes.ShapeFamily.steering`), ``None`` if it has none.
 
         Raises:
             ValueError: one line saying what is wrong.
@@ -89,9 +95,10 @@ class ResidualSteering:
         unknown = sorted(set(spec) - set(RESIDUAL_KEYS))
         if unknown:
             raise ValueError(f"residual: unknown key(s) {unknown}; known: {list(RESIDUAL_KEYS)}")
-        if "turn" not in param_names:
+        if steering is None or steering not in param_names:
             raise ValueError(
-                f"residual needs a family with a 'turn' parameter, this one has {list(param_names)}"
+                "residual needs a family with a steering parameter (ShapeFamily.steering: "
+                f"serpenoid 'turn', modes 'yaw0'), this one has {list(param_names)}"
             )
         if spec.get("gait") is None:
             raise ValueError("residual: 'gait' (the normalized action steered) is required")
@@ -113,7 +120,7 @@ class ResidualSteering:
         if isinstance(scale, bool) or not isinstance(scale, int | float) or not 0 < scale <= 2:
             raise ValueError(f"residual: scale must be a number in (0, 2], got {scale!r}")
         gait.setflags(write=False)
-        return cls(gait, list(param_names).index("turn"), float(gain), float(scale))
+        return cls(gait, list(param_names).index(steering), float(gain), float(scale))
 
     def base_action(self, angle: float) -> ArrayF:
         """The steered gait's action at ``angle`` rad of bearing (the policy's zero)."""

@@ -115,5 +115,33 @@ def test_bad_residuals_are_one_line_errors(residual, message):
 
 
 def test_a_family_without_a_turn_cannot_be_steered():
-    with pytest.raises(ValueError, match="needs a family with a 'turn' parameter"):
+    with pytest.raises(ValueError, match="needs a family with a steering parameter"):
         gym.make("snake_env:SnakeForward-v6", shape="rolling", residual={"gait": [0.0, 0.0]})
+
+
+def test_each_family_names_its_steering_parameter():
+    from snake_env.shapes import make_family
+
+    expected = {"serpenoid": "turn", "modes": "yaw0", "rolling": None, "bezier": None}
+    for name, steering in expected.items():
+        assert make_family(name, 8, 1.0).steering == steering
+    assert make_family("sidewinding", 8, 1.0).steering is None
+    assert make_family("sidewinding", 8, 1.0, turn=True).steering == "turn"
+
+
+def test_modes_steer_with_their_constant_yaw_mode():
+    # a positive yaw0 turns clockwise like the serpenoid's turn: the law steers toward the goal
+    gait = [0.0, 0.0, 0.8, 0.0, 0.0, 0.5]
+    env = gym.make("snake_env:SnakeGoal-v6", shape="modes", residual={"gait": gait, "gain": 2.0})
+    try:
+        env.reset(seed=10003)
+        base = env.unwrapped
+        state = base._state
+        from snake_env.tasks import body_axis
+
+        angle = bearing(body_axis(state), state.com, base.task.goal)
+        info = env.step(np.zeros(6, np.float32))[4]
+        assert info["applied_action"][0] == pytest.approx(float(np.clip(-2.0 * angle, -1, 1)))
+        assert info["applied_action"][1:].tolist() == pytest.approx(gait[1:])
+    finally:
+        env.close()
