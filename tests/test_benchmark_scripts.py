@@ -340,6 +340,30 @@ def test_the_goal_seeker_and_the_path_follower_steer_toward_their_targets():
         env.close()
 
 
+def test_each_yardstick_family_has_its_gait_and_steering_entry():
+    import gymnasium as gym
+    import numpy as np
+
+    from benchmarks.common import env_id, forward_gait, gait_action, scripted_gaits
+    from benchmarks.gaits.path_steering import YARDSTICK_FAMILIES, family_gait
+
+    for family in YARDSTICK_FAMILIES:
+        env = gym.make(env_id("Path"), shape=family)
+        try:
+            gait, source, index = family_gait(env, family)
+            names = [p.name for p in env.unwrapped.controller.family.params]
+            assert names[index] == {"serpenoid": "turn", "modes": "yaw0"}[family]
+            expected = (
+                forward_gait()
+                if family == "serpenoid"
+                else gait_action(env, scripted_gaits((family,))[family])
+            )
+            assert np.asarray(gait).tolist() == pytest.approx(np.asarray(expected).tolist())
+            assert source
+        finally:
+            env.close()
+
+
 def test_the_steering_show_runs_a_policy_and_its_yardstick_on_the_same_path(tmp_path):
     import yaml
     from PIL import Image

@@ -10,6 +10,11 @@ goals (reset seeds from :data:`FIRST_SEED`, which no training run resets with); 
 shortest mean time to the goal.
 
     .venv/bin/python -m benchmarks.gaits.goal_seeking   # -> results/goal_seeking.json
+    .venv/bin/python -m benchmarks.gaits.goal_seeking --family modes   # -> results/goal_seeking_modes.json
+
+``--family modes`` steers the committed scripted curvature-modes gait by its constant yaw mode
+(``yaw0``, :attr:`snake_env.shapes.ShapeFamily.steering`) with the same law: issue 30's second
+family.
 """
 
 from __future__ import annotations
@@ -22,11 +27,13 @@ import gymnasium as gym
 import numpy as np
 
 import snake_env  # noqa: F401
-from benchmarks.common import FORWARD_GAIT, RESULTS, env_id, forward_gait, run_meta
+from benchmarks.common import RESULTS, env_id, run_meta
 from benchmarks.gaits.path_steering import (
     FIRST_SEED,
+    YARDSTICK_FAMILIES,
     bearing_policy,
     episode_rows,
+    family_gait,
     gain_runs,
     task_target,
 )
@@ -34,9 +41,9 @@ from benchmarks.gaits.path_steering import (
 ENV_ID = env_id("Goal")
 
 
-def seeking_policy(env: gym.Env, gait: np.ndarray, gain: float):
+def seeking_policy(env: gym.Env, gait: np.ndarray, gain: float, turn_index: int = 2):
     """``obs -> action``: the gait turned toward the goal."""
-    return bearing_policy(env, gait, gain, task_target)
+    return bearing_policy(env, gait, gain, task_target, turn_index)
 
 
 def main() -> None:
@@ -44,14 +51,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=20)
     ap.add_argument("--first-seed", type=int, default=FIRST_SEED)
-    ap.add_argument("--out", type=Path, default=RESULTS / "goal_seeking.json")
+    ap.add_argument("--family", choices=YARDSTICK_FAMILIES, default="serpenoid")
+    ap.add_argument("--out", type=Path, default=None, help="default: results/goal_seeking.json "
+                    "(serpenoid) or results/goal_seeking_<family>.json")  # fmt: skip
     args = ap.parse_args()
-    gait = forward_gait()
-    env = gym.make(ENV_ID)
+    out_path = args.out or RESULTS / (
+        "goal_seeking.json" if args.family == "serpenoid" else f"goal_seeking_{args.family}.json"
+    )
+    env = gym.make(ENV_ID, shape=args.family)
+    gait, source, index = family_gait(env, args.family)
     results = {}
     try:
         seeds = range(args.first_seed, args.first_seed + args.episodes)
-        runs = gain_runs(env, ENV_ID, lambda gain: seeking_policy(env, gait, gain), seeds)
+        runs = gain_runs(env, ENV_ID, lambda gain: seeking_policy(env, gait, gain, index), seeds)
         for gain, records, _, summary in runs:
             ct = summary["metrics"]["completion_time"]
             row = {
@@ -75,11 +87,16 @@ def main() -> None:
     best = max(results, key=rank)
     print(f"tuned gain: {best}")
     meta = run_meta(
-        env_id=ENV_ID, episodes=args.episodes, first_seed=args.first_seed, gait=FORWARD_GAIT.name
+        env_id=ENV_ID,
+        episodes=args.episodes,
+        first_seed=args.first_seed,
+        family=args.family,
+        gait=source,
+        gait_action=[float(x) for x in gait],
     )
     out = {"meta": meta, "gains": results, "best": best}
-    args.out.write_text(json.dumps(out, indent=1) + "\n")
-    print(f"wrote {args.out}")
+    out_path.write_text(json.dumps(out, indent=1) + "\n")
+    print(f"wrote {out_path}")
 
 
 if __name__ == "__main__":

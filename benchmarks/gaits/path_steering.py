@@ -14,6 +14,11 @@ ever leaving the corridor (v6, half a body length). The tuned gain (``"best"``) 
 the most successes, then the smallest mean lateral error.
 
     .venv/bin/python -m benchmarks.gaits.path_steering   # -> results/path_steering.json
+    .venv/bin/python -m benchmarks.gaits.path_steering --family modes   # -> results/path_steering_modes.json
+
+``--family modes`` steers the committed scripted curvature-modes gait by its constant yaw mode
+(``yaw0``, :attr:`snake_env.shapes.ShapeFamily.steering`) with the same law: issue 30's second
+family.
 """
 
 from __future__ import annotations
@@ -27,7 +32,15 @@ import numpy as np
 
 import snake_env  # noqa: F401
 from agents.episodes import summarize
-from benchmarks.common import FORWARD_GAIT, PATH_ENV_ID, RESULTS, forward_gait, run_meta
+from benchmarks.common import (
+    FORWARD_GAIT,
+    PATH_ENV_ID,
+    RESULTS,
+    forward_gait,
+    gait_action,
+    run_meta,
+    scripted_gaits,
+)
 from snake_env.metrics import rollout
 from snake_env.steering import bearing, steered
 from snake_env.tasks import PathTask, body_axis
@@ -61,15 +74,37 @@ def bearing_policy(env: gym.Env, gait: np.ndarray, gain: float, target, turn_ind
     return policy
 
 
+#: Each steerable family's gait for the yardsticks: the make-train serpenoid, and the committed
+#: scripted gait of the others (``benchmarks.common.scripted_gaits``).
+YARDSTICK_FAMILIES = ("serpenoid", "modes")
+
+
+def family_gait(env: gym.Env, family: str) -> tuple[np.ndarray, str, int]:
+    """The yardstick's gait for ``family`` in ``env`` (normalized), its source, its steering entry.
+
+    The serpenoid's is the ``make train`` gait (:data:`SCRIPTED`); another family's is its
+    committed scripted gait. The steering entry is the family's steering parameter's index
+    (:attr:`snake_env.shapes.ShapeFamily.steering`).
+    """
+    fam = env.unwrapped.controller.family
+    if fam.steering is None:
+        raise ValueError(f"family {family!r} has no steering parameter")
+    index = [p.name for p in fam.params].index(fam.steering)
+    if family == "serpenoid":
+        return forward_gait(), SCRIPTED.name, index
+    gait = gait_action(env, scripted_gaits((family,))[family])
+    return gait, f"the committed scripted {family} gait", index
+
+
 def task_target(base) -> np.ndarray:
     """The task's own steering target (:meth:`snake_env.tasks.Task.steering_target`)."""
     return base.task.steering_target(base._state)
 
 
-def steering_policy(env: gym.Env, gait: np.ndarray, gain: float):
+def steering_policy(env: gym.Env, gait: np.ndarray, gain: float, turn_index: int = 2):
     """``obs -> action``: the gait steered at the path point
     (:attr:`snake_env.tasks.PathTask.steering_lookahead` body lengths ahead)."""
-    return bearing_policy(env, gait, gain, task_target)
+    return bearing_policy(env, gait, gain, task_target, turn_index)
 
 
 def gain_runs(env: gym.Env, env_id: str, policy_for, seeds: range):
@@ -96,14 +131,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=20)
     ap.add_argument("--first-seed", type=int, default=FIRST_SEED)
-    ap.add_argument("--out", type=Path, default=RESULTS / "path_steering.json")
+    ap.add_argument("--family", choices=YARDSTICK_FAMILIES, default="serpenoid")
+    ap.add_argument("--out", type=Path, default=None, help="default: results/path_steering.json "
+                    "(serpenoid) or results/path_steering_<family>.json")  # fmt: skip
     args = ap.parse_args()
-    gait = forward_gait()
-    env = gym.make(ENV_ID)
+    out_path = args.out or RESULTS / (
+        "path_steering.json" if args.family == "serpenoid" else f"path_steering_{args.family}.json"
+    )
+    env = gym.make(ENV_ID, shape=args.family)
+    gait, source, index = family_gait(env, args.family)
     results = {}
     try:
         seeds = range(args.first_seed, args.first_seed + args.episodes)
-        runs = gain_runs(env, ENV_ID, lambda gain: steering_policy(env, gait, gain), seeds)
+        runs = gain_runs(env, ENV_ID, lambda gain: steering_policy(env, gait, gain, index), seeds)
         for gain, records, finals, summary in runs:
             m = summary["metrics"]
             row = {
@@ -132,12 +172,14 @@ def main() -> None:
         episodes=args.episodes,
         first_seed=args.first_seed,
         lookahead=LOOKAHEAD,
-        gait=SCRIPTED.name,
+        family=args.family,
+        gait=source,
+        gait_action=[float(x) for x in gait],
         corridor_body_lengths=env.unwrapped.task.corridor,
     )
     out = {"meta": meta, "gains": results, "best": best}
-    args.out.write_text(json.dumps(out, indent=1) + "\n")
-    print(f"wrote {args.out}")
+    out_path.write_text(json.dumps(out, indent=1) + "\n")
+    print(f"wrote {out_path}")
 
 
 if __name__ == "__main__":
