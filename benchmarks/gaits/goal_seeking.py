@@ -10,7 +10,7 @@ goals (reset seeds from :data:`FIRST_SEED`, which no training run resets with); 
 shortest mean time to the goal.
 
     .venv/bin/python -m benchmarks.gaits.goal_seeking   # -> results/goal_seeking.json
-    .venv/bin/python -m benchmarks.gaits.goal_seeking --family modes   # -> results/goal_seeking_modes.json
+    .venv/bin/python -m benchmarks.gaits.goal_seeking --family modes   # -> goal_seeking_modes.json
 
 ``--family modes`` steers the committed scripted curvature-modes gait by its constant yaw mode
 (``yaw0``, :attr:`snake_env.shapes.ShapeFamily.steering`) with the same law: issue 30's second

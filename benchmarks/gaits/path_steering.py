@@ -14,7 +14,7 @@ ever leaving the corridor (v6, half a body length). The tuned gain (``"best"``) 
 the most successes, then the smallest mean lateral error.
 
     .venv/bin/python -m benchmarks.gaits.path_steering   # -> results/path_steering.json
-    .venv/bin/python -m benchmarks.gaits.path_steering --family modes   # -> results/path_steering_modes.json
+    .venv/bin/python -m benchmarks.gaits.path_steering --family modes  # -> path_steering_modes.json
 
 ``--family modes`` steers the committed scripted curvature-modes gait by its constant yaw mode
 (``yaw0``, :attr:`snake_env.shapes.ShapeFamily.steering`) with the same law: issue 30's second

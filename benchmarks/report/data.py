@@ -30,6 +30,7 @@ SWEEP_FILES = {
     "terrain_tuned": ROOT / "configs" / "sweeps" / "terrain_tuned.yaml",
     "slope_v6_serpenoid": ROOT / "configs" / "sweeps" / "slope_v6_serpenoid.yaml",
     "slope_v6_residual": ROOT / "configs" / "sweeps" / "slope_v6_residual.yaml",
+    "goal_v6_residual": ROOT / "configs" / "sweeps" / "goal_v6_residual.yaml",
 }
 
 

@@ -26,6 +26,13 @@ def _made(meta: Mapping[str, Any]) -> str:
     return f"`{meta.get('env_id', 'n/a')}`, {str(meta.get('date', 'n/a'))[:10]}, commit {commit}"
 
 
+def _yardstick_gait(meta: Mapping[str, Any]) -> str:
+    """What a steering yardstick's JSON says it steered."""
+    if meta.get("family", "serpenoid") == "serpenoid":
+        return f"the `make train` serpenoid gait ({meta.get('gait')})"
+    return f"{meta.get('gait')} (steered by `yaw0`)"
+
+
 def _path(
     sweep: SweepResult | None,
     v6: SweepResult | None = None,
@@ -33,22 +40,27 @@ def _path(
 ) -> list[str]:
     out = ["### SnakePath", ""]
     steering = read_json(RESULTS / "path_steering.json")
-    if steering is not None:
-        meta = steering["meta"]
+    for name in ("path_steering.json", *(f"path_steering_{f}.json" for f in OTHER_YARDSTICKS)):
+        data = steering if name == "path_steering.json" else read_json(RESULTS / name)
+        if data is None:
+            continue
+        meta = data["meta"]
+        family = meta.get("family", "serpenoid")
+        gait = _yardstick_gait(meta)
         out += [
-            "Scripted yardstick (`benchmarks/gaits/path_steering.py`): the `make train` serpenoid "
-            f"gait ({meta.get('gait')}) with a proportional turn law on the heading error to the "
-            f"path point {meta.get('lookahead')} body lengths ahead, {meta.get('episodes')} "
-            f"episodes from path seed {meta.get('first_seed', 0)}; success: arrived with the COM "
-            f"never more than {meta.get('corridor_body_lengths', 'inf')} body lengths off the "
-            f"path; tuned gain {steering.get('best', 'n/a')} "
-            f"(`benchmarks/results/path_steering.json`, {_made(meta)}):",
+            f"Scripted yardstick{'' if family == 'serpenoid' else f', {LABEL.get(family, family)}'}"
+            f" (`benchmarks/gaits/path_steering.py`): {gait} with a proportional turn law on "
+            f"the heading error to the path point {meta.get('lookahead')} body lengths ahead, "
+            f"{meta.get('episodes')} episodes from path seed {meta.get('first_seed', 0)}; "
+            "success: arrived with the COM never more than "
+            f"{meta.get('corridor_body_lengths', 'inf')} body lengths off the path; tuned gain "
+            f"{data.get('best', 'n/a')} (`benchmarks/results/{name}`, {_made(meta)}):",
             "",
             "| turn gain | success | lateral error (m) | max lateral error (m) "
             "| time to the end (s) |",
             "|---:|---:|---:|---:|---:|",
         ]
-        for gain, r in steering["gains"].items():
+        for gain, r in data["gains"].items():
             out.append(
                 f"| {gain} | {fmt(r['success_rate'], 2)} | {fmt(r['lateral_error'])} "
                 f"| {fmt(r['lateral_error_max'])} | {fmt(r['completion_time'], 2)} |"
@@ -292,10 +304,83 @@ def _pole() -> list[str]:
     return out
 
 
+#: The steerable families beside the serpenoid whose yardsticks the report shows when their
+#: files are there (``benchmarks/gaits/path_steering.py --family``, ``goal_seeking.py``).
+OTHER_YARDSTICKS = ("modes",)
+#: The goal sweep on v6 of :func:`_goal_v6` (residual on the goal-seeking yardstick).
+GOAL_RESIDUAL_SWEEP = "goal_v6_residual"
+
 #: The learned slope sweep of :func:`_slope`.
 SLOPE_SWEEP = "slope_v6_serpenoid"
 #: The residual slope sweep of :func:`_slope` (a correction on the steered gait).
 SLOPE_RESIDUAL_SWEEP = "slope_v6_residual"
+
+
+def _goal_v6(residual: SweepResult | None = None) -> list[str]:
+    """SnakeGoal on v6 (issue 30): the goal-seeking yardsticks, then the residual policies."""
+    out = ["### SnakeGoal on v6", ""]
+    serpenoid = read_json(RESULTS / "goal_seeking.json")
+    for name in ("goal_seeking.json", *(f"goal_seeking_{f}.json" for f in OTHER_YARDSTICKS)):
+        data = serpenoid if name == "goal_seeking.json" else read_json(RESULTS / name)
+        if data is None:
+            continue
+        meta = data["meta"]
+        family = meta.get("family", "serpenoid")
+        out += [
+            f"Scripted yardstick, {LABEL.get(family, family)} (`benchmarks/gaits/goal_seeking.py`"
+            f"): {_yardstick_gait(meta)} with its steering parameter set by the proportional "
+            f"law on the bearing from the body axis to the goal, {meta.get('episodes')} goals from "
+            f"reset seed {meta.get('first_seed', 0)}; tuned gain {data.get('best', 'n/a')} "
+            f"(`benchmarks/results/{name}`, {_made(meta)}):",
+            "",
+            "| turn gain | success | time to the goal (s) |",
+            "|---:|---:|---:|",
+        ]
+        for gain, r in data["gains"].items():
+            out.append(f"| {gain} | {fmt(r['success_rate'], 2)} | {fmt(r['completion_time'], 2)} |")
+        out.append("")
+    if residual is None:
+        return [*out, f"The residual goal sweep (`configs/sweeps/{GOAL_RESIDUAL_SWEEP}.yaml`) has "
+                "not been collected.", ""]  # fmt: skip
+    done = sorted(residual.done(), key=lambda t: t.seed)
+    best = (serpenoid or {}).get("gains", {}).get(str((serpenoid or {}).get("best")))
+    out += [
+        "Learned, residual on the serpenoid's yardstick (the env's `residual`: a zero action is "
+        f"the yardstick): {setup_line(residual)} {len(done)} of {len(residual.trials)} trials "
+        "finished. Time to the goal: the mean over the successful episodes:",
+        "",
+        "| trial | env steps | success | time to the goal (s) | power (W) |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for t in done:
+        r, m = t.result, t.result.get("metrics") or {}
+        out.append(
+            f"| {t.name} | {t.state.get('num_timesteps')} | {fmt(r.get('success_rate'), 2)} "
+            f"| {fmt(m.get('completion_time'), 2)} | {fmt(r.get('power'))} |"
+        )
+    out.append("")
+    if best is not None:
+        time = best["completion_time"]
+        out += [
+            f"Against the tuned yardstick (gain {serpenoid['best']}: success "
+            f"{fmt(best['success_rate'], 2)}, {fmt(time, 2)} s) on the same goals, issue 30's "
+            f"bars: success >= 0.95, time to the goal <= {fmt(time, 2)} s:",
+            "",
+        ]
+        for t in done:
+            r, m = t.result, t.result.get("metrics") or {}
+            checks = {
+                "success": (r.get("success_rate") or 0.0) >= 0.95,
+                "time": (m.get("completion_time") or float("inf")) <= time,
+            }
+            missed = [k for k, ok in checks.items() if not ok]
+            verdict = "meets both" if not missed else f"misses {', '.join(missed)}"
+            out.append(
+                f"- {t.name}: {verdict} (success {fmt(r.get('success_rate'), 2)}, "
+                f"{fmt(m.get('completion_time'), 2)} s)."
+            )
+        out.append("")
+    return out
 
 
 def _slope(sweep: SweepResult | None = None, residual: SweepResult | None = None) -> list[str]:
@@ -415,10 +500,11 @@ def section(
     path_v6_tracking: SweepResult | None = None,
     slope: SweepResult | None = None,
     slope_residual: SweepResult | None = None,
+    goal_residual: SweepResult | None = None,
 ) -> list[str]:
     """Section 8 of the report (``path``: the collected v4 path sweep, ``path_v6`` issue 30's,
     ``path_v6_tracking`` its second stage, ``slope`` issue 31's learned climb and
-    ``slope_residual`` its residual one;
+    ``slope_residual`` its residual one, ``goal_residual`` issue 30's residual goal policies;
     ``terrain``: the collected sweeps of :data:`TERRAIN_SWEEPS`, ``None`` for one not
     collected)."""
     return [
@@ -427,6 +513,7 @@ def section(
         *_path(path, path_v6, path_v6_tracking),
         *_terrain(),
         *_terrain_learned(terrain or []),
+        *_goal_v6(goal_residual),
         *_slope(slope, slope_residual),
         *_pole(),
     ]

@@ -92,6 +92,7 @@ def build(source: Path = SWEEP_RESULTS, fig_dir: Path = FIGURES) -> str:
             loaded["path_v6_tracking"],
             loaded[tasks.SLOPE_SWEEP],
             loaded[tasks.SLOPE_RESIDUAL_SWEEP],
+            loaded[tasks.GOAL_RESIDUAL_SWEEP],
         ),
         *runs.section(sweeps),
     ]
