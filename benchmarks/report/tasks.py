@@ -114,8 +114,9 @@ def _against(sweep: SweepResult, yardstick: Mapping[str, Any], gain: Any) -> lis
     """Issue 30's bars for each v6 trial against the tuned yardstick on the same seeds."""
     lat, time = yardstick["lateral_error"], yardstick["completion_time"]
     out = [
-        f"Against the tuned yardstick (gain {gain}: success {fmt(yardstick['success_rate'], 2)}, "
-        f"lateral error {fmt(lat)} m, {fmt(time, 2)} s) on the same seeds, issue 30's bars: "
+        f"Against the serpenoid's tuned yardstick (gain {gain}: success "
+        f"{fmt(yardstick['success_rate'], 2)}, lateral error {fmt(lat)} m, {fmt(time, 2)} s) "
+        "on the same seeds, issue 30's bars: "
         f"corridor success >= 0.95, lateral error <= {fmt(lat)} m, time <= 1.1x = "
         f"{fmt(1.1 * time, 2)} s:",
         "",
@@ -362,7 +363,7 @@ def _goal_v6(residual: SweepResult | None = None) -> list[str]:
     if best is not None:
         time = best["completion_time"]
         out += [
-            f"Against the tuned yardstick (gain {serpenoid['best']}: success "
+            f"Against the serpenoid's tuned yardstick (gain {serpenoid['best']}: success "
             f"{fmt(best['success_rate'], 2)}, {fmt(time, 2)} s) on the same goals, issue 30's "
             f"bars: success >= 0.95, time to the goal <= {fmt(time, 2)} s:",
             "",
