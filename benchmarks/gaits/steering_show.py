@@ -49,14 +49,18 @@ SIZE = (320, 240)
 
 def trace(env: Any, policy: Any, seed: int) -> dict[str, Any]:
     """One episode (:func:`snake_env.metrics.rollout`): COM track, physical shape parameters per
-    step, frames, the final info."""
+    step (the action the env runs: with ``residual``, the correction on the yardstick), frames,
+    the final info."""
     base = env.unwrapped
     family = base.controller.family
     com, params, shots = [], [], []
 
     def acting(obs: np.ndarray) -> np.ndarray:
         action = np.asarray(policy(obs), dtype=np.float64)
-        params.append(family.from_normalized(np.clip(action, -1.0, 1.0)))
+        run = np.clip(action, -1.0, 1.0)
+        if base.residual is not None:  # the shape that runs: the correction on the yardstick
+            run = base._residual_action(run)
+        params.append(family.from_normalized(run))
         return action.astype(np.float32)
 
     def seen(*_: Any) -> None:
