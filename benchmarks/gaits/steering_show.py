@@ -86,7 +86,7 @@ def trace(env: Any, policy: Any, seed: int) -> dict[str, Any]:
     }
 
 
-def figure(task: str, runs: dict[str, dict[str, Any]], out: Path) -> Path:
+def figure(task: str, runs: dict[str, dict[str, Any]], out: Path, seed: int = SEED) -> Path:
     """The top view and the parameters over time of every run (matplotlib, PNG)."""
     import matplotlib
 
@@ -114,7 +114,7 @@ def figure(task: str, runs: dict[str, dict[str, Any]], out: Path) -> Path:
     top.set_xlabel("x (m)")
     top.set_ylabel("y (m)")
     top.legend(fontsize=8, loc="best")
-    top.set_title(f"Snake{task.capitalize()}: top view (reset seed {SEED})", fontsize=10)
+    top.set_title(f"Snake{task.capitalize()}: top view (reset seed {seed})", fontsize=10)
     for ax, name in zip(axes, first["names"], strict=True):
         ax.set_ylabel(name, fontsize=8)
         ax.tick_params(labelsize=7)
@@ -147,7 +147,7 @@ def show(task: str, run_dir: Path, seed: int = SEED, fig_dir: Path = FIGURES) ->
     env.close()
     np.testing.assert_allclose(learned["target"], scripted["target"])  # the same path or goal
     runs = {"learned": learned, f"yardstick (gain {gain:g})": scripted}
-    png = figure(task, runs, fig_dir / f"steering_{task}.png")
+    png = figure(task, runs, fig_dir / f"steering_{task}.png", seed)
     titles = [f"PPO ({run_dir.name})", f"yardstick, gain {gain:g}"]
     panels = [
         [titled(f, title) for f in r["frames"]]

@@ -348,16 +348,31 @@ def _goal_v6(residual: SweepResult | None = None) -> list[str]:
     out += [
         "Learned, residual on the serpenoid's yardstick (the env's `residual`: a zero action is "
         f"the yardstick): {setup_line(residual)} {len(done)} of {len(residual.trials)} trials "
-        "finished. Time to the goal: the mean over the successful episodes:",
+        "finished. Time to the goal: the mean over the successful episodes; on the yardstick's "
+        "goals: the mean over the goals both it and the tuned yardstick reach, beside the "
+        "yardstick's own:",
         "",
-        "| trial | env steps | success | time to the goal (s) | power (W) |",
-        "|---|---:|---:|---:|---:|",
+        "| trial | env steps | success | time to the goal (s) | on the yardstick's goals (s) "
+        "| power (W) |",
+        "|---|---:|---:|---:|---:|---:|",
     ]
+    reached = {
+        e["seed"]: e["length"] for e in (best or {}).get("per_episode", []) if e["is_success"]
+    }
     for t in done:
         r, m = t.result, t.result.get("metrics") or {}
+        dt = 1.0 / float((r.get("env_kwargs") or {}).get("control_hz", 10.0))
+        mine = {e["seed"]: e["length"] for e in r.get("per_episode", []) if e["is_success"]}
+        both = sorted(set(mine) & set(reached))
+        paired = (
+            f"{dt * sum(mine[k] for k in both) / len(both):.2f} against "
+            f"{dt * sum(reached[k] for k in both) / len(both):.2f} ({len(both)} goals)"
+            if both
+            else "n/a"
+        )
         out.append(
             f"| {t.name} | {t.state.get('num_timesteps')} | {fmt(r.get('success_rate'), 2)} "
-            f"| {fmt(m.get('completion_time'), 2)} | {fmt(r.get('power'))} |"
+            f"| {fmt(m.get('completion_time'), 2)} | {paired} | {fmt(r.get('power'))} |"
         )
     out.append("")
     if best is not None:
