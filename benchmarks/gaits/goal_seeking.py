@@ -21,19 +21,19 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
 
 import snake_env  # noqa: F401
-from benchmarks.common import RESULTS, env_id, run_meta
+from benchmarks.common import env_id, run_meta
 from benchmarks.gaits.path_steering import (
     FIRST_SEED,
-    YARDSTICK_FAMILIES,
+    add_family_args,
     bearing_policy,
     episode_rows,
     family_gait,
+    family_output,
     gain_runs,
     task_target,
 )
@@ -51,13 +51,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=20)
     ap.add_argument("--first-seed", type=int, default=FIRST_SEED)
-    ap.add_argument("--family", choices=YARDSTICK_FAMILIES, default="serpenoid")
-    ap.add_argument("--out", type=Path, default=None, help="default: results/goal_seeking.json "
-                    "(serpenoid) or results/goal_seeking_<family>.json")  # fmt: skip
+    add_family_args(ap, "goal_seeking")
     args = ap.parse_args()
-    out_path = args.out or RESULTS / (
-        "goal_seeking.json" if args.family == "serpenoid" else f"goal_seeking_{args.family}.json"
-    )
+    out_path = family_output(args, "goal_seeking")
     env = gym.make(ENV_ID, shape=args.family)
     gait, source, index = family_gait(env, args.family)
     results = {}

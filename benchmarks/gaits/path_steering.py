@@ -96,6 +96,21 @@ def family_gait(env: gym.Env, family: str) -> tuple[np.ndarray, str, int]:
     return gait, f"the committed scripted {family} gait", index
 
 
+def add_family_args(ap: argparse.ArgumentParser, stem: str) -> None:
+    """The yardstick scripts' ``--family`` and ``--out`` options (see :func:`family_output`)."""
+    ap.add_argument("--family", choices=YARDSTICK_FAMILIES, default="serpenoid")
+    ap.add_argument("--out", type=Path, default=None, help=f"default: results/{stem}.json "
+                    f"(serpenoid) or results/{stem}_<family>.json")  # fmt: skip
+
+
+def family_output(args: argparse.Namespace, stem: str) -> Path:
+    """Where a yardstick script writes: ``--out``, else ``results/<stem>[_<family>].json``."""
+    if args.out is not None:
+        return args.out
+    suffix = "" if args.family == "serpenoid" else f"_{args.family}"
+    return RESULTS / f"{stem}{suffix}.json"
+
+
 def task_target(base) -> np.ndarray:
     """The task's own steering target (:meth:`snake_env.tasks.Task.steering_target`)."""
     return base.task.steering_target(base._state)
@@ -131,13 +146,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=20)
     ap.add_argument("--first-seed", type=int, default=FIRST_SEED)
-    ap.add_argument("--family", choices=YARDSTICK_FAMILIES, default="serpenoid")
-    ap.add_argument("--out", type=Path, default=None, help="default: results/path_steering.json "
-                    "(serpenoid) or results/path_steering_<family>.json")  # fmt: skip
+    add_family_args(ap, "path_steering")
     args = ap.parse_args()
-    out_path = args.out or RESULTS / (
-        "path_steering.json" if args.family == "serpenoid" else f"path_steering_{args.family}.json"
-    )
+    out_path = family_output(args, "path_steering")
     env = gym.make(ENV_ID, shape=args.family)
     gait, source, index = family_gait(env, args.family)
     results = {}

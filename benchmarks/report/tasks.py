@@ -33,17 +33,31 @@ def _yardstick_gait(meta: Mapping[str, Any]) -> str:
     return f"{meta.get('gait')} (steered by `yaw0`)"
 
 
+def _yardsticks(stem: str) -> dict[str, Any]:
+    """The committed yardstick files of ``stem`` that are there: file name -> its data.
+
+    The serpenoid's ``<stem>.json`` first, then ``<stem>_<family>.json`` for
+    :data:`OTHER_YARDSTICKS` (``benchmarks/gaits/path_steering.py --family``).
+    """
+    names = [f"{stem}.json", *(f"{stem}_{family}.json" for family in OTHER_YARDSTICKS)]
+    found = {name: read_json(RESULTS / name) for name in names}
+    return {name: data for name, data in found.items() if data is not None}
+
+
+def _tuned(data: Mapping[str, Any] | None) -> Mapping[str, Any] | None:
+    """A yardstick file's row at its tuned gain (``"best"``), or None."""
+    return (data or {}).get("gains", {}).get(str((data or {}).get("best")))
+
+
 def _path(
     sweep: SweepResult | None,
     v6: SweepResult | None = None,
     tracking: SweepResult | None = None,
 ) -> list[str]:
     out = ["### SnakePath", ""]
-    steering = read_json(RESULTS / "path_steering.json")
-    for name in ("path_steering.json", *(f"path_steering_{f}.json" for f in OTHER_YARDSTICKS)):
-        data = steering if name == "path_steering.json" else read_json(RESULTS / name)
-        if data is None:
-            continue
+    yardsticks = _yardsticks("path_steering")
+    steering = yardsticks.get("path_steering.json")
+    for name, data in yardsticks.items():
         meta = data["meta"]
         family = meta.get("family", "serpenoid")
         gait = _yardstick_gait(meta)
@@ -66,7 +80,7 @@ def _path(
                 f"| {fmt(r['lateral_error_max'])} | {fmt(r['completion_time'], 2)} |"
             )
         out.append("")
-    best = (steering or {}).get("gains", {}).get(str((steering or {}).get("best")))
+    best = _tuned(steering)
 
     def learned(result: SweepResult, label: str) -> list[str]:
         bars = [] if best is None else [*_against(result, best, steering["best"]), ""]
@@ -320,11 +334,9 @@ SLOPE_RESIDUAL_SWEEP = "slope_v6_residual"
 def _goal_v6(residual: SweepResult | None = None) -> list[str]:
     """SnakeGoal on v6 (issue 30): the goal-seeking yardsticks, then the residual policies."""
     out = ["### SnakeGoal on v6", ""]
-    serpenoid = read_json(RESULTS / "goal_seeking.json")
-    for name in ("goal_seeking.json", *(f"goal_seeking_{f}.json" for f in OTHER_YARDSTICKS)):
-        data = serpenoid if name == "goal_seeking.json" else read_json(RESULTS / name)
-        if data is None:
-            continue
+    yardsticks = _yardsticks("goal_seeking")
+    serpenoid = yardsticks.get("goal_seeking.json")
+    for name, data in yardsticks.items():
         meta = data["meta"]
         family = meta.get("family", "serpenoid")
         out += [
@@ -344,7 +356,7 @@ def _goal_v6(residual: SweepResult | None = None) -> list[str]:
         return [*out, f"The residual goal sweep (`configs/sweeps/{GOAL_RESIDUAL_SWEEP}.yaml`) has "
                 "not been collected.", ""]  # fmt: skip
     done = sorted(residual.done(), key=lambda t: t.seed)
-    best = (serpenoid or {}).get("gains", {}).get(str((serpenoid or {}).get("best")))
+    best = _tuned(serpenoid)
     out += [
         "Learned, residual on the serpenoid's yardstick (the env's `residual`: a zero action is "
         f"the yardstick): {setup_line(residual)} {len(done)} of {len(residual.trials)} trials "
