@@ -146,7 +146,9 @@ class SnakeEnv(gym.Env, EzPickle):
       -energy_weight * power`` (``power = sum |tau * omega|``, W, averaged over the substeps).
     - goal: ``reward_progress = progress_weight * (d_prev - d) / dt``, ``reward_bearing =
       bearing_weight * (|b_prev| - |b|) / dt`` (``b`` the bearing from the body axis to the
-      goal; weight 0 by default), ``reward_success = success_bonus`` when the head is within
+      goal; weight 0 by default; with ``turn_radius``, ``d`` in the progress term is the
+      length of the shortest path from the COM that turns no tighter than it),
+      ``reward_success = success_bonus`` when the head is within
       ``success_radius`` of the goal, ``reward_time = -time_cost`` (0 by default) and
       ``reward_energy``; terminates on success.
 
@@ -231,7 +233,8 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | action is the yardstick                            |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
-    |                      |               | `frame`, `goal_bearing`; path: `corridor`,          |
+    |                      |               | `frame`, `goal_bearing`, `bearing_weight`,          |
+    |                      |               | `time_cost`, `turn_radius`; path: `corridor`,       |
     |                      |               | `lateral_weight`,                                   |
     |                      |               | `frame`, `end_off_corridor` (`snake_env.tasks`)    |
 

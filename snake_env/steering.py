@@ -41,6 +41,43 @@ def bearing(axis: ArrayF, origin: ArrayF, target: ArrayF) -> float:
     return float(np.arctan2(ax * ty - ay * tx, ax * tx + ay * ty))
 
 
+def turning_distance(axis: ArrayF, origin: ArrayF, target: ArrayF, radius: float) -> float:
+    """Length (m) of the shortest path to ``target`` that turns on circles of ``radius``.
+
+    The path of a vehicle at ``origin`` heading along ``axis`` that cannot turn tighter than
+    ``radius``: an arc on the turning circle to the left or right, then the straight tangent
+    to the target (Dubins' curve-straight path to a point, the shorter side). A target inside
+    one turning circle is reached round the other one. ``radius`` 0 gives the straight-line
+    distance. Only the horizontal parts (x, y) count. Used by the goal task's ``turn_radius``
+    progress, where the straight-line distance makes every step away from a goal behind the
+    body a loss, even on the turn toward it.
+
+    Args:
+        axis: where the body points (e.g. :func:`snake_env.tasks.body_axis`), horizontal.
+        origin: where the vehicle is (the centre of mass).
+        target: the point to reach.
+        radius: the turning radius (m, >= 0).
+    """
+    ax, ay = float(axis[0]), float(axis[1])
+    n = float(np.hypot(ax, ay))
+    ax, ay = ax / n, ay / n
+    tx, ty = float(target[0]) - float(origin[0]), float(target[1]) - float(origin[1])
+    x, y = ax * tx + ay * ty, ax * ty - ay * tx  # the target ahead (x) and to the left (y)
+    if radius <= 0:
+        return float(np.hypot(x, y))
+    best = np.inf
+    for side in (1.0, -1.0):  # left, right: mirror y
+        vx, vy = x, side * y - radius  # the target from the circle's centre (0, radius)
+        d = float(np.hypot(vx, vy))
+        if d < radius:
+            continue  # inside this turning circle: only the other side reaches it this way
+        arc = (np.arctan2(vy, vx) - np.arccos(radius / d) + np.pi / 2) % (2 * np.pi)
+        if arc > 2 * np.pi - 1e-9:  # straight ahead, rounded below 0
+            arc = 0.0
+        best = min(best, radius * arc + float(np.sqrt(d * d - radius * radius)))
+    return float(best)
+
+
 def steered(gait: ArrayF, turn_index: int, gain: float, angle: float) -> ArrayF:
     """The yardstick's action at ``angle`` rad of bearing.
 

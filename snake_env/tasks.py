@@ -17,7 +17,7 @@ import numpy as np
 from snake_env.paths import PlanarPath, random_path
 from snake_env.plugins import check_plugin, lookup
 from snake_env.render import Marker
-from snake_env.steering import bearing
+from snake_env.steering import bearing, turning_distance
 
 ArrayF = np.ndarray
 
@@ -236,7 +236,11 @@ class GoalTask(Task):
     turning toward a goal behind the body without changing which policy is best (Ng, Harada &
     Russell 1999, for an undiscounted return); off by default. ``time_cost`` is paid every
     step until the goal is reached, so a policy that stands still loses and the best one
-    reaches the goal soonest (the task's measure: time to the goal); off by default.
+    reaches the goal soonest (the task's measure: time to the goal); off by default. With
+    ``turn_radius`` set, ``d`` in the progress term is instead the length of the shortest path
+    from the centre of mass, along the body axis, that turns no tighter than ``turn_radius``
+    (:func:`snake_env.steering.turning_distance`): the turn toward a goal behind the body then
+    pays as progress instead of losing it, and the term is still a potential's difference.
 
     Args:
         energy_weight: weight of the mechanical power (per W).
@@ -254,6 +258,8 @@ class GoalTask(Task):
         bearing_weight: weight of the bearing's rate of closing (per rad/s); ``0`` (default,
             v6): no bearing term, the reward is v6's to the bit.
         time_cost: reward subtracted every step (``0``, default, v6: none).
+        turn_radius: the turning radius (m, > 0) of the progress term's path; ``None``
+            (default, v6): the straight-line distance from the head tip.
     """
 
     name = "goal"
@@ -272,8 +278,14 @@ class GoalTask(Task):
         goal_bearing: float | None = None,
         bearing_weight: float = 0.0,
         time_cost: float = 0.0,
+        turn_radius: float | None = None,
     ) -> None:
         super().__init__(energy_weight)
+        if turn_radius is not None and not (np.isfinite(turn_radius) and turn_radius > 0):
+            raise ValueError(
+                f"turn_radius must be a finite number > 0 or None, got {turn_radius!r}"
+            )
+        self.turn_radius = None if turn_radius is None else float(turn_radius)
         self.frame = check_frame(frame)
         if not (np.isfinite(bearing_weight) and bearing_weight >= 0):
             raise ValueError(f"bearing_weight must be a finite number >= 0, got {bearing_weight!r}")
@@ -299,6 +311,16 @@ class GoalTask(Task):
         """Horizontal distance from the head tip to the goal (m)."""
         return float(np.linalg.norm((self.goal - state.head)[:2]))
 
+    def progress_distance(self, state: SnakeState) -> float:
+        """The distance (m) the progress term closes.
+
+        :meth:`distance`, or with ``turn_radius`` the turning path's length from the centre of
+        mass along the body axis (:func:`snake_env.steering.turning_distance`).
+        """
+        if self.turn_radius is None:
+            return self.distance(state)
+        return turning_distance(body_axis(state), state.com, self.goal, self.turn_radius)
+
     def bearing(self, state: SnakeState) -> float:
         """Bearing (rad) from the body axis to the goal, seen from the centre of mass."""
         return bearing(body_axis(state), state.com, self.goal)
@@ -315,7 +337,7 @@ class GoalTask(Task):
         self.goal = np.array(
             [state.head[0] + d * np.cos(bearing), state.head[1] + d * np.sin(bearing), 0.0]
         )
-        self._prev = self.distance(state)
+        self._prev = self.progress_distance(state)
         self._prev_bearing = abs(self.bearing(state))
 
     def observation(self, state: SnakeState) -> ArrayF:
@@ -325,15 +347,16 @@ class GoalTask(Task):
     def reward(self, state: SnakeState) -> tuple[float, dict]:
         """Progress, bearing, success, time and energy terms."""
         d = self.distance(state)
+        p = self.progress_distance(state)
         b = abs(self.bearing(state))
         terms = {
-            "reward_progress": self.progress_weight * (self._prev - d) / state.dt,
+            "reward_progress": self.progress_weight * (self._prev - p) / state.dt,
             "reward_bearing": self.bearing_weight * (self._prev_bearing - b) / state.dt,
             "reward_success": self.success_bonus if d < self.success_radius else 0.0,
             "reward_time": -self.time_cost,
             "reward_energy": -self.energy_weight * state.power,
         }
-        self._prev = d
+        self._prev = p
         self._prev_bearing = b
         return float(sum(terms.values())), terms
 

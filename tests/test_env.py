@@ -387,6 +387,36 @@ def test_the_goal_bearing_term_is_the_closing_of_the_bearing_and_sums_to_its_cha
         make("snake_env:SnakeGoal-v6", bearing_weight=-1.0)
 
 
+def test_the_goal_turn_radius_progress_pays_for_the_turn_toward_a_goal_behind():
+    # the seeker (the make-train serpenoid, turn steered) on a goal 1.6-1.8 m behind the body,
+    # outside its 0.6 m turning circle: the straight-line distance stays put on the way round,
+    # the turning path's length shrinks, and the progress term sums to its change
+    gait = [-0.38366565, -0.11616673, 0.0, 0.99932933]
+    kwargs = {"goal_distance": (1.6, 1.8), "residual": {"gait": gait, "gain": 4.0, "scale": 1.0}}
+    env = make("snake_env:SnakeGoal-v6", turn_radius=0.6, **kwargs)
+    task = env.unwrapped.task
+    for seed in range(10000, 10040):  # the first goal behind the body
+        env.reset(seed=seed)
+        if abs(task.bearing(env.unwrapped._state)) > 2.5:
+            break
+    p0, d0 = task.progress_distance(env.unwrapped._state), task.distance(env.unwrapped._state)
+    assert p0 > d0 + 1.0
+    total = 0.0
+    for _ in range(30):
+        _, reward, _, _, info = env.step(np.zeros(4, np.float32))
+        total += info["reward_progress"] * env.unwrapped.dt
+        assert reward == pytest.approx(sum(v for k, v in info.items() if k.startswith("reward_")))
+    state = env.unwrapped._state
+    assert total == pytest.approx(p0 - task.progress_distance(state), abs=1e-9)
+    assert total > 0.5  # the turn round paid as progress ...
+    assert abs(task.distance(state) - d0) < 0.1  # ... where the straight line did not close
+    plain = make("snake_env:SnakeGoal-v6", **kwargs)
+    plain.reset(seed=seed)
+    assert plain.unwrapped.task.progress_distance(plain.unwrapped._state) == d0  # v6: the head's
+    with pytest.raises(ValueError, match="turn_radius must be a finite number > 0 or None"):
+        make("snake_env:SnakeGoal-v6", turn_radius=0.0)
+
+
 def test_the_goal_time_cost_is_paid_every_step():
     env = make("snake_env:SnakeGoal-v6", time_cost=0.5)
     env.reset(seed=0)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import snake_env  # noqa: F401
-from snake_env.steering import ResidualSteering, bearing, steered
+from snake_env.steering import ResidualSteering, bearing, steered, turning_distance
 
 GAIT = [1.0, -0.0666667, 0.0, 0.2666667]  # the slope's serpenoid (configs/slope_ppo_residual)
 SLOPE = "snake_env:SnakeSlope-v6"
@@ -23,6 +23,30 @@ def test_bearing_is_counter_clockwise_from_the_axis_and_ignores_height():
     assert bearing(axis, origin, origin + np.array([-1.0, 0.0, 0.0])) == pytest.approx(math.pi / 2)
     assert bearing(axis, origin, origin + np.array([1.0, 1.0, 0.0])) == pytest.approx(-math.pi / 4)
     assert abs(bearing(axis, origin, origin + np.array([0.0, -1.0, 0.0]))) == pytest.approx(math.pi)
+
+
+def test_turning_distance_is_an_arc_then_the_tangent_on_the_shorter_side():
+    origin, axis, r = np.array([1.0, 2.0, 0.4]), np.array([0.0, 1.0, 0.0]), 0.5
+    at = lambda ahead, left: origin + np.array([-left, ahead, 7.0])  # noqa: E731 (x left of +y)
+    assert turning_distance(axis, origin, at(3.0, 0.0), r) == pytest.approx(3.0)
+    assert turning_distance(axis, origin, at(r, r), r) == pytest.approx(math.pi * r / 2)
+    assert turning_distance(axis, origin, at(0.0, 2 * r), r) == pytest.approx(math.pi * r)
+    assert turning_distance(axis, origin, at(0.0, -2 * r), r) == pytest.approx(math.pi * r)
+    # abeam, outside the circle: a quarter turn, then the tangent's sqrt(d^2 - r^2) from the
+    # circle's centre (0, r) to the target, with the arc to its tangent point
+    d = np.hypot(1.0, 2.0 - r)
+    arc = math.atan2(2.0 - r, 1.0) - math.acos(r / d) + math.pi / 2
+    expected = r * arc + math.sqrt(d**2 - r**2)
+    assert turning_distance(axis, origin, at(1.0, 2.0), r) == pytest.approx(expected)
+    # inside the left circle: round the right one, longer than any straight line to it
+    inside = turning_distance(axis, origin, at(0.1, 0.3), r)
+    assert inside > math.pi * r
+    # behind: longer than the straight line, and the same either side of the axis
+    assert turning_distance(axis, origin, at(-1.0, 0.0), r) > 1.0 + r
+    assert turning_distance(axis, origin, at(-1.0, 0.2), r) == pytest.approx(
+        turning_distance(axis, origin, at(-1.0, -0.2), r)
+    )
+    assert turning_distance(axis, origin, at(3.0, 4.0), 0.0) == pytest.approx(5.0)
 
 
 def test_steered_turns_against_the_bearing_and_clips():
