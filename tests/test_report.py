@@ -335,9 +335,12 @@ def test_a_family_s_pure_rl_rows_are_scored_against_its_own_yardsticks():
 
     goal = sweep("goal_v6_modes", {"success_rate": 1.0, "power": 9.0, "per_episode": [],
                                    "metrics": {"completion_time": 1.5}})  # fmt: skip
-    lines = tasks._goal_v6(None, {}, None, {"modes": goal})
+    lines = tasks._goal_v6(None, {}, None, {"modes": (goal, None)})
     text = "\n".join(lines)
     assert "pure PPO (the curvature modes' gait" in text
+    assert "stage two" not in text
+    two = tasks._goal_v6(None, {}, None, {"modes": (goal, goal)})
+    assert any("pure PPO, stage two (each seed's curvature modes' policy" in x for x in two)
     assert "| 000_seed=0 | 64 | 1.00 | 1.50 | n/a | 9.000 |" in lines
     assert any(x.startswith("- 000_seed=0: meets both") for x in lines)
     path = sweep("path_v6_modes", {"success_rate": 0.5, "power": 7.0, "metrics": {

@@ -37,6 +37,8 @@ SWEEP_FILES = {
     "path_v6_modes": ROOT / "configs" / "sweeps" / "path_v6_modes.yaml",
     "path_v6_modes_tracking": ROOT / "configs" / "sweeps" / "path_v6_modes_tracking.yaml",
     "goal_v6_modes": ROOT / "configs" / "sweeps" / "goal_v6_modes.yaml",
+    "goal_v6_modes_stage2": ROOT / "configs" / "sweeps" / "goal_v6_modes_stage2.yaml",
+    "goal_v6_turn": ROOT / "configs" / "sweeps" / "goal_v6_turn.yaml",
 }
 
 

@@ -362,9 +362,9 @@ PATH_RESIDUAL_SWEEPS = {"modes": "path_v6_residual_modes"}
 GOAL_RESIDUAL_SWEEPS = {"modes": "goal_v6_residual_modes"}
 #: The pure-RL goal sweep (issue 30's headline row): PPO with the bearing term, no yardstick.
 GOAL_PURE_SWEEP = "goal_v6_bearing"
-#: The pure-RL sweeps of the other families, by family: path (stage one, stage two), goal.
+#: The pure-RL sweeps of the other families, by family: path and goal (stage one, stage two).
 PATH_PURE_SWEEPS = {"modes": ("path_v6_modes", "path_v6_modes_tracking")}
-GOAL_PURE_SWEEPS = {"modes": "goal_v6_modes"}
+GOAL_PURE_SWEEPS = {"modes": ("goal_v6_modes", "goal_v6_modes_stage2")}
 
 #: The learned slope sweep of :func:`_slope`.
 SLOPE_SWEEP = "slope_v6_serpenoid"
@@ -376,10 +376,10 @@ def _goal_v6(
     residual: SweepResult | None = None,
     others: Mapping[str, SweepResult | None] | None = None,
     pure: SweepResult | None = None,
-    others_pure: Mapping[str, SweepResult | None] | None = None,
+    others_pure: Mapping[str, tuple[SweepResult | None, SweepResult | None]] | None = None,
 ) -> list[str]:
     """SnakeGoal on v6 (issue 30): the goal-seeking yardsticks, the pure-RL policies (``pure``,
-    the serpenoid with the bearing term; ``others_pure``: family -> its pure-RL sweep), then
+    the serpenoid; ``others_pure``: family -> its pure-RL sweeps, stage one and two), then
     the residual ones (``residual`` on the serpenoid's, ``others``: family -> its residual
     sweep)."""
     out = ["### SnakeGoal on v6", ""]
@@ -413,14 +413,21 @@ def _goal_v6(
             "collected: its runs so far were stopped early (docs/tasks.md, SnakeGoal).",
             "",
         ]
-    for family, result in (others_pure or {}).items():
-        if result is not None:
+    for family, stages in (others_pure or {}).items():
+        yardstick = yardsticks.get(f"goal_seeking_{family}.json")
+        one, two = stages
+        if one is not None:
             title = (
-                f"Learned, pure PPO (the {_whose(family)} gait, the same reward and PPO settings "
-                "as the serpenoid's)"
+                f"Learned, pure PPO (the {_whose(family)} gait from its scripted one, the "
+                "reward's bearing term and time cost)"
             )
-            yardstick = yardsticks.get(f"goal_seeking_{family}.json")
-            out += _goal_learned(result, yardstick, family, title)
+            out += _goal_learned(one, yardstick, family, title)
+        if two is not None:
+            title = (
+                f"Learned, pure PPO, stage two (each seed's {_whose(family)} policy above "
+                "trained on with the same reward)"
+            )
+            out += _goal_learned(two, yardstick, family, title)
     if residual is None:
         return [*out, f"The residual goal sweep (`configs/sweeps/{GOAL_RESIDUAL_SWEEP}.yaml`) has "
                 "not been collected.", ""]  # fmt: skip
@@ -655,7 +662,10 @@ def section(
             goal_residual,
             _by_family(GOAL_RESIDUAL_SWEEPS, residual),
             goal_pure,
-            _by_family(GOAL_PURE_SWEEPS, residual),
+            {
+                f: ((residual or {}).get(a), (residual or {}).get(b))
+                for f, (a, b) in GOAL_PURE_SWEEPS.items()
+            },
         ),
         *_slope(slope, slope_residual),
         *_pole(),

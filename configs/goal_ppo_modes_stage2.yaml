@@ -1,0 +1,57 @@
+# Issue 30, SnakeGoal, pure RL on the curvature modes, stage two: each seed's goal_v6_modes
+# policy (configs/goal_ppo_modes.yaml, 131 072 steps) goes on for 65 536 more steps with the
+# same reward, 196 608 in all (the issue's budget is 200k). Seed 2 had learned the task last
+# (5 of 5 evaluation goals from 82 k steps), was still getting faster at 131 k, and missed the
+# time bar there (3.24 s against the modes seeker's 2.73 s); every seed goes on, so that the
+# row is one protocol.
+# - init_model: each seed's own stage-one run ({seed} is the seed).
+# - learning_rate 3e-4 (stage one: 1e-3): small steps from a policy that already seeks goals,
+#   as the path's stage two.
+env_id: snake_env:SnakeGoal-v6
+env_kwargs:
+  shape: modes
+  shape_kwargs: {n_pitch: 0}
+  n_segments: 8
+  frame: body
+  progress_weight: 5.0
+  bearing_weight: 2.0
+  time_cost: 0.5
+  max_episode_steps: 200
+eval_env_kwargs:
+  max_episode_steps: 400  # SnakeGoal-v6's own episodes, as the yardstick's
+algo: PPO
+policy: MlpPolicy
+algo_kwargs:
+  n_steps: 512            # per env; rollout = n_steps * n_envs
+  batch_size: 128
+  n_epochs: 10
+  learning_rate: 0.0003
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs:
+    net_arch: {pi: [64, 64], vf: [64, 64]}
+    activation_fn: tanh
+    log_std_init: -1.2
+n_envs: 2
+vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
+total_timesteps: 65536
+seed: 0
+eval_freq: 32768
+eval_episodes: 5
+checkpoint_freq: 32768
+normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
+device: cpu
+torch_threads: 1
+baseline:
+  budget: 96
+  popsize: 8
+  sigma0: 0.5
+  episode_steps: 200
+  episodes_per_candidate: 2
+  eval_episodes: 5
+  n_workers: 2
+init_action: null        # the start is init_model's
+init_model: benchmarks/results/sweeps/goal_v6_modes/trials/00{seed}_seed={seed}
+critic_warmup: 0          # env steps in which only the value function learns (PPO, A2C)

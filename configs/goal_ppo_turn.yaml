@@ -1,0 +1,62 @@
+# Issue 30, SnakeGoal, pure RL (the headline row): PPO on the serpenoid from the scripted
+# forward gait, with the progress term measured along a turning path (turn_radius) instead of
+# the straight line to the goal.
+# - turn_radius 0.6 m: the make-train serpenoid's turning radius at full turn (its COM circles
+#   on 0.59 m, 0.57 m/s; measured 2026-12-22). The progress term closes the length of the
+#   shortest path from the COM along the body axis that turns no tighter than that
+#   (snake_env.steering.turning_distance): for a goal behind the body the turn toward it pays
+#   as progress, where the straight-line distance first grows (the earlier pure-RL runs,
+#   configs/goal_ppo_bearing.yaml, slowed the gait to stand nearly still: docs/tasks.md). It is
+#   a potential's difference, as the bearing term was, which it replaces (bearing_weight 0).
+# - time_cost 0.5 per step: standing still loses.
+# - frame: body -- the goal seen from the COM in the body-axis frame, which does not swing.
+# - progress_weight 5 (per m/s), success bonus 10; 200-step training episodes (20 s), the
+#   yardstick's 400-step episodes in evaluation.
+# - log_std_init -1.2 (std 0.3; make train's -1.6 is 0.2): the turn must swing far.
+# - 196 608 steps (the issue's budget is 200k).
+env_id: snake_env:SnakeGoal-v6
+env_kwargs:
+  shape: serpenoid
+  n_segments: 8
+  frame: body
+  progress_weight: 5.0
+  turn_radius: 0.6
+  time_cost: 0.5
+  max_episode_steps: 200
+eval_env_kwargs:
+  max_episode_steps: 400  # SnakeGoal-v6's own episodes, as the yardstick's
+algo: PPO
+policy: MlpPolicy
+algo_kwargs:
+  n_steps: 512            # per env; rollout = n_steps * n_envs
+  batch_size: 128
+  n_epochs: 10
+  learning_rate: 0.001
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs:
+    net_arch: {pi: [64, 64], vf: [64, 64]}
+    activation_fn: tanh
+    log_std_init: -1.2
+n_envs: 2
+vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
+total_timesteps: 196608
+seed: 0
+eval_freq: 16384
+eval_episodes: 5
+checkpoint_freq: 16384
+normalize: {norm_obs: true, norm_reward: true, clip_obs: 10.0}
+device: cpu
+torch_threads: 1
+baseline:
+  budget: 96
+  popsize: 8
+  sigma0: 0.5
+  episode_steps: 200
+  episodes_per_candidate: 2
+  eval_episodes: 5
+  n_workers: 2
+init_action: [-0.38366565, -0.116166726, -0.022827359, 0.9993293]  # the scripted forward gait
+critic_warmup: 0          # env steps in which only the value function learns (PPO, A2C)
