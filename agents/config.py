@@ -19,9 +19,11 @@ of training: a list, or a ``snake baseline`` JSON whose ``tuned_action`` is used
 :func:`agents.train.apply_init_action`), ``init_model`` (start from a trained agent instead:
 a run folder, whose newest saved model and VecNormalize statistics are loaded, or a model
 ``.zip``; ``{seed}`` in the path becomes the config's seed, so a seed sweep continues each
-seed's own run; see :func:`agents.run.resolve_init_model`) and ``critic_warmup`` (PPO, A2C: for
-the first this many env steps only the value function learns, so a warm-started policy is not
-moved by the advantages of an untrained critic; default 0).
+seed's own run; see :func:`agents.run.resolve_init_model`), ``init_std`` (PPO, A2C: the
+exploration std per action dimension at the start of training, in place of ``log_std_init``'s
+one value for all; see :func:`agents.train.apply_init_std`) and ``critic_warmup`` (PPO, A2C:
+for the first this many env steps only the value function learns, so a warm-started policy is
+not moved by the advantages of an untrained critic; default 0).
 """
 
 from __future__ import annotations
@@ -214,6 +216,14 @@ _FIELDS: dict[str, _Field] = {
                 and bool(v)
                 and all(_is_number(x) and -1.0 <= x <= 1.0 for x in v)
             )
+        ),
+        None,
+    ),
+    "init_std": _Field(
+        "null or a list of numbers > 0 (one per action dimension)",
+        lambda v: (
+            v is None
+            or (isinstance(v, list) and bool(v) and all(_is_number(x) and x > 0 for x in v))
         ),
         None,
     ),
@@ -470,6 +480,17 @@ def validate_config(raw: Any, source: str = "config") -> dict[str, Any]:
             f"{source}: 'init_model' and 'init_action' both say where the policy starts; "
             "set one of them to null"
         )
+    if cfg["init_model"] is not None and cfg["init_std"] is not None:
+        raise ConfigError(
+            f"{source}: 'init_model' brings its own exploration std; set 'init_std' to null"
+        )
+    if cfg["init_std"] is not None and (
+        cfg["algo"] not in ("PPO", "A2C") or cfg["algo_kwargs"].get("use_sde")
+    ):
+        raise ConfigError(
+            f"{source}: key 'init_std' needs PPO or A2C with a diagonal Gaussian policy "
+            "(use_sde off), whose log_std it sets"
+        )
     if cfg["critic_warmup"] and cfg["algo"] not in ("PPO", "A2C"):
         raise ConfigError(
             f"{source}: key 'critic_warmup' needs an actor-critic algorithm (PPO, A2C), "
@@ -685,6 +706,31 @@ def resolve_init_action(cfg: Mapping[str, Any], action_space: Any) -> np.ndarray
     if not (np.all(action >= low) and np.all(action <= high)):
         raise ConfigError(f"{source} {action.tolist()} is outside the action space [{low}, {high}]")
     return action
+
+
+def resolve_init_std(cfg: Mapping[str, Any], action_space: Any) -> np.ndarray | None:
+    """The exploration std ``cfg["init_std"]`` asks the policy to start with.
+
+    Checked against the env's action space: one value per action dimension.
+
+    Returns:
+        The std per action dimension (float32), or ``None`` when the config has no ``init_std``.
+
+    Raises:
+        ConfigError: If it does not have one value per action dimension.
+    """
+    spec = cfg.get("init_std")
+    if spec is None:
+        return None
+    std = np.asarray(spec, dtype=np.float32)
+    shape = tuple(action_space.shape)
+    if std.shape != shape:
+        raise ConfigError(
+            f"init_std has {std.size} values but the action space of {cfg['env_id']} "
+            f"{cfg['env_kwargs']} has shape {shape} (give {int(np.prod(shape))} values, or "
+            "init_std: null for log_std_init's one value)"
+        )
+    return std
 
 
 def build_algo_kwargs(cfg: Mapping[str, Any], action_dim: int) -> dict[str, Any]:

@@ -167,6 +167,8 @@ def write_report(run_dir: Path) -> Path:
         lines.append(f"| training wall time | {wall:.1f} s |")
     lines.append(f"| seed | {cfg['seed']} |")
     lines.append(f"| policy start | {_start_note(cfg.get('init_action'))} |")
+    if cfg.get("init_std") is not None:
+        lines.append(f"| exploration std at the start | `{cfg['init_std']}` (`init_std`) |")
     lines.append(f"| n_envs | {cfg['n_envs']} |")
     if run.command.is_file():
         for command in run.command.read_text(encoding="utf-8").splitlines():

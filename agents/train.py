@@ -38,6 +38,7 @@ from agents.config import (
     dump_config,
     evaluation_env_kwargs,
     resolve_init_action,
+    resolve_init_std,
     vecnormalize_kwargs,
 )
 from agents.envs import check_env, make_vec_env
@@ -213,6 +214,25 @@ def apply_init_action(model: Any, action: np.ndarray) -> None:
         target_actor.load_state_dict(model.actor.state_dict())
 
 
+def apply_init_std(model: Any, std: np.ndarray) -> None:
+    """Give a freshly built PPO or A2C policy the exploration std ``std`` per action dimension.
+
+    The diagonal Gaussian's ``log_std`` parameter becomes ``log(std)``; training then changes
+    it like any other. An action dimension whose effect the body integrates slowly (a turn)
+    can so explore wider than one whose noise only costs speed (an amplitude), which one
+    ``log_std_init`` for all cannot. Used on new runs only.
+
+    Args:
+        model: A PPO or A2C model just constructed (``use_sde`` off).
+        std: The std per action dimension, > 0.
+    """
+    import torch
+
+    log_std = model.policy.log_std
+    with torch.no_grad():
+        log_std.copy_(torch.as_tensor(np.log(std), dtype=log_std.dtype))
+
+
 def _load_weights(model: Any, source: Checkpoint, cfg: Mapping[str, Any], venv: Any) -> None:
     """Give a freshly built ``model`` the policy (and optimizer) weights of ``source``."""
     try:
@@ -264,6 +284,7 @@ def train(
     _, action_space = check_env(cfg["env_id"], cfg["env_kwargs"])
     algo_kwargs = build_algo_kwargs(cfg, int(np.prod(action_space.shape)))
     init_action = resolve_init_action(cfg, action_space)
+    init_std = resolve_init_std(cfg, action_space)
     source = resolve_init_model(cfg)
     if source is not None and vecnormalize_kwargs(cfg) is not None and source.vecnormalize is None:
         raise ConfigError(
@@ -295,6 +316,8 @@ def train(
             raise ConfigError(f"{cfg['algo']} rejected algo_kwargs: {exc}") from None
         if init_action is not None:
             apply_init_action(model, init_action)
+        if init_std is not None:
+            apply_init_std(model, init_std)
         if source is not None:
             _load_weights(model, source, cfg, venv)
         run.config.write_text(dump_config(cfg), encoding="utf-8")

@@ -12,8 +12,16 @@
 # - frame: body -- the goal seen from the COM in the body-axis frame, which does not swing.
 # - progress_weight 5 (per m/s), success bonus 10; 200-step training episodes (20 s), the
 #   yardstick's 400-step episodes in evaluation.
-# - log_std_init -1.2 (std 0.3; make train's -1.6 is 0.2): the turn must swing far.
-# - 196 608 steps (the issue's budget is 200k).
+# - init_std [0.1, 0.1, 0.6, 0.1] (amplitude, waves, turn, frequency): the turn explores wide,
+#   the rest narrow. With log_std_init -1.2 (std 0.3 on every dimension; this config without
+#   init_std, seed 0, 2026-12-22) the policy barely used the turn at 49 152 steps (mean turn
+#   within +-0.08 on 8 unseen goals, its correlation with the bearing -0.1 to -0.3), lowered the
+#   amplitude instead, and reached 0 of 5 evaluation goals at 16 k / 32 k steps while its
+#   training episodes reached 16 % then 5 %; the same at turn_radius 0.3 (the gait slowed to
+#   0.04 m/s). Noise on the amplitude or the frequency costs speed at once; noise on the turn
+#   pays only after the body has turned, so with one std for all the gradient finds slowing
+#   down first.
+# - 131 072 steps (the issue's budget is 200k).
 env_id: snake_env:SnakeGoal-v6
 env_kwargs:
   shape: serpenoid
@@ -42,7 +50,7 @@ algo_kwargs:
     log_std_init: -1.2
 n_envs: 2
 vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
-total_timesteps: 196608
+total_timesteps: 131072
 seed: 0
 eval_freq: 16384
 eval_episodes: 5
@@ -59,4 +67,5 @@ baseline:
   eval_episodes: 5
   n_workers: 2
 init_action: [-0.38366565, -0.116166726, -0.022827359, 0.9993293]  # the scripted forward gait
+init_std: [0.1, 0.1, 0.6, 0.1]  # per action dimension, in place of log_std_init
 critic_warmup: 0          # env steps in which only the value function learns (PPO, A2C)

@@ -17,10 +17,11 @@ from agents.config import (
     build_algo_kwargs,
     load_config,
     resolve_init_action,
+    resolve_init_std,
     validate_config,
 )
 from agents.errors import ConfigError
-from agents.train import apply_init_action
+from agents.train import apply_init_action, apply_init_std
 
 ROOT = Path(__file__).resolve().parents[1]
 GAIT = ROOT / "benchmarks" / "results" / "scripted" / "forward_serpenoid.json"
@@ -247,3 +248,33 @@ def test_init_action_none_on_the_command_line_makes_way_for_a_set_init_model(tmp
     assert cli.main(args) == 0
     state = json.loads((tmp_path / "next" / "state.json").read_text())
     assert state["init_model"] == str(tmp_path / "src" / "model.zip")
+
+
+def test_init_std_sets_the_exploration_std_per_action_dimension():
+    std = [0.1, 0.1, 0.5, 0.1]
+    cfg = tiny_config(algo_kwargs={"n_steps": 64, "batch_size": 32}, normalize=False, init_std=std)
+    model, env, cfg = _model(cfg)
+    apply_init_std(model, resolve_init_std(cfg, env.action_space))
+    obs = model.policy.obs_to_tensor(env.observation_space.sample())[0]
+    got = model.policy.get_distribution(obs).distribution.stddev[0].tolist()
+    assert got == pytest.approx(std, rel=1e-5)
+    samples = np.array([model.predict(obs.numpy(), deterministic=False)[0] for _ in range(400)])
+    spread = samples.reshape(400, -1).std(axis=0)
+    assert spread[2] > 3 * spread[0]  # the wide dimension explores wider
+    env.close()
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"init_std": [0.1, 0.2]}, "init_std has 2 values but the action space"),
+        ({"init_std": [0.1, 0.0, 0.1, 0.1]}, "init_std.*numbers > 0"),
+        ({"init_std": [0.1] * 4, "algo": "SAC", "algo_kwargs": {}}, "needs PPO or A2C"),
+        ({"init_std": [0.1] * 4, "algo_kwargs": {"use_sde": True}}, "use_sde off"),
+    ],
+)
+def test_a_bad_init_std_is_a_one_line_error_before_training(change, message):
+    space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
+    with pytest.raises(ConfigError, match=message) as err:
+        resolve_init_std(validate_config(tiny_config(**change)), space)
+    assert "\n" not in str(err.value)

@@ -1,5 +1,5 @@
 # Issue 30 item 3, SnakeGoal, pure RL on the serpenoid with the turning-path progress
-# (configs/goal_ppo_turn.yaml, 196 608 steps), 3 training seeds, scored on the seeker's 20 goals
+# (configs/goal_ppo_turn.yaml, 131 072 steps), 3 training seeds, scored on the seeker's 20 goals
 # from reset seed 10000 (benchmarks/gaits/goal_seeking.py), which no training run resets with.
 name: goal_v6_turn
 base: configs/goal_ppo_turn.yaml
