@@ -8,10 +8,14 @@
 #   as progress, where the straight-line distance first grows (the earlier pure-RL runs,
 #   configs/goal_ppo_bearing.yaml, slowed the gait to stand nearly still: docs/tasks.md). It is
 #   a potential's difference, as the bearing term was, which it replaces (bearing_weight 0).
-# - time_cost 0.5 per step: standing still loses.
+# - time_cost 0.5 per step and progress_weight 1 (per m/s; the task's default), success bonus
+#   10: the time is the largest term, as it is the task's measure, so the snake gains nothing
+#   by slowing down. With progress_weight 5 (the earlier runs' weight: 200 steps of the
+#   make-train gait straight away from a goal then cost 570 against standing's 100) and the
+#   init_std below, seed 0 reached 0 of 5 evaluation goals at 16 k steps at 0.02 m/s; with
+#   progress_weight 1, 1 / 3 / 3 of 5 at 16 k / 32 k / 49 k (this config, seed 0).
 # - frame: body -- the goal seen from the COM in the body-axis frame, which does not swing.
-# - progress_weight 5 (per m/s), success bonus 10; 200-step training episodes (20 s), the
-#   yardstick's 400-step episodes in evaluation.
+# - 200-step training episodes (20 s), the yardstick's 400-step episodes in evaluation.
 # - init_std [0.1, 0.1, 0.6, 0.1] (amplitude, waves, turn, frequency): the turn explores wide,
 #   the rest narrow. With log_std_init -1.2 (std 0.3 on every dimension; this config without
 #   init_std, seed 0, 2026-12-22) the policy barely used the turn at 49 152 steps (mean turn
@@ -27,7 +31,7 @@ env_kwargs:
   shape: serpenoid
   n_segments: 8
   frame: body
-  progress_weight: 5.0
+  progress_weight: 1.0
   turn_radius: 0.6
   time_cost: 0.5
   max_episode_steps: 200
