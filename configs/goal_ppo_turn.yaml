@@ -9,11 +9,12 @@
 #   configs/goal_ppo_bearing.yaml, slowed the gait to stand nearly still: docs/tasks.md). It is
 #   a potential's difference, as the bearing term was, which it replaces (bearing_weight 0).
 # - time_cost 0.5 per step and progress_weight 1 (per m/s; the task's default), success bonus
-#   10: the time is the largest term, as it is the task's measure, so the snake gains nothing
-#   by slowing down. With progress_weight 5 (the earlier runs' weight: 200 steps of the
-#   make-train gait straight away from a goal then cost 570 against standing's 100) and the
-#   init_std below, seed 0 reached 0 of 5 evaluation goals at 16 k steps at 0.02 m/s; with
-#   progress_weight 1, 1 / 3 / 3 of 5 at 16 k / 32 k / 49 k (this config, seed 0).
+#   10: the time is the largest term, as it is the task's measure. A 200-step episode of the
+#   make-train gait run straight away from a goal behind costs 114 in progress beside the 100
+#   of time that standing still costs too; at progress_weight 5 (the earlier runs') it cost
+#   570, six times what reaching a goal gains over standing, so slowing down paid. With 5 and
+#   the init_std below, seed 0 reached 0 of 5 evaluation goals at 16 k steps at 0.02 m/s; with
+#   1, 1 / 3 / 3 of 5 at 16 k / 32 k / 49 k (this config, seed 0).
 # - frame: body -- the goal seen from the COM in the body-axis frame, which does not swing.
 # - 200-step training episodes (20 s), the yardstick's 400-step episodes in evaluation.
 # - init_std [0.1, 0.1, 0.6, 0.1] (amplitude, waves, turn, frequency): the turn explores wide,
