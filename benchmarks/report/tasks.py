@@ -360,8 +360,10 @@ GOAL_RESIDUAL_SWEEP = "goal_v6_residual"
 #: The residual sweeps on the other families' yardsticks, by family: path, goal.
 PATH_RESIDUAL_SWEEPS = {"modes": "path_v6_residual_modes"}
 GOAL_RESIDUAL_SWEEPS = {"modes": "goal_v6_residual_modes"}
-#: The pure-RL goal sweep (issue 30's headline row): PPO with the bearing term, no yardstick.
-GOAL_PURE_SWEEP = "goal_v6_bearing"
+#: The pure-RL goal sweep (issue 30's headline row): PPO on the serpenoid, no yardstick, its
+#: progress measured along a turning path (``turn_radius``); goal_v6_bearing's runs (the bearing
+#: term) were stopped early and never collected (docs/tasks.md).
+GOAL_PURE_SWEEP = "goal_v6_turn"
 #: The pure-RL sweeps of the other families, by family: path and goal (stage one, stage two).
 PATH_PURE_SWEEPS = {"modes": ("path_v6_modes", "path_v6_modes_tracking")}
 GOAL_PURE_SWEEPS = {"modes": ("goal_v6_modes", "goal_v6_modes_stage2")}
@@ -404,13 +406,14 @@ def _goal_v6(
     if pure is not None:
         title = (
             "Learned, pure PPO (the serpenoid from the scripted forward gait; the reward's "
-            "bearing term, `bearing_weight`, pays for closing the bearing to the goal)"
+            "progress measured along a path that turns no tighter than 0.6 m, `turn_radius`, "
+            "and a time cost; the turn explores wider than the rest, `init_std`)"
         )
         out += _goal_learned(pure, serpenoid, "serpenoid", title)
     else:
         out += [
             f"The pure-RL goal sweep (`configs/sweeps/{GOAL_PURE_SWEEP}.yaml`) has not been "
-            "collected: its runs so far were stopped early (docs/tasks.md, SnakeGoal).",
+            "collected (docs/tasks.md, SnakeGoal).",
             "",
         ]
     for family, stages in (others_pure or {}).items():
