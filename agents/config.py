@@ -694,14 +694,9 @@ def resolve_init_action(cfg: Mapping[str, Any], action_space: Any) -> np.ndarray
         if not isinstance(spec, list):
             raise ConfigError(f"init_action: {path} has no 'tuned_action' list")
         source = f"init_action ({path})"
-    action = np.asarray(spec, dtype=np.float32)
-    shape = tuple(action_space.shape)
-    if action.shape != shape:
-        raise ConfigError(
-            f"{source} has {action.size} values but the action space of {cfg['env_id']} "
-            f"{cfg['env_kwargs']} has shape {shape} (give {int(np.prod(shape))} values, or "
-            "init_action: null for the algorithm's own start)"
-        )
+    action = _per_action_dimension(
+        spec, source, cfg, action_space, "init_action: null for the algorithm's own start"
+    )
     low, high = action_space.low, action_space.high
     if not (np.all(action >= low) and np.all(action <= high)):
         raise ConfigError(f"{source} {action.tolist()} is outside the action space [{low}, {high}]")
@@ -722,15 +717,28 @@ def resolve_init_std(cfg: Mapping[str, Any], action_space: Any) -> np.ndarray | 
     spec = cfg.get("init_std")
     if spec is None:
         return None
-    std = np.asarray(spec, dtype=np.float32)
+    return _per_action_dimension(
+        spec, "init_std", cfg, action_space, "init_std: null for log_std_init's one value"
+    )
+
+
+def _per_action_dimension(
+    values: Any, source: str, cfg: Mapping[str, Any], action_space: Any, or_null: str
+) -> np.ndarray:
+    """``values`` as float32, checked to hold one value per dimension of ``action_space``.
+
+    Raises:
+        ConfigError: naming ``source`` and the env, and what to give instead (``or_null``).
+    """
+    out = np.asarray(values, dtype=np.float32)
     shape = tuple(action_space.shape)
-    if std.shape != shape:
+    if out.shape != shape:
         raise ConfigError(
-            f"init_std has {std.size} values but the action space of {cfg['env_id']} "
+            f"{source} has {out.size} values but the action space of {cfg['env_id']} "
             f"{cfg['env_kwargs']} has shape {shape} (give {int(np.prod(shape))} values, or "
-            "init_std: null for log_std_init's one value)"
+            f"{or_null})"
         )
-    return std
+    return out
 
 
 def build_algo_kwargs(cfg: Mapping[str, Any], action_dim: int) -> dict[str, Any]:

@@ -36,9 +36,15 @@ def bearing(axis: ArrayF, origin: ArrayF, target: ArrayF) -> float:
         origin: the point the target is seen from (the centre of mass).
         target: the point steered at.
     """
+    ahead, left = _ahead_left(axis, origin, target)
+    return float(np.arctan2(left, ahead))
+
+
+def _ahead_left(axis: ArrayF, origin: ArrayF, target: ArrayF) -> tuple[float, float]:
+    """``target - origin`` (x, y only) along ``axis`` and to its left, both times ``|axis|``."""
     ax, ay = float(axis[0]), float(axis[1])
     tx, ty = float(target[0]) - float(origin[0]), float(target[1]) - float(origin[1])
-    return float(np.arctan2(ax * ty - ay * tx, ax * tx + ay * ty))
+    return ax * tx + ay * ty, ax * ty - ay * tx
 
 
 def turning_distance(axis: ArrayF, origin: ArrayF, target: ArrayF, radius: float) -> float:
@@ -60,9 +66,7 @@ def turning_distance(axis: ArrayF, origin: ArrayF, target: ArrayF, radius: float
     """
     ax, ay = float(axis[0]), float(axis[1])
     n = float(np.hypot(ax, ay))
-    ax, ay = ax / n, ay / n
-    tx, ty = float(target[0]) - float(origin[0]), float(target[1]) - float(origin[1])
-    x, y = ax * tx + ay * ty, ax * ty - ay * tx  # the target ahead (x) and to the left (y)
+    x, y = _ahead_left((ax / n, ay / n), origin, target)  # the target ahead (x), to the left (y)
     if radius <= 0:
         return float(np.hypot(x, y))
     best = np.inf

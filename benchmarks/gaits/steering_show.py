@@ -145,8 +145,9 @@ def show(task: str, run_dir: Path, seed: int = SEED, fig_dir: Path = FIGURES) ->
     run = RunDir(run_dir).require()
     cfg = run.load_config()
     family = str(cfg["env_kwargs"].get("shape", "serpenoid"))
-    name = f"steering_{task}{family_suffix(family)}"
-    results = RESULTS / f"{stem}{family_suffix(family)}.json"
+    suffix = family_suffix(family)
+    name = f"steering_{task}{suffix}"
+    results = RESULTS / f"{stem}{suffix}.json"
     if not results.is_file():
         raise SystemExit(f"steering_show: no yardstick for {family!r}: {results} is not there")
     gain = float(json.loads(results.read_text())["best"])

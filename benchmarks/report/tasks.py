@@ -517,6 +517,14 @@ def _by_family(
     return {family: (loaded or {}).get(name) for family, name in names.items()}
 
 
+def _stages_by_family(
+    names: Mapping[str, tuple[str, str]], loaded: Mapping[str, SweepResult | None] | None
+) -> dict[str, tuple[SweepResult | None, SweepResult | None]]:
+    """Family -> its collected sweeps of ``names``' two stages (None where not collected)."""
+    got = loaded or {}
+    return {family: (got.get(one), got.get(two)) for family, (one, two) in names.items()}
+
+
 def _slope(sweep: SweepResult | None = None, residual: SweepResult | None = None) -> list[str]:
     """SnakeSlope (issue 31 item 5): the scripted climbs per family, then the learned policies."""
     out = ["### SnakeSlope", ""]
@@ -654,10 +662,7 @@ def section(
             path_v6,
             path_v6_tracking,
             _by_family(PATH_RESIDUAL_SWEEPS, residual),
-            {
-                f: ((residual or {}).get(a), (residual or {}).get(b))
-                for f, (a, b) in PATH_PURE_SWEEPS.items()
-            },
+            _stages_by_family(PATH_PURE_SWEEPS, residual),
         ),
         *_terrain(),
         *_terrain_learned(terrain or []),
@@ -665,10 +670,7 @@ def section(
             goal_residual,
             _by_family(GOAL_RESIDUAL_SWEEPS, residual),
             goal_pure,
-            {
-                f: ((residual or {}).get(a), (residual or {}).get(b))
-                for f, (a, b) in GOAL_PURE_SWEEPS.items()
-            },
+            _stages_by_family(GOAL_PURE_SWEEPS, residual),
         ),
         *_slope(slope, slope_residual),
         *_pole(),
