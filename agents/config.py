@@ -21,7 +21,9 @@ a run folder, whose newest saved model and VecNormalize statistics are loaded, o
 ``.zip``; ``{seed}`` in the path becomes the config's seed, so a seed sweep continues each
 seed's own run; see :func:`agents.run.resolve_init_model`), ``init_std`` (PPO, A2C: the
 exploration std per action dimension at the start of training, in place of ``log_std_init``'s
-one value for all; see :func:`agents.train.apply_init_std`) and ``critic_warmup`` (PPO, A2C:
+one value for all; see :func:`agents.train.apply_init_std`), ``mirror`` (PPO, A2C: a policy
+whose action for the mirrored observation is the mirrored action, :mod:`agents.mirror`;
+default false) and ``critic_warmup`` (PPO, A2C:
 for the first this many env steps only the value function learns, so a warm-started policy is
 not moved by the advantages of an untrained critic; default 0).
 """
@@ -227,6 +229,7 @@ _FIELDS: dict[str, _Field] = {
         ),
         None,
     ),
+    "mirror": _Field("a boolean", lambda v: isinstance(v, bool), False),
     "init_model": _Field(
         "null or the path of a run folder or a model .zip",
         lambda v: v is None or (isinstance(v, str) and bool(v.strip())),
@@ -490,6 +493,15 @@ def validate_config(raw: Any, source: str = "config") -> dict[str, Any]:
         raise ConfigError(
             f"{source}: key 'init_std' needs PPO or A2C with a diagonal Gaussian policy "
             "(use_sde off), whose log_std it sets"
+        )
+    if cfg["mirror"] and (
+        cfg["algo"] not in ("PPO", "A2C")
+        or cfg["policy"] != "MlpPolicy"
+        or cfg["algo_kwargs"].get("use_sde")
+    ):
+        raise ConfigError(
+            f"{source}: key 'mirror' needs PPO or A2C with MlpPolicy and a diagonal Gaussian "
+            "(use_sde off), which it makes mirror-symmetric"
         )
     if cfg["critic_warmup"] and cfg["algo"] not in ("PPO", "A2C"):
         raise ConfigError(

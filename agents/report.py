@@ -169,6 +169,8 @@ def write_report(run_dir: Path) -> Path:
     lines.append(f"| policy start | {_start_note(cfg.get('init_action'))} |")
     if cfg.get("init_std") is not None:
         lines.append(f"| exploration std at the start | `{cfg['init_std']}` (`init_std`) |")
+    if cfg.get("mirror"):
+        lines.append("| policy symmetry | mirror-symmetric (`mirror`, agents/mirror.py) |")
     lines.append(f"| n_envs | {cfg['n_envs']} |")
     if run.command.is_file():
         for command in run.command.read_text(encoding="utf-8").splitlines():

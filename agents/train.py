@@ -233,6 +233,30 @@ def apply_init_std(model: Any, std: np.ndarray) -> None:
         log_std.copy_(torch.as_tensor(np.log(std), dtype=log_std.dtype))
 
 
+def _mirror_policy(cfg: Mapping[str, Any], venv: Any, algo_kwargs: dict[str, Any]) -> type:
+    """The mirror-symmetric policy class for ``mirror: true``, its signs put in ``algo_kwargs``.
+
+    The signs come from the env (:meth:`snake_env.env.SnakeEnv.mirror_signs`); the
+    ``VecNormalize`` statistics become mirror-symmetric too (:func:`agents.mirror.use_mirror`).
+    """
+    import gymnasium as gym
+
+    from agents.mirror import MirrorPolicy, use_mirror
+
+    env = gym.make(cfg["env_id"], **cfg["env_kwargs"])
+    try:
+        obs_signs, action_signs = env.unwrapped.mirror_signs()
+    except (AttributeError, ValueError) as exc:
+        raise ConfigError(f"mirror: {cfg['env_id']} {cfg['env_kwargs']}: {exc}") from None
+    finally:
+        env.close()
+    use_mirror(venv, obs_signs)
+    kwargs = dict(algo_kwargs.get("policy_kwargs") or {})
+    kwargs.update(obs_signs=obs_signs.tolist(), action_signs=action_signs.tolist())
+    algo_kwargs["policy_kwargs"] = kwargs
+    return MirrorPolicy
+
+
 def _load_weights(model: Any, source: Checkpoint, cfg: Mapping[str, Any], venv: Any) -> None:
     """Give a freshly built ``model`` the policy (and optimizer) weights of ``source``."""
     try:
@@ -302,8 +326,11 @@ def train(
         )
         try:
             venv = wrap_normalize(venv, cfg, None if source is None else source.vecnormalize)
+            policy = cfg["policy"]
+            if cfg["mirror"]:
+                policy = _mirror_policy(cfg, venv, algo_kwargs)
             model = cls(
-                cfg["policy"],
+                policy,
                 venv,
                 seed=cfg["seed"],
                 device=cfg["device"],
@@ -311,6 +338,9 @@ def train(
                 tensorboard_log=str(run.tb),
                 **algo_kwargs,
             )
+        except ConfigError:
+            venv.close()
+            raise
         except (TypeError, ValueError, AssertionError) as exc:
             venv.close()
             raise ConfigError(f"{cfg['algo']} rejected algo_kwargs: {exc}") from None

@@ -37,7 +37,7 @@ from snake_env.robot import (
 )
 from snake_env.shapes import default_physics_hz, resolve_family
 from snake_env.steering import ResidualSteering, bearing
-from snake_env.tasks import SnakeState, body_axis, resolve_task
+from snake_env.tasks import MIRROR_VECTOR, SnakeState, body_axis, resolve_task
 from snake_env.terrain import GROUND_FRICTION, make_terrain
 
 ArrayF = np.ndarray
@@ -772,6 +772,49 @@ class SnakeEnv(gym.Env, EzPickle):
             a, b = (np.array([p[0], p[1], look.TRAIL_HEIGHT]) for p in list(self._trail)[-2:])
             rgb = [x / 255 for x in look.TRAIL_RGB]
             c.addUserDebugLine(a, b, rgb, lineWidth=2, lifeTime=look.TRAIL_SECONDS)
+
+    def mirror_signs(self) -> tuple[ArrayF, ArrayF]:
+        """Signs (+-1) that mirror an observation and an action of this env left for right.
+
+        Reflect the world in the vertical plane through the body's axis: the yaw joints' angles
+        and speeds change sign and the pitch joints' do not; the gravity and the COM velocity
+        seen from the head lose the sign of their lateral component; the action's parameters
+        named by the family's :meth:`~snake_env.shapes.ShapeFamily.mirror` change sign and the
+        gait phase advances by its shift; the task's part is the task's own
+        (:meth:`~snake_env.tasks.Task.mirror_signs`). The mirrored episode then sees
+        ``obs * obs_signs`` where this one sees ``obs``, runs ``action * action_signs``, and
+        earns the same reward, up to the solver's own left-right asymmetry
+        (``tests/test_mirror.py`` measures it). A mirror-symmetric policy (:mod:`agents.mirror`)
+        is built on these.
+
+        Returns:
+            ``(obs_signs, action_signs)``, float32 arrays of the observation's and the
+            action's sizes.
+
+        Raises:
+            ValueError: the family, the task or the env's options have no declared mirror
+                (joint space, residual actions, a task without :meth:`mirror_signs`).
+        """
+        family = getattr(self.controller, "family", None)
+        mirror = None if family is None else family.mirror()
+        if mirror is None:
+            raise ValueError(f"shape {self.shape!r} has no declared mirror symmetry")
+        if self.residual is not None:
+            raise ValueError("residual actions have no declared mirror symmetry")
+        task = self.task.mirror_signs()
+        if task is None:
+            raise ValueError(f"task {self.task_name!r} has no declared mirror symmetry")
+        names, shift = mirror
+        action = np.ones(self.controller.action_dim)
+        for name in names:
+            i = [p.name for p in family.params].index(name)
+            if not np.isclose(family.params[i].low, -family.params[i].high):
+                raise ValueError(f"parameter {name!r}'s range is not symmetric about 0")
+            action[i] = -1.0
+        joints = np.tile([1.0, -1.0], self._obs_segments - 1)  # pitch, yaw interleaved
+        phase = [] if not self.controller.has_phase else [np.cos(shift)] * 2  # sin, cos of +shift
+        obs = np.concatenate([joints, joints, MIRROR_VECTOR, MIRROR_VECTOR, action, phase, task])
+        return obs.astype(np.float32), action.astype(np.float32)
 
     def render(self) -> ArrayF | None:
         """``rgb_array``: a ``(render_height, render_width, 3)`` uint8 frame.

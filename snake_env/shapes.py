@@ -117,6 +117,18 @@ class ShapeFamily:
         self._use_params(self.make_params())
         self._index = {p.name: i for i, p in enumerate(self.params)}
 
+    def mirror(self) -> tuple[tuple[str, ...], float] | None:
+        """The family's left-right mirror symmetry, or ``None`` when it has none (default).
+
+        Reflecting a curve of the family in the vertical plane through its head's axis (yaw
+        curvature negated, pitch kept) gives another curve of the family when the parameters
+        named here change sign and the gait phase advances by the returned shift (rad, ``0``
+        or ``pi``). Every named parameter's range must be symmetric about 0, so the sign flips
+        on the normalized action too. A mirror-symmetric policy
+        (:mod:`agents.mirror`, config key ``mirror``) is built on it.
+        """
+        return None
+
     @property
     def steering(self) -> str | None:
         """The parameter that turns the body, a positive value clockwise (seen from above).
@@ -330,6 +342,10 @@ class Serpenoid(ShapeFamily):
             return out
 
         return self.integrated_curve(omega, p.shape[0])
+
+    def mirror(self) -> tuple[tuple[str, ...], float]:
+        """The turn changes sign and the phase advances by pi (``-sin(x) = sin(x + pi)``)."""
+        return ("turn",), float(np.pi)
 
 
 class Sidewinding(ShapeFamily):
@@ -641,6 +657,10 @@ class Modes(ShapeFamily):
             return out
 
         return self.integrated_curve(omega, p.shape[0])
+
+    def mirror(self) -> tuple[tuple[str, ...], float]:
+        """Every yaw mode changes sign; the pitch modes, the frequency and the phase stay."""
+        return tuple(f"yaw{i}" for i in range(self.n_yaw)), 0.0
 
 
 class Helix(ShapeFamily):

@@ -89,6 +89,11 @@ def observed(state: SnakeState, frame: str, points: ArrayF) -> ArrayF:
     return (points - state.com) @ body_frame(state)
 
 
+#: Mirror signs of one vector seen in the head or the body-axis frame (x along the body, y to
+#: its left, z up): the reflection negates y.
+MIRROR_VECTOR = np.array([1.0, -1.0, 1.0])
+
+
 def heading_of(rotation: ArrayF) -> ArrayF:
     """Horizontal unit vector the head points to (the head frame's -x projected on the ground)."""
     fwd = -rotation[:, 0]
@@ -186,6 +191,15 @@ class Task:
         """Visual-only bodies to draw for this episode (called after :meth:`reset`)."""
         return []
 
+    def mirror_signs(self) -> ArrayF | None:
+        """Signs (``obs_dim`` of +-1) that mirror the task's observation left for right.
+
+        The world reflected in a vertical plane through the body's axis: the observation of
+        the mirrored episode is this one times the signs, the reward the same. ``None``
+        (default): the task has not declared one, and a mirror-symmetric policy refuses it.
+        """
+        return None
+
     def steering_target(self, state: SnakeState) -> ArrayF:
         """The point (world x, y, m) a scripted steering law turns the body toward.
 
@@ -214,6 +228,10 @@ class ForwardTask(Task):
     def observation(self, state: SnakeState) -> ArrayF:
         """Target heading in the head frame (unit vector)."""
         return state.head_rotation.T @ self.heading
+
+    def mirror_signs(self) -> ArrayF:
+        """The heading's lateral component changes sign."""
+        return MIRROR_VECTOR.copy()
 
     def reward(self, state: SnakeState) -> tuple[float, dict]:
         """Forward velocity term and energy term."""
@@ -343,6 +361,10 @@ class GoalTask(Task):
     def observation(self, state: SnakeState) -> ArrayF:
         """The goal vector (m) in the observation frame (``frame``)."""
         return observed(state, self.frame, self.goal[None, :])[0]
+
+    def mirror_signs(self) -> ArrayF:
+        """The goal's lateral component changes sign (either frame)."""
+        return MIRROR_VECTOR.copy()
 
     def reward(self, state: SnakeState) -> tuple[float, dict]:
         """Progress, bearing, success, time and energy terms."""
@@ -504,6 +526,10 @@ class PathTask(Task):
         ahead = self._progress + self.spacing * self._unit * np.arange(1, self.lookahead + 1)
         xy = self.path.point_at(ahead)
         return observed(state, self.frame, np.column_stack([xy, np.zeros(len(xy))])).ravel()
+
+    def mirror_signs(self) -> ArrayF:
+        """Every path point's lateral component changes sign (either frame)."""
+        return np.tile(MIRROR_VECTOR, self.lookahead)
 
     def reward(self, state: SnakeState) -> tuple[float, dict]:
         """Progress, lateral-error, success and energy terms (updates the projection)."""

@@ -54,12 +54,13 @@ def test_shipped_config_validates(path):
     assert set(cfg) == set(CONFIG_KEYS)
     # Every top-level key is written explicitly in the shipped files (nothing hidden), but for
     # eval_env_kwargs where a config evaluates on its training env (the default, {}),
-    # init_model where it starts from no trained agent and init_std where log_std_init sets
-    # the exploration (both default null).
+    # init_model where it starts from no trained agent, init_std where log_std_init sets
+    # the exploration (both default null) and mirror where the policy is MlpPolicy (false).
     raw = yaml.safe_load(path.read_text())
     optional = {"baseline"} | ({"eval_env_kwargs"} if not cfg["eval_env_kwargs"] else set())
     optional |= {"init_model"} if cfg["init_model"] is None else set()
     optional |= {"init_std"} if cfg["init_std"] is None else set()
+    optional |= {"mirror"} if not cfg["mirror"] else set()
     assert set(raw) - optional == set(CONFIG_KEYS) - optional
 
 
