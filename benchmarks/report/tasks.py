@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -61,10 +61,11 @@ def _path(
     tracking: SweepResult | None = None,
     residual: Mapping[str, SweepResult | None] | None = None,
     pure: Mapping[str, tuple[SweepResult | None, SweepResult | None]] | None = None,
+    more: Sequence[tuple[SweepResult, str]] | None = None,
 ) -> list[str]:
-    """SnakePath: the yardsticks, the learned v6 rows (``pure``: family -> its pure-RL stage
-    one and two sweeps; ``residual``: family -> its residual sweep), the v4 history
-    (``sweep``)."""
+    """SnakePath: the yardsticks, the learned v6 rows (``more``: further serpenoid sweeps with
+    their titles, :data:`PATH_PURE_MORE`; ``pure``: family -> its pure-RL stage one and two
+    sweeps; ``residual``: family -> its residual sweep), the v4 history (``sweep``)."""
     out = ["### SnakePath", ""]
     yardsticks = _yardsticks("path_steering")
     steering = yardsticks.get("path_steering.json")
@@ -108,6 +109,8 @@ def _path(
             "Learned on v6, stage two (each seed's policy above, then the tracking gate; env "
             "steps are this stage's, on top of stage one's above)",
         )
+    for result, title in more or []:
+        out += learned(result, title)
     for family, (one, two) in (pure or {}).items():
         whose = _whose(family)
         if one is not None:
@@ -364,6 +367,21 @@ GOAL_RESIDUAL_SWEEPS = {"modes": "goal_v6_residual_modes"}
 #: progress measured along a turning path (``turn_radius``); goal_v6_bearing's runs (the bearing
 #: term) were stopped early and never collected (docs/tasks.md).
 GOAL_PURE_SWEEP = "goal_v6_turn"
+#: Further serpenoid pure-RL sweeps, shown after the headline one when collected: name -> title.
+GOAL_PURE_MORE = {
+    "goal_v6_mirror": (
+        "Learned, pure PPO with a mirror-symmetric policy (the serpenoid, the reward, the "
+        "exploration and the budget of the row above; `mirror`: the action for the mirrored "
+        "goal is the mirrored action, agents/mirror.py)"
+    ),
+}
+PATH_PURE_MORE = {
+    "path_v6_mirror_tracking": (
+        "Learned on v6, stage two with a mirror-symmetric policy (each seed's stage-one policy "
+        "above, symmetrized, then the tracking gate, `mirror`: agents/mirror.py; env steps are "
+        "this stage's)"
+    ),
+}
 #: The pure-RL sweeps of the other families, by family: path and goal (stage one, stage two).
 PATH_PURE_SWEEPS = {"modes": ("path_v6_modes", "path_v6_modes_tracking")}
 GOAL_PURE_SWEEPS = {"modes": ("goal_v6_modes", "goal_v6_modes_stage2")}
@@ -379,9 +397,11 @@ def _goal_v6(
     others: Mapping[str, SweepResult | None] | None = None,
     pure: SweepResult | None = None,
     others_pure: Mapping[str, tuple[SweepResult | None, SweepResult | None]] | None = None,
+    more: Sequence[tuple[SweepResult, str]] | None = None,
 ) -> list[str]:
     """SnakeGoal on v6 (issue 30): the goal-seeking yardsticks, the pure-RL policies (``pure``,
-    the serpenoid; ``others_pure``: family -> its pure-RL sweeps, stage one and two), then
+    the serpenoid, and ``more`` serpenoid sweeps with their titles, :data:`GOAL_PURE_MORE`;
+    ``others_pure``: family -> its pure-RL sweeps, stage one and two), then
     the residual ones (``residual`` on the serpenoid's, ``others``: family -> its residual
     sweep)."""
     out = ["### SnakeGoal on v6", ""]
@@ -410,6 +430,8 @@ def _goal_v6(
             "and a time cost; the turn explores wider than the rest, `init_std`)"
         )
         out += _goal_learned(pure, serpenoid, "serpenoid", title)
+        for result, more_title in more or []:
+            out += _goal_learned(result, serpenoid, "serpenoid", more_title)
     else:
         out += [
             f"The pure-RL goal sweep (`configs/sweeps/{GOAL_PURE_SWEEP}.yaml`) has not been "
@@ -515,6 +537,14 @@ def _by_family(
 ) -> dict[str, SweepResult | None]:
     """Family -> its collected sweep of ``names`` (None where not collected)."""
     return {family: (loaded or {}).get(name) for family, name in names.items()}
+
+
+def _collected(
+    titles: Mapping[str, str], loaded: Mapping[str, SweepResult | None] | None
+) -> list[tuple[SweepResult, str]]:
+    """The collected sweeps of ``titles`` (name -> title), with their titles, in order."""
+    got = loaded or {}
+    return [(got[name], title) for name, title in titles.items() if got.get(name) is not None]
 
 
 def _stages_by_family(
@@ -663,6 +693,7 @@ def section(
             path_v6_tracking,
             _by_family(PATH_RESIDUAL_SWEEPS, residual),
             _stages_by_family(PATH_PURE_SWEEPS, residual),
+            _collected(PATH_PURE_MORE, residual),
         ),
         *_terrain(),
         *_terrain_learned(terrain or []),
@@ -671,6 +702,7 @@ def section(
             _by_family(GOAL_RESIDUAL_SWEEPS, residual),
             goal_pure,
             _stages_by_family(GOAL_PURE_SWEEPS, residual),
+            _collected(GOAL_PURE_MORE, residual),
         ),
         *_slope(slope, slope_residual),
         *_pole(),

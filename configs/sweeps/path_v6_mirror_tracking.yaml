@@ -1,0 +1,10 @@
+# Issue 30 item 3, stage two with a mirror-symmetric policy: each seed's path_v6 policy
+# (configs/sweeps/path_v6.yaml) trained 98 304 steps more under the tracking gate with
+# mirror: true (configs/path_ppo_tracking_mirror.yaml), 196 608 env steps in all; scored on the
+# yardstick's 20 path seeds 10000-10019, which no training run resets with.
+name: path_v6_mirror_tracking
+base: configs/path_ppo_tracking_mirror.yaml
+grid:
+  seed: [0, 1, 2]
+episodes: 20
+eval_seed: 10000
