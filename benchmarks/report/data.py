@@ -40,6 +40,7 @@ SWEEP_FILES = {
     "goal_v6_modes_stage2": ROOT / "configs" / "sweeps" / "goal_v6_modes_stage2.yaml",
     "goal_v6_turn": ROOT / "configs" / "sweeps" / "goal_v6_turn.yaml",
     "goal_v6_mirror": ROOT / "configs" / "sweeps" / "goal_v6_mirror.yaml",
+    "goal_v6_mirror_stage2": ROOT / "configs" / "sweeps" / "goal_v6_mirror_stage2.yaml",
     "path_v6_mirror_tracking": ROOT / "configs" / "sweeps" / "path_v6_mirror_tracking.yaml",
 }
 

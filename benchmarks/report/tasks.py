@@ -374,6 +374,10 @@ GOAL_PURE_MORE = {
         "exploration and the budget of the row above; `mirror`: the action for the mirrored "
         "goal is the mirrored action, agents/mirror.py)"
     ),
+    "goal_v6_mirror_stage2": (
+        "Learned, pure PPO with a mirror-symmetric policy, stage two (each seed's policy above "
+        "trained on with the same reward; env steps are this stage's)"
+    ),
 }
 PATH_PURE_MORE = {
     "path_v6_mirror_tracking": (
