@@ -805,6 +805,8 @@ class SnakeEnv(gym.Env, EzPickle):
         if task is None:
             raise ValueError(f"task {self.task_name!r} has no declared mirror symmetry")
         names, shift = mirror
+        if not (np.isclose(shift, 0.0) or np.isclose(shift, np.pi)):  # sin, cos keep or flip
+            raise ValueError(f"a mirror's phase shift must be 0 or pi, got {shift!r}")
         action = np.ones(self.controller.action_dim)
         for name in names:
             i = [p.name for p in family.params].index(name)

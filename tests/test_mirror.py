@@ -84,6 +84,15 @@ def test_an_env_without_a_declared_mirror_says_so_in_one_line(kwargs, message):
     env.close()
 
 
+def test_a_mirror_phase_shift_other_than_0_or_pi_is_refused(monkeypatch):
+    env = gym.make("snake_env:SnakeForward-v6", shape="serpenoid", n_segments=6).unwrapped
+    family = env.controller.family
+    monkeypatch.setattr(family, "mirror", lambda: (("turn",), 1.0))
+    with pytest.raises(ValueError, match="phase shift must be 0 or pi"):
+        env.mirror_signs()
+    env.close()
+
+
 def _policy(obs_dim: int = 7) -> tuple[MirrorPolicy, np.ndarray, np.ndarray]:
     obs_space = gym.spaces.Box(-5.0, 5.0, (obs_dim,), np.float32)
     act_space = gym.spaces.Box(-1.0, 1.0, (3,), np.float32)
