@@ -796,7 +796,7 @@ class SnakeEnv(gym.Env, EzPickle):
                 (joint space, residual actions, a task without :meth:`mirror_signs`).
         """
         family = getattr(self.controller, "family", None)
-        mirror = None if family is None else family.mirror()
+        mirror = None if family is None else family.mirror_signs()
         if mirror is None:
             raise ValueError(f"shape {self.shape!r} has no declared mirror symmetry")
         if self.residual is not None:
@@ -804,15 +804,7 @@ class SnakeEnv(gym.Env, EzPickle):
         task = self.task.mirror_signs()
         if task is None:
             raise ValueError(f"task {self.task_name!r} has no declared mirror symmetry")
-        names, shift = mirror
-        if not (np.isclose(shift, 0.0) or np.isclose(shift, np.pi)):  # sin, cos keep or flip
-            raise ValueError(f"a mirror's phase shift must be 0 or pi, got {shift!r}")
-        action = np.ones(self.controller.action_dim)
-        for name in names:
-            i = [p.name for p in family.params].index(name)
-            if not np.isclose(family.params[i].low, -family.params[i].high):
-                raise ValueError(f"parameter {name!r}'s range is not symmetric about 0")
-            action[i] = -1.0
+        action, shift = mirror
         joints = np.tile([1.0, -1.0], self._obs_segments - 1)  # pitch, yaw interleaved
         phase = [] if not self.controller.has_phase else [np.cos(shift)] * 2  # sin, cos of +shift
         obs = np.concatenate([joints, joints, MIRROR_VECTOR, MIRROR_VECTOR, action, phase, task])

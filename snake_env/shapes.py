@@ -129,6 +129,30 @@ class ShapeFamily:
         """
         return None
 
+    def mirror_signs(self) -> tuple[ArrayF, float] | None:
+        """:meth:`mirror` as signs (+-1) on the normalized action, with the phase shift.
+
+        Returns:
+            ``(signs, shift)``, or ``None`` when the family declares no mirror.
+
+        Raises:
+            ValueError: a named parameter's range is not symmetric about 0, or the shift is
+                neither 0 nor pi (the phase's sin and cos then neither keep nor flip).
+        """
+        mirror = self.mirror()
+        if mirror is None:
+            return None
+        names, shift = mirror
+        if not (np.isclose(shift, 0.0) or np.isclose(shift, np.pi)):
+            raise ValueError(f"a mirror's phase shift must be 0 or pi, got {shift!r}")
+        signs = np.ones(self.dim)
+        for name in names:
+            i = self._index[name]
+            if not np.isclose(self._low[i], -self._high[i]):
+                raise ValueError(f"parameter {name!r}'s range is not symmetric about 0")
+            signs[i] = -1.0
+        return signs, float(shift)
+
     @property
     def steering(self) -> str | None:
         """The parameter that turns the body, a positive value clockwise (seen from above).

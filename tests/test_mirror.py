@@ -93,6 +93,14 @@ def test_a_mirror_phase_shift_other_than_0_or_pi_is_refused(monkeypatch):
     env.close()
 
 
+def test_a_mirror_on_a_parameter_with_an_unsymmetric_range_is_refused(monkeypatch):
+    env = gym.make("snake_env:SnakeForward-v6", shape="serpenoid", n_segments=6).unwrapped
+    monkeypatch.setattr(env.controller.family, "mirror", lambda: (("amplitude",), np.pi))
+    with pytest.raises(ValueError, match="'amplitude''s range is not symmetric about 0"):
+        env.mirror_signs()
+    env.close()
+
+
 def _policy(obs_dim: int = 7) -> tuple[MirrorPolicy, np.ndarray, np.ndarray]:
     obs_space = gym.spaces.Box(-5.0, 5.0, (obs_dim,), np.float32)
     act_space = gym.spaces.Box(-1.0, 1.0, (3,), np.float32)
