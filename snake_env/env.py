@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 import numbers
 from collections import deque
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -51,6 +51,42 @@ RESET_CLEARANCE = 0.002  # m, gap between the ground and the body's lowest point
 GLOBAL_CFM = 1e-6
 #: ``solver`` argument -> PyBullet ``constraintSolverType`` (``None``: PyBullet's default).
 SOLVERS = {"dantzig": pybullet.CONSTRAINT_SOLVER_LCP_DANTZIG, "pgs": None}
+
+
+#: The observation's parts, in their order (``observe`` keeps a subset, in this order).
+OBS_PARTS = (
+    "joint_angles",
+    "joint_velocities",
+    "gravity",
+    "com_velocity",
+    "previous_action",
+    "phase",
+    "task",
+)
+
+
+def _check_observe(value: Any, has_phase: bool) -> tuple[str, ...]:
+    """``observe``: None (every part) or a non-empty list of distinct :data:`OBS_PARTS` names.
+
+    Returns the parts kept, in :data:`OBS_PARTS` order; ``"phase"`` only where the controller
+    has a gait phase (asking for it elsewhere is an error rather than a silently shorter
+    observation).
+    """
+    if value is None:
+        return tuple(p for p in OBS_PARTS if p != "phase" or has_phase)
+    if isinstance(value, str) or not isinstance(value, Sequence) or not value:
+        raise ValueError(
+            f"observe must be None or a non-empty list of {list(OBS_PARTS)}, got {value!r}"
+        )
+    names = [str(v) for v in value]
+    unknown = [n for n in names if n not in OBS_PARTS]
+    if unknown:
+        raise ValueError(f"unknown observation parts {unknown}; choose from {list(OBS_PARTS)}")
+    if len(set(names)) != len(names):
+        raise ValueError(f"observe lists a part twice: {names}")
+    if "phase" in names and not has_phase:
+        raise ValueError("observe asks for 'phase', but this action space has no gait phase")
+    return tuple(p for p in OBS_PARTS if p in names)
 
 
 #: The options :meth:`SnakeEnv.reset` takes.
@@ -138,6 +174,13 @@ class SnakeEnv(gym.Env, EzPickle):
     ``K = n_segments``, or ``fixed_obs_segments`` when given: the joint profile is then
     resampled along the body to ``K`` segments, so a policy trained on one length runs on
     snakes of other lengths.
+
+    ``observe`` keeps some of the parts, in the order above: their names are ``OBS_PARTS``
+    (``"joint_angles"``, ``"joint_velocities"``, ``"gravity"``, ``"com_velocity"``,
+    ``"previous_action"``, ``"phase"``, ``"task"``). E.g. ``observe=["previous_action",
+    "task"]`` with ``frame="body"`` gives a goal seeker what the scripted yardstick sees: the
+    goal, in a frame that does not swing with the gait, and no part that does. The dynamics
+    and rewards are the same whatever is observed.
 
     ## Rewards (every term is also in ``info``)
     - forward: ``reward_forward = forward_weight * v`` (the COM's travel over the control step
@@ -231,6 +274,8 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | (`turn`; modes: `yaw0`) set by the                 |
     |                      |               | yardsticks' law (`snake_env.steering`), so a zero  |
     |                      |               | action is the yardstick                            |
+    | `observe`            | None          | the observation's parts to keep (`OBS_PARTS`,  |
+    |                      |               | in their order); None: every part                  |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
     |                      |               | `frame`, `goal_bearing`, `bearing_weight`,          |
@@ -390,6 +435,7 @@ class SnakeEnv(gym.Env, EzPickle):
         terrain_kwargs: dict | None = None,
         start_heading: float | str | None = None,
         residual: Mapping[str, Any] | None = None,
+        observe: Sequence[str] | None = None,
         **task_kwargs: Any,
     ) -> None:
         EzPickle.__init__(
@@ -417,6 +463,7 @@ class SnakeEnv(gym.Env, EzPickle):
             terrain_kwargs=terrain_kwargs,
             start_heading=start_heading,
             residual=residual,
+            observe=observe,
             **task_kwargs,
         )
         task_cls = resolve_task(task)
@@ -517,17 +564,22 @@ class SnakeEnv(gym.Env, EzPickle):
             raise
         k = self.controller.action_dim
         self.action_space = spaces.Box(-1.0, 1.0, (k,), np.float32)
+        try:
+            self.observe = _check_observe(observe, self.controller.has_phase)
+        except ValueError:
+            self.close()
+            raise
         nj = 2 * (self._obs_segments - 1)
-        bounds = [
-            np.full(nj, np.pi),  # joint angles, rad
-            np.full(nj, MAX_JOINT_SPEED_OBS),  # joint velocities, rad/s
-            np.ones(3),  # gravity direction
-            np.full(3, MAX_SPEED),  # COM velocity, m/s
-            np.ones(k),  # previous action
-            np.ones(2 if self.controller.has_phase else 0),  # phase
-            np.full(self.task.obs_dim, self.task.obs_bound),  # task part
-        ]
-        high = np.concatenate(bounds).astype(np.float32)
+        bounds = {
+            "joint_angles": np.full(nj, np.pi),  # rad
+            "joint_velocities": np.full(nj, MAX_JOINT_SPEED_OBS),  # rad/s
+            "gravity": np.ones(3),  # the gravity direction
+            "com_velocity": np.full(3, MAX_SPEED),  # m/s
+            "previous_action": np.ones(k),
+            "phase": np.ones(2),
+            "task": np.full(self.task.obs_dim, self.task.obs_bound),
+        }
+        high = self._concat_parts(bounds).astype(np.float32)
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)
         self._prev_action = np.zeros(k)
         self._state: SnakeState | None = None
@@ -603,20 +655,27 @@ class SnakeEnv(gym.Env, EzPickle):
         out[1::2] = np.interp(dst, src, values[1::2])
         return out
 
+    def _concat_parts(self, parts: Mapping[str, Any]) -> ArrayF:
+        """``parts`` (one entry per observation part, by name) joined in the observation's order.
+
+        The order and the choice of parts is :data:`OBS_PARTS` filtered by ``observe``: the
+        bounds, the values and the mirror signs are all joined here, so they cannot disagree.
+        """
+        return np.concatenate([np.asarray(parts[name], dtype=float) for name in self.observe])
+
     def _observation(self, state: SnakeState, q: ArrayF, dq: ArrayF) -> ArrayF:
         rot = state.head_rotation
-        parts = [
-            self._resample(q),
-            self._resample(dq),
-            -rot[2],  # gravity direction in the head frame: R^T (0, 0, -1)
-            state.com_velocity @ rot,  # R^T v
-            self._prev_action,
-        ]
-        if self.controller.has_phase:
-            ph = self.controller.phase
-            parts.append(np.array([math.sin(ph), math.cos(ph)]))
-        parts.append(self.task.observation(state))
-        obs = np.concatenate(parts).astype(np.float32)
+        values = {
+            "joint_angles": lambda: self._resample(q),
+            "joint_velocities": lambda: self._resample(dq),
+            "gravity": lambda: -rot[2],  # the gravity direction in the head frame: R^T (0, 0, -1)
+            "com_velocity": lambda: state.com_velocity @ rot,  # R^T v
+            "previous_action": lambda: self._prev_action,
+            "phase": lambda: (math.sin(self.controller.phase), math.cos(self.controller.phase)),
+            "task": lambda: self.task.observation(state),
+        }
+        obs = self._concat_parts({name: values[name]() for name in self.observe})
+        obs = obs.astype(np.float32)
         space = self.observation_space
         return np.minimum(np.maximum(obs, space.low, out=obs), space.high, out=obs)
 
@@ -806,9 +865,16 @@ class SnakeEnv(gym.Env, EzPickle):
             raise ValueError(f"task {self.task_name!r} has no declared mirror symmetry")
         action, shift = mirror
         joints = np.tile([1.0, -1.0], self._obs_segments - 1)  # pitch, yaw interleaved
-        phase = [] if not self.controller.has_phase else [np.cos(shift)] * 2  # sin, cos of +shift
-        obs = np.concatenate([joints, joints, MIRROR_VECTOR, MIRROR_VECTOR, action, phase, task])
-        return obs.astype(np.float32), action.astype(np.float32)
+        signs = {
+            "joint_angles": joints,
+            "joint_velocities": joints,
+            "gravity": MIRROR_VECTOR,
+            "com_velocity": MIRROR_VECTOR,
+            "previous_action": action,
+            "phase": [np.cos(shift)] * 2,  # the sin and cos of the phase advanced by the shift
+            "task": task,
+        }
+        return self._concat_parts(signs).astype(np.float32), action.astype(np.float32)
 
     def render(self) -> ArrayF | None:
         """``rgb_array``: a ``(render_height, render_width, 3)`` uint8 frame.

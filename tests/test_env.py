@@ -156,6 +156,64 @@ def test_fixed_obs_segments_keeps_the_observation_size():
         make(shape="joint", n_segments=14, fixed_obs_segments=8)
 
 
+def _part_slices(env_id: str, **kw) -> dict[str, slice]:
+    """Where each observation part sits in the full observation of ``env_id``."""
+    out, start = {}, 0
+    for part in make(env_id, **kw).unwrapped.observe:
+        size = make(env_id, observe=[part], **kw).observation_space.shape[0]
+        out[part], start = slice(start, start + size), start + size
+    assert start == make(env_id, **kw).observation_space.shape[0]
+    return out
+
+
+@pytest.mark.parametrize(
+    ("env_id", "kw", "parts"),
+    [
+        ("snake_env:SnakeGoal-v6", {"frame": "body"}, ["task", "previous_action"]),
+        ("snake_env:SnakeForward-v6", {}, ["phase", "joint_angles", "com_velocity"]),
+        ("snake_env:SnakeForward-v6", {"shape": "joint"}, ["gravity", "joint_velocities"]),
+    ],
+)
+def test_observe_keeps_the_named_parts_of_the_same_rollout_in_their_order(env_id, kw, parts):
+    """Given the same seed and actions, the chosen parts are the full observation's entries
+    (in the full order, whatever order they are named in), their bounds included, and the
+    dynamics do not change."""
+    where = _part_slices(env_id, **kw)
+    full, part = make(env_id, **kw), make(env_id, observe=parts, **kw)
+    index = np.arange(full.observation_space.shape[0])
+    keep = np.concatenate([index[where[p]] for p in sorted(parts, key=list(where).index)])
+    np.testing.assert_array_equal(part.observation_space.high, full.observation_space.high[keep])
+    of, _ = full.reset(seed=3)
+    op, _ = part.reset(seed=3)
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        np.testing.assert_array_equal(op, of[keep])
+        u = rng.uniform(-1, 1, full.action_space.shape).astype(np.float32)
+        of, rf, *_ = full.step(u)
+        op, rp, *_ = part.step(u)
+        assert rp == rf
+    gym_check_env(make(env_id, observe=parts, **kw).unwrapped, skip_render_check=True)
+
+
+@pytest.mark.parametrize(
+    ("observe", "message"),
+    [
+        ("task", "non-empty list"),
+        ([], "non-empty list"),
+        (["task", "heading"], r"unknown observation parts \['heading'\]"),
+        (["task", "task"], "twice"),
+    ],
+)
+def test_a_bad_observe_is_a_one_line_error(observe, message):
+    with pytest.raises(ValueError, match=message):
+        make(observe=observe)
+
+
+def test_observe_phase_needs_a_gait_phase():
+    with pytest.raises(ValueError, match="no gait phase"):
+        make(shape="joint", observe=["phase", "task"])
+
+
 #: Every task id with its usual family, and the joint-space family.
 BAD_INPUT_CASES = [
     *((env_id, "helix" if env_id == "snake_env:SnakePole-v6" else "serpenoid") for env_id in IDS),

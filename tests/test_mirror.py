@@ -60,6 +60,23 @@ def test_the_goal_and_path_tasks_mirror_their_vectors_lateral_component(env_id):
     env.close()
 
 
+def test_an_observation_without_the_gait_mirrors_as_its_own_parts():
+    """``observe=["previous_action", "task"]``: the signs are those two parts' signs, the
+    same as in the full observation."""
+    kw = {"shape": "serpenoid", "n_segments": 6, "frame": "body"}
+    full = gym.make("snake_env:SnakeGoal-v6", **kw).unwrapped
+    part = gym.make("snake_env:SnakeGoal-v6", observe=["previous_action", "task"], **kw).unwrapped
+    obs_signs, action_signs = part.mirror_signs()
+    full_signs, full_action = full.mirror_signs()
+    k = action_signs.size
+    np.testing.assert_array_equal(action_signs, full_action)
+    np.testing.assert_array_equal(obs_signs[:k], action_signs)
+    np.testing.assert_array_equal(obs_signs[k:], full_signs[-3:])
+    np.testing.assert_array_equal(obs_signs[k:], [1.0, -1.0, 1.0])
+    assert obs_signs.shape == part.observation_space.shape
+    full.close(), part.close()
+
+
 @pytest.mark.parametrize(
     "kwargs, message",
     [
