@@ -1,0 +1,10 @@
+# Issue 30 item 3, SnakeGoal, pure RL on the serpenoid with a mirror-symmetric policy that
+# observes only the goal (body-axis frame) and its own last action
+# (configs/goal_ppo_mirror_task.yaml), 3 training seeds, scored on the seeker's 20 goals from
+# reset seed 10000 (benchmarks/gaits/goal_seeking.py), which no training run resets with.
+name: goal_v6_mirror_task
+base: configs/goal_ppo_mirror_task.yaml
+grid:
+  seed: [0, 1, 2]
+episodes: 20
+eval_seed: 10000
