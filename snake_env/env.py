@@ -279,8 +279,8 @@ class SnakeEnv(gym.Env, EzPickle):
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
     |                      |               | `frame`, `goal_bearing`, `bearing_weight`,          |
-    |                      |               | `time_cost`, `turn_radius`; path: `corridor`,       |
-    |                      |               | `lateral_weight`,                                   |
+    |                      |               | `time_cost`, `turn_radius`, `turn_reach`; path:     |
+    |                      |               | `corridor`, `lateral_weight`,                       |
     |                      |               | `frame`, `end_off_corridor` (`snake_env.tasks`)    |
 
     ## Physics

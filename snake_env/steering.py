@@ -47,7 +47,9 @@ def _ahead_left(axis: ArrayF, origin: ArrayF, target: ArrayF) -> tuple[float, fl
     return ax * tx + ay * ty, ax * ty - ay * tx
 
 
-def turning_distance(axis: ArrayF, origin: ArrayF, target: ArrayF, radius: float) -> float:
+def turning_distance(
+    axis: ArrayF, origin: ArrayF, target: ArrayF, radius: float, reach: float = 0.0
+) -> float:
     """Length (m) of the shortest path to ``target`` that turns on circles of ``radius``.
 
     The path of a vehicle at ``origin`` heading along ``axis`` that cannot turn tighter than
@@ -58,28 +60,44 @@ def turning_distance(axis: ArrayF, origin: ArrayF, target: ArrayF, radius: float
     progress, where the straight-line distance makes every step away from a goal behind the
     body a loss, even on the turn toward it.
 
+    With ``reach`` > 0 the path ends where it first comes within ``reach`` of the target (a
+    goal counts as reached within its success radius): the straight part is ``reach`` shorter,
+    and a target less than ``reach`` inside a turning circle, or outside it, is reached on the
+    circle itself, at the arc's point nearest to it. Without it such a target counts as inside
+    and is reached round the other circle, the long way, where the turn toward it reaches it.
+
     Args:
         axis: where the body points (e.g. :func:`snake_env.tasks.body_axis`), horizontal.
         origin: where the vehicle is (the centre of mass).
         target: the point to reach.
         radius: the turning radius (m, >= 0).
+        reach: how near the path must come to ``target`` (m, >= 0).
     """
     ax, ay = float(axis[0]), float(axis[1])
     n = float(np.hypot(ax, ay))
     x, y = _ahead_left((ax / n, ay / n), origin, target)  # the target ahead (x), to the left (y)
     if radius <= 0:
-        return float(np.hypot(x, y))
+        return max(0.0, float(np.hypot(x, y)) - reach)
+    if np.hypot(x, y) <= reach:
+        return 0.0
     best = np.inf
     for side in (1.0, -1.0):  # left, right: mirror y
         vx, vy = x, side * y - radius  # the target from the circle's centre (0, radius)
         d = float(np.hypot(vx, vy))
+        if abs(d - radius) <= reach:  # within reach of the circle: at its nearest point
+            best = min(best, radius * _ccw_arc(np.arctan2(vy, vx) + np.pi / 2))
         if d < radius:
             continue  # inside this turning circle: only the other side reaches it this way
-        arc = (np.arctan2(vy, vx) - np.arccos(radius / d) + np.pi / 2) % (2 * np.pi)
-        if arc > 2 * np.pi - 1e-9:  # straight ahead, rounded below 0
-            arc = 0.0
-        best = min(best, radius * arc + float(np.sqrt(d * d - radius * radius)))
+        arc = _ccw_arc(np.arctan2(vy, vx) - np.arccos(radius / d) + np.pi / 2)
+        tangent = float(np.sqrt(d * d - radius * radius))
+        best = min(best, radius * arc + max(0.0, tangent - reach))
     return float(best)
+
+
+def _ccw_arc(angle: float) -> float:
+    """``angle`` (rad) as a counter-clockwise turn in [0, 2 pi), a whole turn rounded to 0."""
+    arc = angle % (2 * np.pi)
+    return 0.0 if arc > 2 * np.pi - 1e-9 else float(arc)
 
 
 def steered(gait: ArrayF, turn_index: int, gain: float, angle: float) -> ArrayF:

@@ -278,6 +278,10 @@ class GoalTask(Task):
         time_cost: reward subtracted every step (``0``, default, v6: none).
         turn_radius: the turning radius (m, > 0) of the progress term's path; ``None``
             (default, v6): the straight-line distance from the head tip.
+        turn_reach: with ``turn_radius``, end the progress term's path where it comes within
+            ``success_radius`` of the goal (``turning_distance``'s ``reach``), as the success
+            does; ``False`` (default): at the goal, so that a goal just inside a turning
+            circle, which the turn toward it reaches, counts as reached round the other one.
     """
 
     name = "goal"
@@ -297,8 +301,14 @@ class GoalTask(Task):
         bearing_weight: float = 0.0,
         time_cost: float = 0.0,
         turn_radius: float | None = None,
+        turn_reach: bool = False,
     ) -> None:
         super().__init__(energy_weight)
+        if not isinstance(turn_reach, bool | np.bool_):
+            raise ValueError(f"turn_reach must be True or False, got {turn_reach!r}")
+        if turn_reach and turn_radius is None:
+            raise ValueError("turn_reach needs turn_radius: it shortens the turning path")
+        self.turn_reach = bool(turn_reach)
         if turn_radius is not None and not (np.isfinite(turn_radius) and turn_radius > 0):
             raise ValueError(
                 f"turn_radius must be a finite number > 0 or None, got {turn_radius!r}"
@@ -333,11 +343,13 @@ class GoalTask(Task):
         """The distance (m) the progress term closes.
 
         :meth:`distance`, or with ``turn_radius`` the turning path's length from the centre of
-        mass along the body axis (:func:`snake_env.steering.turning_distance`).
+        mass along the body axis (:func:`snake_env.steering.turning_distance`), to within
+        ``success_radius`` of the goal with ``turn_reach``.
         """
         if self.turn_radius is None:
             return self.distance(state)
-        return turning_distance(body_axis(state), state.com, self.goal, self.turn_radius)
+        reach = self.success_radius if self.turn_reach else 0.0
+        return turning_distance(body_axis(state), state.com, self.goal, self.turn_radius, reach)
 
     def bearing(self, state: SnakeState) -> float:
         """Bearing (rad) from the body axis to the goal, seen from the centre of mass."""

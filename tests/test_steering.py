@@ -49,6 +49,50 @@ def test_turning_distance_is_an_arc_then_the_tangent_on_the_shorter_side():
     assert turning_distance(axis, origin, at(3.0, 4.0), 0.0) == pytest.approx(5.0)
 
 
+def test_turning_distance_with_reach_ends_within_reach_of_the_target():
+    origin, axis, r, reach = np.zeros(3), np.array([1.0, 0.0, 0.0]), 0.5, 0.15
+    at = lambda ahead, left: np.array([ahead, left, 0.0])  # noqa: E731
+    # straight ahead and abeam outside the circle: the straight part is reach shorter
+    assert turning_distance(axis, origin, at(3.0, 0.0), r, reach) == pytest.approx(3.0 - reach)
+    far = at(1.0, 2.0)
+    assert turning_distance(axis, origin, far, r, reach) == pytest.approx(
+        turning_distance(axis, origin, far, r) - reach
+    )
+    # on the circle, a quarter turn ahead: reached on the arc, not after it
+    assert turning_distance(axis, origin, at(r, r), r, reach) == pytest.approx(math.pi * r / 2)
+    # 0.1 m inside the left circle at a quarter turn: without reach it is round the right
+    # circle, with reach on the left arc at its nearest point (a quarter turn)
+    near = at(r - 0.1, r)
+    assert turning_distance(axis, origin, near, r) > math.pi * r
+    assert turning_distance(axis, origin, near, r, reach) == pytest.approx(math.pi * r / 2)
+    # deeper inside than reach: still round the other circle
+    deep = at(0.1, r)
+    assert turning_distance(axis, origin, deep, r, reach) > math.pi * r
+    # already within reach, and the straight-line case
+    assert turning_distance(axis, origin, at(0.1, 0.05), r, reach) == 0.0
+    assert turning_distance(axis, origin, at(3.0, 4.0), 0.0, reach) == pytest.approx(5.0 - reach)
+    # reach 0 is the path to the point itself
+    for target in (far, near, deep, at(-1.0, 0.2)):
+        assert turning_distance(axis, origin, target, r, 0.0) == turning_distance(
+            axis, origin, target, r
+        )
+
+
+def test_the_goal_tasks_turn_reach_shortens_the_progress_path_by_the_success_radius():
+    kw = {"frame": "body", "turn_radius": 0.6}
+    env = gym.make("snake_env:SnakeGoal-v6", turn_reach=True, **kw).unwrapped
+    ref = gym.make("snake_env:SnakeGoal-v6", **kw).unwrapped
+    env.reset(seed=10001), ref.reset(seed=10001)  # a goal ahead: the tangent is reach shorter
+    assert env.task.progress_distance(env._state) == pytest.approx(
+        ref.task.progress_distance(ref._state) - env.task.success_radius
+    )
+    with pytest.raises(ValueError, match="turn_reach needs turn_radius"):
+        gym.make("snake_env:SnakeGoal-v6", turn_reach=True)
+    with pytest.raises(ValueError, match="turn_reach must be True or False"):
+        gym.make("snake_env:SnakeGoal-v6", turn_radius=0.6, turn_reach="yes")
+    env.close(), ref.close()
+
+
 def test_steered_turns_against_the_bearing_and_clips():
     gait = np.array([0.5, 0.1, 0.2, -0.3])
     out = steered(gait, 2, 2.0, 0.25)
