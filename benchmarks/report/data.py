@@ -42,6 +42,7 @@ SWEEP_FILES = {
     "goal_v6_mirror": ROOT / "configs" / "sweeps" / "goal_v6_mirror.yaml",
     "goal_v6_mirror_stage2": ROOT / "configs" / "sweeps" / "goal_v6_mirror_stage2.yaml",
     "path_v6_mirror_tracking": ROOT / "configs" / "sweeps" / "path_v6_mirror_tracking.yaml",
+    "goal_v6_mirror_task": ROOT / "configs" / "sweeps" / "goal_v6_mirror_task.yaml",
 }
 
 

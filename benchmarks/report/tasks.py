@@ -378,6 +378,12 @@ GOAL_PURE_MORE = {
         "Learned, pure PPO with a mirror-symmetric policy, stage two (each seed's policy above "
         "trained on with the same reward; env steps are this stage's)"
     ),
+    "goal_v6_mirror_task": (
+        "Learned, pure PPO with a mirror-symmetric policy that observes only the goal and its "
+        "own last action (`observe: [previous_action, task]`, body frame: no joint angles, "
+        "speeds or gait phase, which the policies above modulated their turn with; one stage, "
+        "196 608 steps, the learning rate falling linearly from 1e-3)"
+    ),
 }
 PATH_PURE_MORE = {
     "path_v6_mirror_tracking": (
