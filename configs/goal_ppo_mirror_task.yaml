@@ -8,15 +8,14 @@
 #   31 steps; on the 14 goals the seeker reaches they took 7.5-10.7 s against its 3.64 s
 #   (probe of 2026-12-23, docs/tasks.md). With only the goal and its own action the policy sees
 #   what the seeker sees.
-# - turn_reach: true -- the progress term's turning path ends within the success radius
-#   (0.15 m) of the goal, as the success does. Without it a goal just inside the 0.6 m turning
-#   circle counts as reached round the other circle (4.4-4.6 m for goals 10000 and 10002,
-#   which the seeker reaches at full turn in 3.1 and 2.1 s): half of the training goals (199
-#   of 400 resets) lie inside the COM's 0.6 m circle on their own side.
-#   The first run of this config without it (2026-12-23, stopped at 82-98 k steps) held a
-#   steady turn (0.62-0.86) but orbited: 0 of the 5 probe goals at 82 k (seed 0), 98 k (seed 1).
-# - One stage of 131 072 steps with the learning rate falling linearly from 1e-3
-#   (goal_v6_mirror: 1e-3 for 131 072 steps, then 3e-4 for 65 536).
+# - One stage of 196 608 steps (the issue's budget is 200k) with the learning rate falling
+#   linearly from 1e-3 (goal_v6_mirror: 1e-3 for 131 072 steps, then 3e-4 for 65 536). The
+#   runs were stopped at 100-120 k steps and resumed (snake train --resume: the same model,
+#   optimizer, statistics and step counter).
+# - Tried beside it and stopped (2026-12-23): this config with the goal task's turn_reach
+#   (the progress path ends within the success radius of the goal) and 131 072 steps: seed 0
+#   went straight at every goal (turn 0.0, 0 of 5 evaluation goals at 16-49 k steps), seeds 1
+#   and 2 reached 0.2-0.6 of 5 at 16-65 k, behind this config's runs at the same steps.
 # Everything else is goal_ppo_mirror's:
 env_id: snake_env:SnakeGoal-v6
 env_kwargs:
@@ -25,7 +24,6 @@ env_kwargs:
   frame: body
   progress_weight: 1.0
   turn_radius: 0.6
-  turn_reach: true
   time_cost: 0.5
   max_episode_steps: 200
   observe: [previous_action, task]
@@ -48,7 +46,7 @@ algo_kwargs:
     log_std_init: -1.2
 n_envs: 2
 vec_env: auto            # subproc when n_envs > 1; dummy: all envs in one process
-total_timesteps: 131072
+total_timesteps: 196608
 seed: 0
 eval_freq: 16384
 eval_episodes: 5
