@@ -15,7 +15,7 @@
 # - Tried beside it and stopped (2026-12-23): this config with the goal task's turn_reach
 #   (the progress path ends within the success radius of the goal) and 131 072 steps: seed 0
 #   went straight at every goal (turn 0.0, 0 of 5 evaluation goals at 16-49 k steps), seeds 1
-#   and 2 reached 0.2-0.6 of 5 at 16-65 k, behind this config's runs at the same steps.
+#   and 2 reached 1-3 of 5 at 16-65 k steps, behind this config's runs at the same steps.
 # Everything else is goal_ppo_mirror's:
 env_id: snake_env:SnakeGoal-v6
 env_kwargs:
