@@ -274,7 +274,7 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | (`turn`; modes: `yaw0`) set by the                 |
     |                      |               | yardsticks' law (`snake_env.steering`), so a zero  |
     |                      |               | action is the yardstick                            |
-    | `observe`            | None          | the observation's parts to keep (`OBS_PARTS`,  |
+    | `observe`            | None          | the observation's parts to keep (`OBS_PARTS`,      |
     |                      |               | in their order); None: every part                  |
     | `task_kwargs`        | (task's own)  | e.g. `forward_weight`; goal: `goal_distance`,      |
     |                      |               | `success_radius`, `progress_weight`, `success_bonus`|
