@@ -51,9 +51,10 @@ test-slow: $(STAMP)
 	$(VENV)/bin/pytest -m "slow and not convergence"
 
 # The convergence table as a test (every case at its family's default rate against the committed
-# reference at 8x that rate; about 20 min on 2 cores, rolling's 1920 Hz the longest). Not in CI: the reference was made on one machine, and a learned policy's
-# closed loop can differ in the last digits on another CPU (numba compiles for the host), which
-# would move the thinnest margins (modes' learned policy: 4.7 of 5 deg).
+# reference at 8x that rate; a few minutes on 2 cores, rolling's 1920 Hz the longest). Not in CI:
+# the reference was made on one machine, and a learned policy's closed loop can differ in the last
+# digits on another CPU (numba compiles for the host), which would move the thinnest margins
+# (rolling's power: 8.2 of 10 %).
 test-convergence: $(STAMP)
 	$(VENV)/bin/pytest -m convergence -n auto
 

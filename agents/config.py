@@ -54,7 +54,7 @@ DEFAULT_CONFIG_NAME = "forward_ppo"
 #: The shipped ``configs/forward_ppo.yaml``, embedded so ``snake train`` works without a file.
 #: ``tests/test_configs.py`` checks that the two stay identical.
 DEFAULT_CONFIG: dict[str, Any] = {
-    "env_id": "snake_env:SnakeForward-v6",
+    "env_id": "snake_env:SnakeForward-v7",
     "env_kwargs": {"shape": "serpenoid", "n_segments": 8},
     "algo": "PPO",
     "policy": "MlpPolicy",

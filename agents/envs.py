@@ -35,7 +35,7 @@ def make_env(
     """Create one environment, turning registry and keyword errors into :class:`ConfigError`.
 
     Args:
-        env_id: A Gymnasium id, e.g. ``"snake_env:SnakeForward-v6"`` (the ``module:`` prefix
+        env_id: A Gymnasium id, e.g. ``"snake_env:SnakeForward-v7"`` (the ``module:`` prefix
             imports the module that registers it, also inside subprocess workers).
         env_kwargs: Keyword arguments for the environment constructor.
         max_episode_steps: Override of the registered episode length, or ``None``.

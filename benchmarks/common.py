@@ -45,7 +45,7 @@ REPO = BENCHMARKS.parent
 RESULTS = BENCHMARKS / "results"
 
 #: The version of the envs every benchmark runs.
-ENV_VERSION = "v6"
+ENV_VERSION = "v7"
 
 
 def env_id(task: str = "Forward", version: str = ENV_VERSION) -> str:

@@ -1,7 +1,7 @@
-# PPO on SnakeForward-v6 with direct joint control (shape: joint): the action is
+# PPO on SnakeForward-v7 with direct joint control (shape: joint): the action is
 # 2*(n_segments-1) = 14 joint targets, so the policy is tied to this snake length (no
 # `snake evaluate --n-segments`) and there is no scripted baseline (`snake baseline` refuses).
-env_id: snake_env:SnakeForward-v6
+env_id: snake_env:SnakeForward-v7
 env_kwargs:
   shape: joint
   n_segments: 8

@@ -1,8 +1,8 @@
-# PPO on SnakeForward-v6 with the serpenoid gait family: the `make train` config.
+# PPO on SnakeForward-v7 with the serpenoid gait family: the `make train` config.
 # Sized so `make train` (train + evaluate + baseline) fits in 10 minutes on 2 CPU cores.
 # This file is also embedded in agents/config.py (DEFAULT_CONFIG): `snake train` without a
 # config uses it, and tests/test_configs.py checks the two are identical.
-env_id: snake_env:SnakeForward-v6
+env_id: snake_env:SnakeForward-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8

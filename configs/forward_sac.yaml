@@ -1,6 +1,6 @@
-# SAC on SnakeForward-v6 with the serpenoid gait family (off-policy; one env, one gradient
+# SAC on SnakeForward-v7 with the serpenoid gait family (off-policy; one env, one gradient
 # step per env step, so much slower per timestep than PPO on CPU).
-env_id: snake_env:SnakeForward-v6
+env_id: snake_env:SnakeForward-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8

@@ -1,6 +1,6 @@
-# PPO on SnakeGoal-v6 (reach a goal position) with the serpenoid gait family.
+# PPO on SnakeGoal-v7 (reach a goal position) with the serpenoid gait family.
 # Evaluation reports success_rate from info["is_success"].
-env_id: snake_env:SnakeGoal-v6
+env_id: snake_env:SnakeGoal-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8

@@ -8,7 +8,7 @@
 # - progress_weight 5 (per m/s; path_ppo.yaml's), success bonus 10; 200-step episodes (20 s:
 #   the yardstick reaches a goal in 2.5-3.6 s, a lost episode need not run 40 s).
 # Starts at the scripted forward gait (init_action) with path_ppo.yaml's PPO settings.
-env_id: snake_env:SnakeGoal-v6
+env_id: snake_env:SnakeGoal-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8

@@ -17,7 +17,7 @@
 #   yardstick's 400-step episodes in evaluation.
 # - log_std_init -1.2 (std 0.3; make train's -1.6 is 0.2): the turn must swing far.
 # - 131 072 steps (the issue's budget is 200k; the residual row's budget).
-env_id: snake_env:SnakeGoal-v6
+env_id: snake_env:SnakeGoal-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8
@@ -27,7 +27,7 @@ env_kwargs:
   time_cost: 0.5
   max_episode_steps: 200
 eval_env_kwargs:
-  max_episode_steps: 400  # SnakeGoal-v6's own episodes, as the yardstick's
+  max_episode_steps: 400  # SnakeGoal's own episodes, as the yardstick's
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:

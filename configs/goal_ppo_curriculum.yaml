@@ -6,7 +6,7 @@
 # Pilot (seed 0, stopped at 106 832 steps): 12 of 20 unseen goals in 6.9 s (docs/tasks.md).
 # - learning_rate 3e-4 (stage one: 1e-3): small steps from a policy that already seeks goals.
 # The rest is stage one's: body frame, progress_weight 5, 200-step episodes.
-env_id: snake_env:SnakeGoal-v6
+env_id: snake_env:SnakeGoal-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8

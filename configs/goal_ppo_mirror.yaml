@@ -34,7 +34,7 @@
 #   pays only after the body has turned, so with one std for all the gradient finds slowing
 #   down first.
 # - 131 072 steps (the issue's budget is 200k).
-env_id: snake_env:SnakeGoal-v6
+env_id: snake_env:SnakeGoal-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8
@@ -44,7 +44,7 @@ env_kwargs:
   time_cost: 0.5
   max_episode_steps: 200
 eval_env_kwargs:
-  max_episode_steps: 400  # SnakeGoal-v6's own episodes, as the yardstick's
+  max_episode_steps: 400  # SnakeGoal's own episodes, as the yardstick's
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:

@@ -8,7 +8,7 @@
 #   exploration std and its (mirror-symmetric) normalization statistics.
 # - learning_rate 3e-4 (stage one: 1e-3): small steps from a policy that already turns to
 #   the goal's side.
-env_id: snake_env:SnakeGoal-v6
+env_id: snake_env:SnakeGoal-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8
@@ -18,7 +18,7 @@ env_kwargs:
   time_cost: 0.5
   max_episode_steps: 200
 eval_env_kwargs:
-  max_episode_steps: 400  # SnakeGoal-v6's own episodes, as the yardstick's
+  max_episode_steps: 400  # SnakeGoal's own episodes, as the yardstick's
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:

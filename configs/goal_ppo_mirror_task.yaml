@@ -17,7 +17,7 @@
 #   went straight at every goal (turn 0.0, 0 of 5 evaluation goals at 16-49 k steps), seeds 1
 #   and 2 reached 1-3 of 5 at 16-65 k steps, behind this config's runs at the same steps.
 # Everything else is goal_ppo_mirror's:
-env_id: snake_env:SnakeGoal-v6
+env_id: snake_env:SnakeGoal-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8
@@ -28,7 +28,7 @@ env_kwargs:
   max_episode_steps: 200
   observe: [previous_action, task]
 eval_env_kwargs:
-  max_episode_steps: 400  # SnakeGoal-v6's own episodes, as the yardstick's
+  max_episode_steps: 400  # SnakeGoal's own episodes, as the yardstick's
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:

@@ -4,7 +4,7 @@
 # gait, docs/tasks.md), from the scripted modes gait. The modes turn on a tighter circle than
 # the serpenoid (their seeker reaches 20 of 20 goals, the serpenoid's 14), so no goal sits
 # inside the turning circle.
-env_id: snake_env:SnakeGoal-v6
+env_id: snake_env:SnakeGoal-v7
 env_kwargs:
   shape: modes
   shape_kwargs: {n_pitch: 0}
@@ -15,7 +15,7 @@ env_kwargs:
   time_cost: 0.5
   max_episode_steps: 200
 eval_env_kwargs:
-  max_episode_steps: 400  # SnakeGoal-v6's own episodes, as the yardstick's
+  max_episode_steps: 400  # SnakeGoal's own episodes, as the yardstick's
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:

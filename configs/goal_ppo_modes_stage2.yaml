@@ -7,7 +7,7 @@
 # - init_model: each seed's own stage-one run ({seed} is the seed).
 # - learning_rate 3e-4 (stage one: 1e-3): small steps from a policy that already seeks goals,
 #   as the path's stage two.
-env_id: snake_env:SnakeGoal-v6
+env_id: snake_env:SnakeGoal-v7
 env_kwargs:
   shape: modes
   shape_kwargs: {n_pitch: 0}
@@ -18,7 +18,7 @@ env_kwargs:
   time_cost: 0.5
   max_episode_steps: 200
 eval_env_kwargs:
-  max_episode_steps: 400  # SnakeGoal-v6's own episodes, as the yardstick's
+  max_episode_steps: 400  # SnakeGoal's own episodes, as the yardstick's
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:

@@ -6,10 +6,10 @@
 # about 60-80 deg off the body axis within 0.8 m: the saturated turn circles them 0.2 m out
 # (seeds 10007, 10008, 10016), so the correction may cancel a saturated turn: scale 1.
 # - gait: forward_serpenoid.json's tuned_action with turn 0 (the yardstick's, which replaces it).
-# - evaluation on SnakeGoal-v6's own 400-step episodes, as the yardstick's; training 200 steps.
+# - evaluation on SnakeGoal's own 400-step episodes, as the yardstick's; training 200 steps.
 # - PPO from its own start (mean action ~0: the yardstick); 131 072 steps (budget 200k).
 # The rest is the curriculum's: body frame, progress_weight 5.
-env_id: snake_env:SnakeGoal-v6
+env_id: snake_env:SnakeGoal-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8
@@ -21,7 +21,7 @@ env_kwargs:
     gain: 4.0
     scale: 1.0
 eval_env_kwargs:
-  max_episode_steps: 400  # SnakeGoal-v6's own episodes, as the yardstick's
+  max_episode_steps: 400  # SnakeGoal's own episodes, as the yardstick's
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:

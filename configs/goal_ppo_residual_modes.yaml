@@ -8,7 +8,7 @@
 # and the amplitudes move by half their range without the exploration noise of a full-range
 # correction on the turn.
 # - gait: the committed scripted modes gait (yaw0 0: the seeker's, which replaces it).
-# - evaluation on SnakeGoal-v6's own 400-step episodes, as the seeker's; training 200 steps.
+# - evaluation on SnakeGoal's own 400-step episodes, as the seeker's; training 200 steps.
 # - PPO from its own start (mean action ~0: the seeker); 65 536 steps (budget 200k).
 # The rest is the serpenoid's residual row's (configs/goal_ppo_residual.yaml).
 # - shape_kwargs n_pitch 0: the yaw modes and the frequency only (a 4-D action; the gait's
@@ -20,7 +20,7 @@
 #   2026-12-22). A first run with them (98 304 steps planned) reached its 5 evaluation goals
 #   at 32 768 steps in 27 / 41 / 46 steps on average (seeds 0-2) and was stopped at ~52k for
 #   this one (the path's first run had left the corridor: 0.2 / 0.2 / 0 of 5).
-env_id: snake_env:SnakeGoal-v6
+env_id: snake_env:SnakeGoal-v7
 env_kwargs:
   shape: modes
   shape_kwargs: {n_pitch: 0}
@@ -33,7 +33,7 @@ env_kwargs:
     gain: 2.0
     scale: 0.5
 eval_env_kwargs:
-  max_episode_steps: 400  # SnakeGoal-v6's own episodes, as the yardstick's
+  max_episode_steps: 400  # SnakeGoal's own episodes, as the yardstick's
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:

@@ -1,4 +1,4 @@
-# PPO on SnakePath-v6 (follow a seeded path: lines, arcs, S-bends) with the serpenoid gait family
+# PPO on SnakePath-v7 (follow a seeded path: lines, arcs, S-bends) with the serpenoid gait family
 # (issue 30). Evaluation reports the corridor success rate, the lateral error (mean, max) and the
 # time to the end of the path.
 # - frame: body -- the path points are observed from the COM in the body-axis frame, which does
@@ -10,7 +10,7 @@
 # - progress_weight 5, lateral_weight 5 (per m/s, per m): the progress over a whole path pays
 #   about 5 x its length / dt, a lateral error of 5 cm costs 0.25 per step.
 # Starts at the scripted forward gait (init_action) with make train's PPO settings.
-env_id: snake_env:SnakePath-v6
+env_id: snake_env:SnakePath-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8

@@ -2,7 +2,7 @@
 # reward and PPO settings with the modes without their pitch modes (shape_kwargs n_pitch 0;
 # the first modes run with them reached 0 of 20 paths, docs/tasks.md), from the scripted
 # modes gait. Stage two is configs/path_ppo_tracking_modes.yaml.
-env_id: snake_env:SnakePath-v6
+env_id: snake_env:SnakePath-v7
 env_kwargs:
   shape: modes
   shape_kwargs: {n_pitch: 0}

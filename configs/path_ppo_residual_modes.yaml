@@ -19,7 +19,7 @@
 #   same noise on a yaw mode or the frequency changes nothing (probe, path seeds 20000-20002,
 #   2026-12-22); a first run with them (scale 0.5, std 0.2) had 0.2 / 0.2 / 0 of its 5
 #   evaluation paths at 32 768 steps and was stopped.
-env_id: snake_env:SnakePath-v6
+env_id: snake_env:SnakePath-v7
 env_kwargs:
   shape: modes
   shape_kwargs: {n_pitch: 0}

@@ -9,7 +9,7 @@
 # - learning_rate 3e-4 (stage one: 1e-3): small steps from a policy that already follows.
 # Trained from scratch on the gate (stage one's settings otherwise, seed 0, 98 304 steps) the
 # policies reached only 10 / 9 of 20 paths (gate 0.05 / 0.1 body lengths).
-env_id: snake_env:SnakePath-v6
+env_id: snake_env:SnakePath-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8

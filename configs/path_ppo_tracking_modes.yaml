@@ -1,7 +1,7 @@
 # Issue 30, SnakePath stage two, pure RL on the curvature modes: configs/path_ppo_tracking.yaml
 # (the tracking gate, 98 304 more steps, 196 608 in all) from each seed's stage-one modes run
 # (configs/path_ppo_modes.yaml, collected as sweep path_v6_modes), without the pitch modes.
-env_id: snake_env:SnakePath-v6
+env_id: snake_env:SnakePath-v7
 env_kwargs:
   shape: modes
   shape_kwargs: {n_pitch: 0}

@@ -1,8 +1,8 @@
-# PPO on SnakePole-v6 (climb a vertical pole, radius 0.05 m) with the helix family, 12 segments.
+# PPO on SnakePole-v7 (climb a vertical pole, radius 0.05 m) with the helix family, 12 segments.
 # Evaluation reports success_rate (COM 0.3 m above its start) and `climbed` (m). No scripted
 # helix gait climbs (benchmarks/gaits/pole_climb.py: the coil slides down the pole; README, "SnakePole"),
 # so there is no gait to start from: the policy starts at SB3's initialisation. Not trained yet.
-env_id: snake_env:SnakePole-v6
+env_id: snake_env:SnakePole-v7
 env_kwargs:
   shape: helix
   terrain: pole

@@ -1,9 +1,9 @@
-# PPO on SnakeSlope-v6 (go uphill on a 5 deg slope from a random start heading; sidewinding with
+# PPO on SnakeSlope-v7 (go uphill on a 5 deg slope from a random start heading; sidewinding with
 # its turn, backward_friction 0.3 -- the id's kwargs) for issue 31 item 5. Not trained yet.
 # Starts at the scripted sidewinding gait of the scripted sweep (configs/tuned/sidewinding.yaml's
 # init_action) with turn 0 inserted before the frequency; make train's PPO settings with
 # path_ppo.yaml's exploration (log_std_init -1.6: the turn has to be found from any heading).
-env_id: snake_env:SnakeSlope-v6
+env_id: snake_env:SnakeSlope-v7
 env_kwargs:
   shape: sidewinding
   shape_kwargs: {turn: true}

@@ -1,11 +1,11 @@
-# Residual PPO on SnakeSlope-v6 (issue 31 item 5): the serpenoid's scripted climb -- its
+# Residual PPO on SnakeSlope-v7 (issue 31 item 5): the serpenoid's scripted climb -- its
 # gait steered uphill by the proportional law at the tuned gain 1 (benchmarks/gaits/
 # slope_climb.py: +0.069 m/s on seeds 10000-10019) -- is the env's action for a zero policy
 # output (env_kwargs.residual, snake_env.steering); the policy learns a correction of up to
 # 0.25 per entry on top of it. PPO's initial mean action is ~0, so training starts at the
 # scripted climb; no init_action (that would shift the correction, not the gait).
 # Otherwise configs/slope_ppo_serpenoid.yaml (uphill_weight 10, its PPO settings), 65 536 steps.
-env_id: snake_env:SnakeSlope-v6
+env_id: snake_env:SnakeSlope-v7
 env_kwargs:
   shape: serpenoid
   shape_kwargs: {}

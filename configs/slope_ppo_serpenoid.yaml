@@ -1,4 +1,4 @@
-# PPO on SnakeSlope-v6 with the serpenoid (issue 31 item 5): go uphill on the id's 5 deg slope
+# PPO on SnakeSlope-v7 with the serpenoid (issue 31 item 5): go uphill on the id's 5 deg slope
 # from a seeded start heading, backward_friction 0.3 (the id's). The serpenoid steers with its
 # own turn parameter, so the policy has one clear handle on its heading; shape_kwargs {} drops
 # the id's sidewinding turn switch.
@@ -9,7 +9,7 @@
 # - uphill_weight 10 (per m/s): the scripted climb is ~0.04 m/s while the gait's power costs
 #   0.01 x 5-7 W a step, so at the task's weight 1 standing still would pay best.
 # path_ppo.yaml's PPO settings (its exploration, log_std_init -1.6, found the path's turn).
-env_id: snake_env:SnakeSlope-v6
+env_id: snake_env:SnakeSlope-v7
 env_kwargs:
   shape: serpenoid
   shape_kwargs: {}

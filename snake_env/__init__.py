@@ -1,7 +1,7 @@
 """snake_env: Gymnasium snake-robot environments driven by curve-shape primitives.
 
 ``import snake_env`` registers the environments; use them as
-``gym.make("snake_env:SnakeForward-v6", shape="sidewinding")`` (the ``module:`` prefix imports
+``gym.make("snake_env:SnakeForward-v7", shape="sidewinding")`` (the ``module:`` prefix imports
 the package first, which also works inside ``SubprocVecEnv`` workers).
 
 Plugins, from your own package: a shape family is a :class:`~snake_env.shapes.ShapeFamily`
@@ -30,18 +30,18 @@ from snake_env.tasks import (
 
 __version__ = "0.1.0"
 
-register_task(ForwardTask, id="SnakeForward-v6", max_episode_steps=200)
-register_task(GoalTask, id="SnakeGoal-v6", max_episode_steps=400)
-register_task(PathTask, id="SnakePath-v6", max_episode_steps=400)
+register_task(ForwardTask, id="SnakeForward-v7", max_episode_steps=200)
+register_task(GoalTask, id="SnakeGoal-v7", max_episode_steps=400)
+register_task(PathTask, id="SnakePath-v7", max_episode_steps=400)
 register_task(
     ClimbTask,
-    id="SnakePole-v6",
+    id="SnakePole-v7",
     max_episode_steps=300,
     kwargs={"shape": "helix", "terrain": "pole", "n_segments": 12},
 )
 register_task(
     UphillTask,
-    id="SnakeSlope-v6",
+    id="SnakeSlope-v7",
     max_episode_steps=200,
     kwargs={
         "shape": "sidewinding",
@@ -55,19 +55,33 @@ register_task(
 
 #: The physics of the earlier versions, the only dynamics later ids change: their ids stay
 #: registered with it so results made on them re-run as they were (``SnakeEnv``'s version
-#: history). v5: 480 Hz for every family (v6: the family's own rate, rolling 1920 Hz and
-#: sidewinding 960 Hz); v4: 120 Hz and the friction at the predicted end-of-step velocity.
-V5_PHYSICS = {"physics_hz": 480.0}
-V4_PHYSICS = {"physics_hz": 120.0, "friction_velocity": "predicted"}
-LEGACY_PHYSICS = {"v5": V5_PHYSICS, "v4": V4_PHYSICS}
-#: Task rules the later ids changed, per task: before v6 a SnakePath episode that arrived was a
-#: success wherever the COM had been (v6: only inside the corridor).
-LEGACY_TASK_KWARGS = {"SnakePath": {"corridor": float("inf")}}
+#: history). v6: PyBullet's rigid ground contact (v7: a spring-damper of the env's own) at each
+#: family's v6 rate (480 Hz, sidewinding 960 Hz, rolling 1920 Hz) with the friction halfway
+#: through the substep (v7: at its start); v5: PyBullet's contact at
+#: 480 Hz for every family; v4: at 120 Hz, the friction at the predicted end-of-step velocity.
+V6_PHYSICS = {
+    "ground_contact": "pybullet",
+    "physics_hz": {"default": 480.0, "sidewinding": 960.0, "rolling": 1920.0},
+    "friction_velocity": "midpoint",
+}
+V5_PHYSICS = {"ground_contact": "pybullet", "physics_hz": 480.0, "friction_velocity": "midpoint"}
+V4_PHYSICS = {"ground_contact": "pybullet", "physics_hz": 120.0, "friction_velocity": "predicted"}
+LEGACY_PHYSICS = {"v6": V6_PHYSICS, "v5": V5_PHYSICS, "v4": V4_PHYSICS}
+#: The tasks each earlier version registered (SnakeSlope came with v6).
+LEGACY_TASKS = {
+    "v6": ("Forward", "Goal", "Path", "Pole", "Slope"),
+    "v5": ("Forward", "Goal", "Path", "Pole"),
+    "v4": ("Forward", "Goal", "Path", "Pole"),
+}
+#: Task rules the later ids changed, per task and version: before v6 a SnakePath episode that
+#: arrived was a success wherever the COM had been (v6: only inside the corridor).
+LEGACY_TASK_KWARGS = {
+    ("SnakePath", "v5"): {"corridor": float("inf")},
+    ("SnakePath", "v4"): {"corridor": float("inf")},
+}
 #: The registered ids of earlier versions; not in :data:`ENV_IDS`.
 LEGACY_IDS = tuple(
-    f"Snake{task}-{version}"
-    for version in LEGACY_PHYSICS
-    for task in ("Forward", "Goal", "Path", "Pole")
+    f"Snake{task}-{version}" for version, tasks in LEGACY_TASKS.items() for task in tasks
 )
 
 
@@ -76,7 +90,7 @@ def _register_legacy() -> None:
 
     for old in LEGACY_IDS:
         name, version = old.rsplit("-", 1)
-        spec = registry[f"{name}-v6"]
+        spec = registry[f"{name}-v7"]
         if old not in registry:
             register(
                 id=old,
@@ -84,7 +98,7 @@ def _register_legacy() -> None:
                 kwargs={
                     **spec.kwargs,
                     **LEGACY_PHYSICS[version],
-                    **LEGACY_TASK_KWARGS.get(name, {}),
+                    **LEGACY_TASK_KWARGS.get((name, version), {}),
                 },
                 max_episode_steps=spec.max_episode_steps,
             )

@@ -808,7 +808,7 @@ def isotropic_friction(
 
 
 @njit(**_JIT)
-def ground_friction(
+def _chain_state(
     base: np.ndarray,
     twist_prev: np.ndarray,
     ahead: float,
@@ -818,27 +818,12 @@ def ground_friction(
     kp_rate: float,
     max_speed: float,
     length: float,
-    contacts: np.ndarray,
     segments: np.ndarray,
     cross: np.ndarray,
-    mu_axial: float,
-    mu_lateral: float,
-    eps: float,
-    out: np.ndarray,
-    mu_backward: float = -1.0,
 ) -> None:
-    """The friction forces of every contact from the raw state, in one call.
+    """The chain's kinematics at ``ahead`` into the update (:func:`ground_friction`'s first part).
 
-    ``base`` ``(13,)`` is the head's centre of mass (3), orientation quaternion (x, y, z, w),
-    velocity (3) and angular velocity (3), world frame, as PyBullet reports them;
-    ``twist_prev`` ``(7,)`` the velocity and angular velocity of the update before with a flag
-    (index 6: 1 if set), replaced by this update's. ``ahead`` in [0, 1] says how far into the
-    update the velocities are taken: 0 the state's (the update's start), 1 the head's twist
-    extrapolated linearly from the two updates and each joint at the rate its motor aims for,
-    ``set_point_rate + kp_rate (set_point - q)`` clamped at ``max_speed`` (the update's end,
-    ``"predicted"``), 0.5 halfway between (``"midpoint"``). ``joints`` ``(2, n)``
-    holds the joint positions and velocities. Then :func:`chain_kinematics` and
-    :func:`coulomb_friction` fill ``out`` ``(k, 3)``.
+    Fills ``segments`` and ``cross`` (:func:`chain_kinematics`) and replaces ``twist_prev``.
     """
     # the rotation matrix as Bullet's btMatrix3x3::setRotation computes it
     x, y, z, w = base[3], base[4], base[5], base[6]
@@ -876,4 +861,145 @@ def ground_friction(
             aim = min(max(aim, -max_speed), max_speed)
             dq[j] += ahead * (aim - dq[j])
     chain_kinematics(base[0:3], rot, vel, omega, q, dq, length, segments, cross)
+
+
+@njit(**_JIT)
+def ground_friction(
+    base: np.ndarray,
+    twist_prev: np.ndarray,
+    ahead: float,
+    joints: np.ndarray,
+    set_point: np.ndarray,
+    set_point_rate: np.ndarray,
+    kp_rate: float,
+    max_speed: float,
+    length: float,
+    contacts: np.ndarray,
+    segments: np.ndarray,
+    cross: np.ndarray,
+    mu_axial: float,
+    mu_lateral: float,
+    eps: float,
+    out: np.ndarray,
+    mu_backward: float = -1.0,
+) -> None:
+    """The friction forces of every contact from the raw state, in one call.
+
+    ``base`` ``(13,)`` is the head's centre of mass (3), orientation quaternion (x, y, z, w),
+    velocity (3) and angular velocity (3), world frame, as PyBullet reports them;
+    ``twist_prev`` ``(7,)`` the velocity and angular velocity of the update before with a flag
+    (index 6: 1 if set), replaced by this update's. ``ahead`` in [0, 1] says how far into the
+    update the velocities are taken: 0 the state's (the update's start), 1 the head's twist
+    extrapolated linearly from the two updates and each joint at the rate its motor aims for,
+    ``set_point_rate + kp_rate (set_point - q)`` clamped at ``max_speed`` (the update's end,
+    ``"predicted"``), 0.5 halfway between (``"midpoint"``). ``joints`` ``(2, n)``
+    holds the joint positions and velocities. Then :func:`chain_kinematics` and
+    :func:`coulomb_friction` fill ``out`` ``(k, 3)``.
+    """
+    _chain_state(
+        base,
+        twist_prev,
+        ahead,
+        joints,
+        set_point,
+        set_point_rate,
+        kp_rate,
+        max_speed,
+        length,
+        segments,
+        cross,
+    )
     coulomb_friction(contacts, segments, mu_axial, mu_lateral, eps, out, mu_backward)
+
+
+@njit(**_JIT)
+def spring_contacts(
+    segments: np.ndarray,
+    radius: float,
+    half: float,
+    stiffness: float,
+    damping: float,
+    table: np.ndarray,
+) -> int:
+    """The contacts of the capsules with the plane z = 0 as a spring-damper, into ``table``.
+
+    Segment ``r`` (a row of ``segments``, :func:`chain_kinematics`' layout) is a capsule of
+    ``radius`` whose axis runs ``half`` either side of its centre of mass along its x-axis. Each
+    end sphere whose centre is less than ``radius`` above the plane touches it at its lowest
+    point ``p`` with the normal force ``N = stiffness d - damping v_n`` (``d`` the depth of
+    the sphere in the plane, ``v_n`` the upward velocity of ``p``), when positive. Rows of
+    ``table`` ``(2 M, 8)`` are :func:`coulomb_friction`'s contacts (link, point, normal ``+z``,
+    ``N``); returns how many were filled.
+    """
+    k = 0
+    for r in range(segments.shape[0]):
+        cx, cy, cz = segments[r, 0], segments[r, 1], segments[r, 2]
+        for side in (-half, half):
+            px = cx + side * segments[r, 3]
+            py = cy + side * segments[r, 4]
+            ez = cz + side * segments[r, 5]
+            depth = radius - ez
+            if depth <= 0.0:
+                continue
+            dx, dy = px - cx, py - cy
+            vn = segments[r, 8] + segments[r, 9] * dy - segments[r, 10] * dx
+            normal = stiffness * depth - damping * vn
+            if normal <= 0.0:
+                continue
+            table[k, 0] = -1.0 if r == 0 else 2.0 * r - 1.0
+            table[k, 1], table[k, 2], table[k, 3] = px, py, ez - radius
+            table[k, 4], table[k, 5], table[k, 6] = 0.0, 0.0, 1.0
+            table[k, 7] = normal
+            k += 1
+    return k
+
+
+@njit(**_JIT)
+def spring_ground(
+    base: np.ndarray,
+    twist_prev: np.ndarray,
+    ahead: float,
+    joints: np.ndarray,
+    set_point: np.ndarray,
+    set_point_rate: np.ndarray,
+    kp_rate: float,
+    max_speed: float,
+    length: float,
+    radius: float,
+    stiffness: float,
+    damping: float,
+    segments: np.ndarray,
+    cross: np.ndarray,
+    mu_axial: float,
+    mu_lateral: float,
+    eps: float,
+    table: np.ndarray,
+    out: np.ndarray,
+    mu_backward: float = -1.0,
+) -> int:
+    """The plane z = 0's contacts and their forces (normal and friction) in one call.
+
+    :func:`ground_friction`'s kinematics, then :func:`spring_contacts` fills the first ``k``
+    rows of ``table`` and :func:`coulomb_friction` the first ``k`` of ``out``, to which the
+    normal force is added (``out`` is the whole force at each contact, world frame). The
+    contact's position is the state's; its velocity (the damper's and the friction's) is taken
+    ``ahead`` into the update. Returns ``k``.
+    """
+    _chain_state(
+        base,
+        twist_prev,
+        ahead,
+        joints,
+        set_point,
+        set_point_rate,
+        kp_rate,
+        max_speed,
+        length,
+        segments,
+        cross,
+    )
+    k = spring_contacts(segments, radius, length / 2 - radius, stiffness, damping, table)
+    coulomb_friction(table[:k], segments, mu_axial, mu_lateral, eps, out[:k], mu_backward)
+    for i in range(k):
+        out[i, 2] += table[i, 7]
+    return k

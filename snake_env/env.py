@@ -3,9 +3,9 @@
 ``SnakeEnv`` composes a :class:`~snake_env.robot.SnakeRobot` (physics), a
 :class:`~snake_env.control.Controller` (action -> joint targets) and a
 :class:`~snake_env.tasks.Task` (reward). Registered ids (``snake_env.ENV_IDS``):
-``SnakeForward-v6`` (task ``"forward"``), ``SnakeGoal-v6`` (``"goal"``), ``SnakePath-v6``
-(``"path"``), ``SnakePole-v6`` (``"climb"`` with ``shape="helix"``, ``terrain="pole"``, 12
-segments), ``SnakeSlope-v6`` (``"uphill"`` with ``shape="sidewinding"`` and its turn on a
+``SnakeForward-v7`` (task ``"forward"``), ``SnakeGoal-v7`` (``"goal"``), ``SnakePath-v7``
+(``"path"``), ``SnakePole-v7`` (``"climb"`` with ``shape="helix"``, ``terrain="pole"``, 12
+segments), ``SnakeSlope-v7`` (``"uphill"`` with ``shape="sidewinding"`` and its turn on a
 5 deg slope, a random start heading and ``backward_friction=0.3``), and any id a plugin
 registers with :func:`snake_env.register_task`. The env names no task: the task object gives
 the observation part, the reward terms, its ``info`` entries and the termination.
@@ -49,6 +49,9 @@ RESET_CLEARANCE = 0.002  # m, gap between the ground and the body's lowest point
 #: Constraint-force mixing added to every constraint row: a tiny regularisation that keeps the
 #: Dantzig LCP solve well posed (without it the direct solve fails and PyBullet falls back).
 GLOBAL_CFM = 1e-6
+#: ``ground_contact`` argument: the plane's contact as the robot's spring-damper (``"spring"``,
+#: v7) or PyBullet's rigid contact (``"pybullet"``, v6 and earlier).
+GROUND_CONTACTS = ("spring", "pybullet")
 #: ``solver`` argument -> PyBullet ``constraintSolverType`` (``None``: PyBullet's default).
 SOLVERS = {"dantzig": pybullet.CONSTRAINT_SOLVER_LCP_DANTZIG, "pgs": None}
 
@@ -229,17 +232,22 @@ class SnakeEnv(gym.Env, EzPickle):
     |                      |               | anisotropic Coulomb law, see "Physics") or         |
     |                      |               | `"pybullet"` (PyBullet's anisotropic friction,     |
     |                      |               | v2's; depends on the world heading)                |
-    | `friction_velocity`  | `"midpoint"`  | contact velocity of the Coulomb law: `"midpoint"`  |
-    |                      |               | (halfway through the substep), `"predicted"` (its  |
-    |                      |               | end: joints at their motors' aim, head twist       |
-    |                      |               | extrapolated; v4's) or `"start"`; see "Physics"    |
+    | `friction_velocity`  | `"start"`     | contact velocity of the Coulomb law: `"start"`     |
+    |                      |               | (the substep's, v7), `"midpoint"` (halfway through |
+    |                      |               | it, v5, v6) or `"predicted"` (its end: joints at   |
+    |                      |               | their motors' aim, head twist extrapolated; v4)    |
     | `backward_friction`  | None          | axial coefficient while a segment slides tail-     |
     |                      |               | first (a snake's scales); None: the same both ways |
+    | `ground_contact`     | None          | the plane's normal force: `"spring"` (the env's    |
+    |                      |               | spring-damper, v7) or `"pybullet"` (its rigid      |
+    |                      |               | contact, v6 and earlier); None: `"spring"` with    |
+    |                      |               | `friction="coulomb"`, else `"pybullet"`            |
     | `control_hz`         | 10.0          | env steps per second (`frame_skip = physics_hz /   |
     |                      |               | control_hz`)                                       |
     | `physics_hz`         | None          | physics rate (Hz); None: the family's own          |
-    |                      |               | (`ShapeFamily.physics_hz`: 480, sidewinding 960,   |
-    |                      |               | rolling 1920; v5: 480, v4: 120); see "Physics"     |
+    |                      |               | (`ShapeFamily.physics_hz`: 240, rolling 1920); a   |
+    |                      |               | mapping: a rate per family with a `"default"`      |
+    |                      |               | (the v6 ids'); see "Physics"                       |
     | `solver_iterations`  | 50            | PyBullet `numSolverIterations` (iterative solves)  |
     | `solver`             | `"dantzig"`   | `"dantzig"` (direct LCP) or `"pgs"` (PyBullet's    |
     |                      |               | default sequential impulses, the v0 solver)        |
@@ -285,19 +293,25 @@ class SnakeEnv(gym.Env, EzPickle):
 
     ## Physics
     Ground friction (``friction="coulomb"``, default) is anisotropic Coulomb friction in each
-    segment's frame, computed by the env and applied as external forces at PyBullet's contact
-    points every substep (``snake_env.robot``): ``mu = 0.3`` across the segment, ``0.3 /
+    segment's frame, computed by the env and applied as external forces at the contact points
+    every substep (``snake_env.robot``): ``mu = 0.3`` across the segment, ``0.3 /
     friction_ratio`` along it, each axis its own Coulomb law with the sign smoothed over 0.01
-    m/s, from the normal forces of the step before, for the contact velocity halfway through
-    the substep (``friction_velocity="midpoint"``: the mean of the velocity the substep starts
-    with and the one it is predicted to end with, the joints at their motors' aim and the
-    head's twist extrapolated). PyBullet's own contact friction is off (its cone-friction rows
-    too: they would solve for a zero coefficient). PyBullet's own anisotropic friction
-    (``friction="pybullet"``) scales friction directions fixed to the world's x and y axes, so
-    the same gait is faster or slower depending on where it heads, with a 90 deg period: one
-    reset seed of the make-train reference serpenoid ran 0.75 m/s facing one way and 0.98 m/s
-    turned by 45 deg (``benchmarks/physics/friction_heading.py``). The Coulomb law is the same
-    in every direction (the tests check a serpenoid's velocity after turning it).
+    m/s, for the contact velocity the substep starts with (``friction_velocity="start"``, v7;
+    ``"midpoint"``, v5 and v6, the mean of that and the one it is predicted to end with). The
+    plane's normal force is the env's own too (``ground_contact="spring"``, v7): a
+    spring-damper (5000 N/m, 30 N s/m) at each end sphere of a segment's capsule that dips into
+    the plane, from the substep's state, so a segment lying flat sinks 0.4 mm; PyBullet's
+    collisions with the plane are filtered out and its solver handles only the motors and the
+    terrain's features (pole, steps, pegs; their contacts stay PyBullet's rigid ones). With
+    ``ground_contact="pybullet"`` (v6 and earlier) the plane is PyBullet's rigid contact too,
+    the friction from the normal forces it solved in the step before. PyBullet's own contact
+    friction is off (its cone-friction rows too: they would solve for a zero coefficient).
+    PyBullet's own anisotropic friction (``friction="pybullet"``, which implies
+    ``ground_contact="pybullet"``) scales friction directions fixed to the world's x and y
+    axes, so the same gait is faster or slower depending on where it heads, with a 90 deg
+    period: one reset seed of the make-train reference serpenoid ran 0.75 m/s facing one way
+    and 0.98 m/s turned by 45 deg (``benchmarks/physics/friction_heading.py``). The Coulomb law
+    is the same in every direction (the tests check a serpenoid's velocity after turning it).
 
     With ``solver="dantzig"`` (default) the contact and motor constraints of each substep are
     solved as one mixed LCP by PyBullet's direct Dantzig solver
@@ -313,17 +327,15 @@ class SnakeEnv(gym.Env, EzPickle):
     helix on the pole -- against a reference at 8x the family's rate (100 solver iterations, the
     start-of-substep velocity), 5 reset seeds x 200 steps; held: mean step speed and net travel
     within 5 %, travel direction within 5 deg, power within 10 % (a gait whose net travel is
-    below 0.8 of its step speed: its turning rate within 5 % instead). No single rate meets it
-    at a cost near v4's, so **the default rate is the family's own** (``physics_hz=None``,
-    ``ShapeFamily.physics_hz``, v6): 480 Hz for the serpenoid, Bezier, modes, helix and the
-    joint baseline; 960 Hz for sidewinding, whose scripted gait turns 7 % too fast at 480 Hz
-    (10.2 against 9.5 deg/s); 1920 Hz for rolling, whose direction of travel converges slowly
-    (the learned policy's is 8 deg off at 240, 480 and 960 Hz alike and 1.5 deg at 1920; the arc
-    at bend 1.75 rad 26 / 16.5 / 5 / 2.4 deg at 240 / 480 / 960 / 1920 Hz). A rate given
-    explicitly wins, so compare families at their defaults or at one explicit rate. v4's 120
-    Hz with the predicted end-of-substep velocity was 7-25 % off for every family at gaits other
-    than the two it was chosen on. An env step costs 2-3x v4's at 480 Hz, and more at the finer
-    rates (``python -m benchmarks.physics.throughput``).
+    below 0.8 of its step speed: its turning rate within 5 % instead). On the spring ground
+    every family meets it at **240 Hz** but rolling, whose direction of travel needs
+    **1920 Hz** (``physics_hz=None``: the family's own rate, ``ShapeFamily.physics_hz``; the
+    scripted rolling gait heads -98 / -85 / -76 / -73 deg at 240 / 480 / 1920 / 15360 Hz). A
+    rate given explicitly wins, so compare families at their defaults or at one explicit rate.
+    On PyBullet's rigid plane (v6) the same tolerance needed 480 Hz (sidewinding 960 Hz,
+    rolling 1920 Hz), and v4's 120 Hz was 7-25 % off for every family at gaits other than the
+    two it was chosen on. The throughput against v4's is measured by
+    ``python -m benchmarks.physics.throughput`` (the docs' Physics page).
 
     ## Fallbacks
     A curve that cannot be fitted keeps the previous targets (``info["fit_failed"]``); angles
@@ -332,6 +344,20 @@ class SnakeEnv(gym.Env, EzPickle):
     5 m/s, truncates the episode with ``info["physics_blowup"] = True``.
 
     ## Version history
+    - v7 (2026-12-24): the plane's normal force is a spring-damper of the env's own
+      (``ground_contact="spring"``: 5000 N/m and 30 N s/m per end sphere of a segment's capsule)
+      instead of PyBullet's rigid contact, and the friction takes the substep's starting
+      velocity (``friction_velocity="start"``); the default rate is 240 Hz for every family
+      but rolling (1920 Hz). Every convergence case is within issue 29's tolerance (see
+      "Physics"), and PyBullet's solver no longer carries the plane's contacts (about 70 % of a
+      ``stepSimulation`` at 8 segments), so an env step costs less than v6's. The dynamics
+      changed: planar gaits (serpenoid, Bezier, modes) move within a few per cent of v6's, but
+      sidewinding turns 6.5 instead of 9.5 deg/s (its lifted segments land on a compliant
+      plane), rolling heads as before at a tenth of v6's power, and the rolling arc at bend
+      1.75 rad goes another way. Spaces, rewards and info are unchanged; the ids are
+      ``Snake*-v7``. The v6 ids stay registered with v6's physics
+      (``snake_env.V6_PHYSICS``: PyBullet's contact, each family at its v6 rate, the midpoint
+      velocity), the v5 and v4 ids with theirs; none is in ``ENV_IDS``.
     - v6 (2026-12-19): each shape family has its own default physics rate (``physics_hz=None``,
       ``ShapeFamily.physics_hz``): sidewinding 960 Hz and rolling 1920 Hz, the rest 480 Hz as in
       v5, so every family's convergence case is within issue 29's tolerance (see "Physics"; v5
@@ -417,10 +443,11 @@ class SnakeEnv(gym.Env, EzPickle):
         n_segments: int = 8,
         friction_ratio: float = 10.0,
         friction: str = "coulomb",
-        friction_velocity: str = "midpoint",
+        friction_velocity: str = "start",
         backward_friction: float | None = None,
+        ground_contact: str | None = None,
         control_hz: float = 10.0,
-        physics_hz: float | None = None,
+        physics_hz: float | Mapping[str, float] | None = None,
         solver_iterations: int = 50,
         solver: str = "dantzig",
         setpoints: str = "continuous",
@@ -447,6 +474,7 @@ class SnakeEnv(gym.Env, EzPickle):
             friction=friction,
             friction_velocity=friction_velocity,
             backward_friction=backward_friction,
+            ground_contact=ground_contact,
             control_hz=control_hz,
             physics_hz=physics_hz,
             solver_iterations=solver_iterations,
@@ -471,6 +499,8 @@ class SnakeEnv(gym.Env, EzPickle):
             resolve_family(shape)
         if physics_hz is None:  # the family's own rate (v6; ShapeFamily.physics_hz)
             physics_hz = default_physics_hz(shape)
+        elif isinstance(physics_hz, Mapping):  # a rate per family (an earlier version's ids)
+            physics_hz = default_physics_hz(shape, physics_hz)
         if isinstance(physics_hz, bool) or not isinstance(physics_hz, (int, float, np.number)):
             raise ValueError(f"physics_hz must be a number (Hz) or None, got {physics_hz!r}")
         if render_mode not in (None, "human", "rgb_array"):
@@ -498,6 +528,14 @@ class SnakeEnv(gym.Env, EzPickle):
                 f"unknown friction_velocity {friction_velocity!r}; "
                 f"choose from {list(FRICTION_VELOCITIES)}"
             )
+        if ground_contact is None:
+            ground_contact = "spring" if friction == "coulomb" else "pybullet"
+        if ground_contact not in GROUND_CONTACTS:
+            raise ValueError(
+                f"unknown ground_contact {ground_contact!r}; choose from {list(GROUND_CONTACTS)}"
+            )
+        if ground_contact == "spring" and friction != "coulomb":
+            raise ValueError("ground_contact='spring' needs friction='coulomb' (the env's own law)")
         if setpoints not in SETPOINTS:
             raise ValueError(f"unknown setpoints {setpoints!r}; choose from {list(SETPOINTS)}")
         frame_skip = physics_hz / control_hz
@@ -534,6 +572,7 @@ class SnakeEnv(gym.Env, EzPickle):
         self.friction = friction
         self.friction_velocity = friction_velocity
         self.backward_friction = backward_friction
+        self.ground_contact = ground_contact
         self._build_world()
         robot = self.robot
         self.n_segments = robot.n_segments
@@ -620,6 +659,9 @@ class SnakeEnv(gym.Env, EzPickle):
             friction_velocity=self.friction_velocity,
             backward_friction=self.backward_friction,
         )
+        self.robot.obstacles = False  # until a terrain's features are built (reset)
+        if self.ground_contact == "spring" and self.ground is not None:
+            self.robot.use_spring_ground(self.ground)
         if self.render_mode is not None and self.ground is not None:  # visual only
             look.texture(c, self.ground)
         if self.render_mode is not None:
@@ -715,6 +757,7 @@ class SnakeEnv(gym.Env, EzPickle):
             self.terrain_bodies = self.terrain.build(
                 self.client, self.np_random, body_xy, visual=self.render_mode is not None
             )
+            self.robot.obstacles = bool(self.terrain_bodies)
             if self.ground is None and self.terrain_bodies:  # the terrain is the ground
                 self.ground = self.terrain_bodies[0]
                 if self.render_mode is not None:  # a checker stretched over 10 m hides bumps

@@ -37,13 +37,21 @@ up at 120 and 240 Hz, and at 480 Hz with damping 0.5; with 0.05 N m s/rad and re
 link inertia it stayed bounded but chattered at the torque limit, 63 W instead of ~12 W).
 
 Ground contact (``friction="coulomb"``, default): anisotropic Coulomb friction in each segment's
-frame, computed here and applied as external forces at PyBullet's contact points before every
+frame, computed here and applied as external forces at the contact points before every
 physics step (PyBullet's own contact friction is off). The lateral coefficient ``mu_lateral = 0.3``
 acts across the segment and ``mu_lateral / friction_ratio`` along it, each axis its own Coulomb law
 ``-N mu sat(v)`` with the sign smoothed over :data:`FRICTION_EPS` = 0.01 m/s (a wheel or a scale
-that grips sideways whatever the speed along it; :func:`snake_env._kernels.coulomb_friction`), with
-the normal forces ``N`` of the step before and the contact velocity halfway through the step
-(:meth:`SnakeRobot.apply_friction`). ``friction="pybullet"`` uses PyBullet's anisotropic friction
+that grips sideways whatever the speed along it; :func:`snake_env._kernels.coulomb_friction`), for
+the contact velocity the env's ``friction_velocity`` names (v7: the substep's start)
+(:meth:`SnakeRobot.apply_friction`). The plane's normal force is, since v7, a spring-damper of
+the robot's own (:meth:`SnakeRobot.use_spring_ground`: :data:`CONTACT_STIFFNESS` 5000 N/m and
+:data:`CONTACT_DAMPING` 30 N s/m at each end sphere of a segment's capsule that dips into the
+plane), computed from the substep's state with the friction in one compiled call; PyBullet's
+collisions with the plane are filtered out, so its solver handles only the motors and the
+terrain's features (the pole, steps, pegs), whose contacts stay PyBullet's rigid ones with
+their normal forces of the step before. Until v6 the plane's contact was PyBullet's too: its
+normal forces, solved anew each substep, are what made the explicit friction need 480-1920 Hz.
+``friction="pybullet"`` uses PyBullet's anisotropic friction
 instead, which scales two friction directions fixed to the world's x and y axes: the same gait is
 then faster or slower depending on its heading (``benchmarks/physics/friction_heading.py``). The
 default ratio 10 stands for a snake on passive wheels (as Hirose's ACM robots) or a skin with
@@ -65,7 +73,13 @@ from typing import ClassVar
 
 import numpy as np
 
-from snake_env._kernels import chain_com_state, ground_friction, isotropic_friction
+from snake_env._kernels import (
+    chain_com_state,
+    coulomb_friction,
+    ground_friction,
+    isotropic_friction,
+    spring_ground,
+)
 from snake_env.bullet import BulletClient, pybullet
 
 ArrayF = np.ndarray
@@ -109,6 +123,12 @@ FRICTION_VELOCITIES = ("midpoint", "predicted", "start")
 _AHEAD = {"midpoint": 0.5, "predicted": 1.0, "start": 0.0}
 #: Velocity (m/s) over which the Coulomb friction's sign is smoothed (see :class:`SnakeRobot`).
 FRICTION_EPS = 0.01
+#: The spring ground's stiffness (N/m) and damping (N s/m) per contact point (an end sphere of a
+#: segment's capsule on the plane; :meth:`SnakeRobot.use_spring_ground`). A segment lying flat
+#: rests on two points, so it sinks 0.4 mm under its weight; the damping ratio is about 0.3 on
+#: a segment's mass. Both are well inside what an explicit step of 1/240 s integrates stably.
+CONTACT_STIFFNESS = 5000.0
+CONTACT_DAMPING = 30.0
 
 
 def _urdf(n_segments: int, spec: ModuleSpec) -> str:
@@ -319,6 +339,15 @@ class SnakeRobot:
         #: The joints' motor torques (N m) after the last substep :meth:`run` stepped.
         self.last_torques = np.zeros(self.n_joints)
         self.cross_kinematics = np.empty((self.n_segments - 1, 6))
+        #: The plane z = 0 whose contact is the spring of :meth:`use_spring_ground` (its body
+        #: id), or ``None``: every contact is PyBullet's.
+        self.spring_plane: int | None = None
+        #: Whether bodies other than the spring's plane can touch the snake (terrain features,
+        #: the pole): their contacts are PyBullet's, queried every substep. The env clears it
+        #: on flat ground, where the spring's plane is all there is.
+        self.obstacles = True
+        self._spring_table = np.empty((2 * self.n_segments, 8))
+        self._spring_out = np.empty((2 * self.n_segments, 3))
         #: the position loop's gain: joint rate (rad/s) per rad of tracking error
         self.kp_rate = gain * self.physics_hz
         # the friction kernel's inputs: the head's pose and twist, and the twist of the step
@@ -528,7 +557,7 @@ class SnakeRobot:
             )
             if own_friction:
                 if hook is None:
-                    self.apply_friction(cid, states, row, rate)
+                    self.apply_friction(cid, states, row, rate, report=False)
                 else:
                     hook(self, cid, states, row, rate)
             pybullet.stepSimulation(physicsClientId=cid)
@@ -541,6 +570,30 @@ class SnakeRobot:
         q, dq, self.last_torques = joint_arrays(states)
         return energy / len(set_points), q, dq
 
+    def use_spring_ground(self, plane: int) -> None:
+        """Make the contact with ``plane`` (the plane z = 0) a spring-damper of the robot's own.
+
+        PyBullet's collisions between the plane and the snake are filtered out, so the plane's
+        contacts leave PyBullet's constraint solve (about 70 % of a ``stepSimulation`` at 8
+        segments). Before every substep :meth:`apply_friction` then pushes, at each end sphere of
+        a segment's capsule that dips into the plane, the normal force
+        ``CONTACT_STIFFNESS * depth - CONTACT_DAMPING * v_n`` (when positive) and the ground's
+        Coulomb friction for it (:func:`snake_env._kernels.spring_ground`). The normal force of
+        the substep's own state replaces the one PyBullet solved in the substep before.
+
+        Args:
+            plane: the plane's PyBullet body id.
+
+        Raises:
+            ValueError: the robot's friction is PyBullet's (``friction="pybullet"``).
+        """
+        if self.friction != "coulomb":
+            raise ValueError("a spring ground needs friction='coulomb' (the env's own law)")
+        cid = self.client._client
+        for link in [-1, *self.joint_indices]:
+            pybullet.setCollisionFilterPair(plane, self.body_id, -1, link, 0, physicsClientId=cid)
+        self.spring_plane = plane
+
     def apply_friction(
         self,
         cid: int,
@@ -548,6 +601,7 @@ class SnakeRobot:
         set_point: list,
         set_point_rate: list,
         eps: float = FRICTION_EPS,
+        report: bool = True,
     ) -> tuple[list, ArrayF] | None:
         """Push the Coulomb friction of the current contacts for the next physics step.
 
@@ -560,10 +614,13 @@ class SnakeRobot:
             set_point: the joints' position targets of the substep (rad).
             set_point_rate: their rates (rad/s).
             eps: the velocity (m/s) the Coulomb law's sign is smoothed over.
+            report: return the contacts and forces (:meth:`run` does not ask: on the spring
+                ground, building the contacts' tuples costs more than the forces).
 
         Returns:
             The contacts (PyBullet's ``getContactPoints`` tuples) and the friction forces
-            (world frame, a row per contact) pushed at them; ``None`` without a contact.
+            (world frame, a row per contact) pushed at them; ``None`` without a contact (or
+            with ``report=False`` on the spring ground).
 
         Friction is explicit (PyBullet's implicit friction is biased by the world axes, see the
         module docstring), so the contact velocity it is computed for decides how it converges
@@ -584,6 +641,8 @@ class SnakeRobot:
         body = self.body_id
         if self.grip:
             self._grip_substeps += 1
+        if self.spring_plane is not None:
+            return self._spring_friction(cid, joint_states, set_point, set_point_rate, eps, report)
         contacts, table = self.ground_contacts(cid)
         ahead = _AHEAD[self.friction_velocity]
         vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
@@ -619,6 +678,90 @@ class SnakeRobot:
             self._grip_friction(contacts, table, out, eps)
         self.push_at_contacts(cid, contacts, out)
         return contacts, out
+
+    def _spring_friction(
+        self,
+        cid: int,
+        joint_states: list,
+        set_point: list,
+        set_point_rate: list,
+        eps: float,
+        report: bool = True,
+    ) -> tuple[list, ArrayF] | None:
+        """:meth:`apply_friction` with the spring ground (:meth:`use_spring_ground`).
+
+        The spring's contacts are returned in the layout of PyBullet's contact tuples (body B
+        the plane, the normal force at index 9) with their friction (the normal force, pushed
+        with it, is not in the forces); PyBullet's contacts with :attr:`obstacles` (if any)
+        follow, their friction computed for the same kinematics.
+        """
+        body = self.body_id
+        pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
+        vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
+        base = self._base
+        base[0:3], base[3:7], base[7:10], base[10:13] = pos, quat, vel, omega
+        joints = np.array([(st[0], st[1]) for st in joint_states]).T
+        table, out = self._spring_table, self._spring_out
+        mu_axial = self.mu_lateral / self.friction_ratio
+        k = spring_ground(
+            base,
+            self._twist_prev,
+            _AHEAD[self.friction_velocity],
+            joints,
+            np.asarray(set_point, dtype=float),
+            np.asarray(set_point_rate, dtype=float),
+            self.kp_rate,
+            self.spec.max_speed,
+            self.spec.length,
+            self.spec.radius,
+            CONTACT_STIFFNESS,
+            CONTACT_DAMPING,
+            self.segment_kinematics,
+            self.cross_kinematics,
+            mu_axial,
+            self.mu_lateral,
+            eps,
+            table,
+            out,
+            self._mu_backward,
+        )
+        frame = pybullet.WORLD_FRAME
+        rows = table[:k].tolist()
+        for row, f in zip(rows, out[:k].tolist(), strict=True):
+            pybullet.applyExternalForce(body, int(row[0]), f, row[1:4], frame, physicsClientId=cid)
+        if not (report or self.obstacles):
+            return None
+        # in the layout of PyBullet's contact tuples (B the plane, the normal on B +z, the
+        # distance the point's height), with the friction alone as the forces
+        contacts: list = []
+        forces = out[:k].copy()
+        forces[:, 2] -= table[:k, 7]
+        if report:
+            plane, zero, up = self.spring_plane, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0)
+            for r in rows:
+                point, foot = tuple(r[1:4]), (r[1], r[2], 0.0)
+                contacts.append((0, body, plane, int(r[0]), -1, point, foot, up, r[3], r[7], 0.0))
+                contacts[-1] += (zero, 0.0, zero)
+        if self.obstacles:
+            more, more_table = self.ground_contacts(cid)
+            if more:
+                more_out = np.empty((len(more), 3))
+                coulomb_friction(
+                    more_table,
+                    self.segment_kinematics,
+                    mu_axial,
+                    self.mu_lateral,
+                    eps,
+                    more_out,
+                    self._mu_backward,
+                )
+                if self.grip:
+                    self._grip_friction(more, more_table, more_out, eps)
+                self.push_at_contacts(cid, more, more_out)
+                if report:
+                    contacts += more
+                    forces = np.concatenate([forces, more_out])
+        return (contacts, forces) if contacts else None
 
     def _grip_friction(self, contacts: list, table: ArrayF, out: ArrayF, eps: float) -> None:
         """Isotropic Coulomb friction at the contacts with :attr:`grip` bodies (into ``out``).

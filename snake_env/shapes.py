@@ -74,7 +74,7 @@ EXTENSION = 2.0
 
 #: The physics rate (Hz) the env defaults to for a family that does not name its own
 #: (:attr:`ShapeFamily.physics_hz`), and for the joint-space baseline.
-DEFAULT_PHYSICS_HZ = 480.0
+DEFAULT_PHYSICS_HZ = 240.0
 
 
 @dataclass(frozen=True)
@@ -387,8 +387,6 @@ class Sidewinding(ShapeFamily):
 
     name = "sidewinding"
     has_phase = True
-    #: 480 Hz turns its scripted gait 7 % too fast (10.2 against 9.5 deg/s; v6, issue 29)
-    physics_hz = 960.0
 
     def __init__(self, n_segments: int, length: float, turn: bool = False) -> None:
         self.turn = bool(turn)
@@ -428,8 +426,9 @@ class Rolling(ShapeFamily):
     name = "rolling"
     has_phase = True
     phase_drives_roll = True
-    #: its direction of travel converges slowly: at 480 and 960 Hz the learned policy's is 8
-    #: deg off, the arc at bend 1.75 rad 16.5 / 5 deg (v6, issue 29)
+    #: its direction of travel converges slowly (v7, issue 29): the scripted gait's is -98 /
+    #: -85 / -76 deg at 240 / 480 / 1920 Hz, with the lateral friction of a contact that rolls
+    #: near the explicit step's stability limit for a capsule's small inertia about its axis
     physics_hz = 1920.0
 
     def make_params(self) -> tuple[Param, ...]:
@@ -765,18 +764,28 @@ def resolve_family(shape: str) -> type[ShapeFamily]:
     return lookup(shape, FAMILIES, ShapeFamily, "shape")
 
 
-def default_physics_hz(shape: str) -> float:
+def default_physics_hz(shape: str, rates: Mapping[str, float] | None = None) -> float:
     """The env's default physics rate (Hz) for ``shape``: its family's ``physics_hz``.
 
     ``"joint"`` (the joint-space baseline) gets :data:`DEFAULT_PHYSICS_HZ`.
 
+    Args:
+        shape: a family name or import path, or ``"joint"``.
+        rates: a rate per family name instead of the families' own, with a ``"default"``
+            entry for the others (how an earlier version's ids keep that version's rates).
+
     Raises:
-        ValueError: ``shape`` is not a family, or its ``physics_hz`` is not a positive number.
+        ValueError: ``shape`` is not a family, or its rate is not a positive number, or
+            ``rates`` has no ``"default"``.
     """
-    if shape in RESERVED_NAMES:
+    if rates is not None:
+        if "default" not in rates:
+            raise ValueError(f"physics_hz as a mapping needs a 'default' entry, got {rates!r}")
+        hz = rates.get(shape, rates["default"])
+    elif shape in RESERVED_NAMES:
         return DEFAULT_PHYSICS_HZ
-    cls = resolve_family(shape)
-    hz = getattr(cls, "physics_hz", DEFAULT_PHYSICS_HZ)
+    else:
+        hz = getattr(resolve_family(shape), "physics_hz", DEFAULT_PHYSICS_HZ)
     if isinstance(hz, bool) or not isinstance(hz, (int, float)) or not np.isfinite(hz) or hz <= 0:
         raise ValueError(f"shape {shape!r}: physics_hz must be a positive number, got {hz!r}")
     return float(hz)

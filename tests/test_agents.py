@@ -30,7 +30,7 @@ from agents.evaluate import eval_env_kwargs
 from agents.run import RunDir, load_eval_history
 
 ROOT = Path(__file__).resolve().parents[1]
-ENV_ID = "snake_env:SnakeForward-v6"
+ENV_ID = "snake_env:SnakeForward-v7"
 N_SEGMENTS = 6
 EPISODE_STEPS = 40
 
@@ -290,7 +290,7 @@ def test_train_without_config_uses_the_embedded_default(tmp_path, monkeypatch):
     assert run_cli("train", "--timesteps", "64", "--n-envs", "1", "--no-progress") == 0
     run = RunDir(tmp_path / "runs" / "forward_ppo")
     cfg = run.load_config()
-    assert cfg["env_id"] == "snake_env:SnakeForward-v6"
+    assert cfg["env_id"] == "snake_env:SnakeForward-v7"
     assert cfg["total_timesteps"] == 64 and cfg["n_envs"] == 1
     assert run.model.is_file()
 
@@ -600,7 +600,7 @@ def test_baseline_search_is_the_same_with_parallel_workers():
 
 def test_goal_task_reports_success_rate(tmp_path):
     kwargs = {"shape": "serpenoid", "n_segments": N_SEGMENTS, "max_episode_steps": 30}
-    cfg = validate_config(tiny_config(env_id="snake_env:SnakeGoal-v6", env_kwargs=kwargs))
+    cfg = validate_config(tiny_config(env_id="snake_env:SnakeGoal-v7", env_kwargs=kwargs))
     result = run_baseline(cfg, budget=4, episodes=2, verbose=False)
     assert result["success_rate"] in (0.0, 0.5, 1.0)
     assert isinstance(result["metrics"]["distance_to_goal"], float)
@@ -640,7 +640,7 @@ def test_report_compares_the_policy_with_the_baseline(run_copy, capsys):
     assert "| forward velocity (m/s) |" in text
     assert "CMA-ES" in text
     assert "![learning curve](learning_curve.png)" in text
-    assert "```yaml" in text and "env_id: snake_env:SnakeForward-v6" in text
+    assert "```yaml" in text and "env_id: snake_env:SnakeForward-v7" in text
     baseline = json.loads(run.baseline_json.read_text())
     trained = json.loads(run.eval_json.read_text())
     row = next(line for line in text.splitlines() if line.startswith("| episode return |"))
@@ -713,7 +713,7 @@ def test_bad_env_kwargs_are_a_config_error(tmp_path, capsys):
     cfg = tiny_config(env_kwargs={"shape": "serpenoid", "no_such_option": 1})
     config = write_config(tmp_path / "c.yaml", cfg)
     code = run_cli("train", config, "--run-dir", tmp_path / "run", "--no-progress")
-    assert_one_line_error(capsys, code, "train", "rejected by snake_env:SnakeForward-v6")
+    assert_one_line_error(capsys, code, "train", "rejected by snake_env:SnakeForward-v7")
     assert not (tmp_path / "run").exists()
 
 

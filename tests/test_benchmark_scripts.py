@@ -205,7 +205,7 @@ def test_benchmark_meta_is_the_projects_provenance():
     meta, made = run_meta(env_id=ENV_ID, seeds=[0]), provenance()
     assert {"commit", "date", "cpu", "python", "machine"} <= set(meta)
     assert meta["commit"] == made["commit"] and meta["cpu"] == made["cpu"]
-    assert list(meta)[-2:] == ["env_id", "seeds"] and meta["env_id"] == "snake_env:SnakeForward-v6"
+    assert list(meta)[-2:] == ["env_id", "seeds"] and meta["env_id"] == "snake_env:SnakeForward-v7"
 
 
 def test_convergence_holds_a_turning_gait_to_its_turning_rate():
@@ -257,8 +257,8 @@ def test_convergence_references_are_8x_each_familys_own_rate_and_the_ladder_read
 
     all_cases = cases()
     rates = {name: reference_setting(c)["physics_hz"] for name, c in all_cases.items()}
-    assert rates["rolling/bend1.75"] == 8 * 1920 and rates["sidewinding/learned"] == 8 * 960
-    assert rates["serpenoid/scripted"] == rates["helix/pole"] == 8 * 480
+    assert rates["rolling/bend1.75"] == 8 * 1920 and rates["sidewinding/learned"] == 8 * 240
+    assert rates["serpenoid/scripted"] == rates["helix/pole"] == 8 * 240
     ref = load_reference()  # the committed reference: every case, each at its own setting
     assert {name: ref[name]["setting"] for name in all_cases} == {
         name: reference_setting(c) for name, c in all_cases.items()
@@ -372,7 +372,7 @@ def test_the_steering_show_runs_a_policy_and_its_yardstick_on_the_same_path(tmp_
     from agents import cli
     from benchmarks.gaits.steering_show import show
 
-    cfg = tiny_config(env_id="snake_env:SnakePath-v6", total_timesteps=128, eval_freq=0)
+    cfg = tiny_config(env_id="snake_env:SnakePath-v7", total_timesteps=128, eval_freq=0)
     cfg["env_kwargs"]["frame"] = "body"
     run, config = tmp_path / "run", tmp_path / "path.yaml"
     config.write_text(yaml.safe_dump(cfg))
@@ -395,7 +395,7 @@ def test_the_steering_show_sets_another_family_beside_its_own_yardstick(tmp_path
     from agents import cli
     from benchmarks.gaits.steering_show import show
 
-    cfg = tiny_config(env_id="snake_env:SnakeGoal-v6", total_timesteps=128, eval_freq=0)
+    cfg = tiny_config(env_id="snake_env:SnakeGoal-v7", total_timesteps=128, eval_freq=0)
     cfg["env_kwargs"].update(shape="modes", shape_kwargs={"n_pitch": 0}, frame="body")
     cfg["init_action"] = None
     run, config = tmp_path / "run", tmp_path / "goal.yaml"

@@ -36,7 +36,7 @@ SHIPPED = sorted(CONFIGS.glob("*.yaml")) + sorted(CONFIGS.glob("tuned/*.yaml"))
 
 
 def _minimal() -> dict:
-    return {"env_id": "snake_env:SnakeForward-v6", "algo": "PPO", "total_timesteps": 100}
+    return {"env_id": "snake_env:SnakeForward-v7", "algo": "PPO", "total_timesteps": 100}
 
 
 def test_all_required_configs_are_shipped():
@@ -301,7 +301,7 @@ def test_rl_zoo3_file_is_keyed_by_env_id_and_uses_ppo_hyperparameters():
     assert (
         set(data)
         == set(snake_env.ENV_IDS)
-        == {"SnakeForward-v6", "SnakeGoal-v6", "SnakePath-v6", "SnakePole-v6", "SnakeSlope-v6"}
+        == {"SnakeForward-v7", "SnakeGoal-v7", "SnakePath-v7", "SnakePole-v7", "SnakeSlope-v7"}
     )
     ppo_keys = set(PPO.__init__.__code__.co_varnames)
     for env_id, hyper in data.items():
@@ -310,7 +310,7 @@ def test_rl_zoo3_file_is_keyed_by_env_id_and_uses_ppo_hyperparameters():
         assert hyper["env_kwargs"]["shape"] in snake_env.SHAPES
     # The zoo entry mirrors the snake config of the same task.
     forward = load_config(CONFIGS / "forward_ppo.yaml")
-    zoo = data["SnakeForward-v6"]
+    zoo = data["SnakeForward-v7"]
     assert zoo["env_kwargs"] == forward["env_kwargs"]
     assert zoo["n_envs"] == forward["n_envs"]
     assert int(zoo["n_timesteps"]) == forward["total_timesteps"]
@@ -339,20 +339,20 @@ def test_rl_zoo3_trains_with_the_shipped_file(tmp_path):
         "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
     }
     cmd = [
-        sys.executable, "-m", "rl_zoo3.train", "--algo", "ppo", "--env", "SnakeForward-v6",
+        sys.executable, "-m", "rl_zoo3.train", "--algo", "ppo", "--env", "SnakeForward-v7",
         "--gym-packages", "snake_env", "--conf-file", str(ZOO_FILE), "-n", "256",
         "-f", str(tmp_path), "--eval-freq", "-1", "--seed", "0", "--vec-env", "dummy",
     ]  # fmt: skip
     proc = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    models = list(tmp_path.glob("ppo/SnakeForward-v6_*/SnakeForward-v6.zip"))
+    models = list(tmp_path.glob("ppo/SnakeForward-v7_*/SnakeForward-v7.zip"))
     assert len(models) == 1
     from stable_baselines3 import PPO
 
     model = PPO.load(models[0], device="cpu")
     assert model.num_timesteps >= 256
     # normalize: true in the file, so the zoo saved VecNormalize statistics next to the model.
-    assert (models[0].parent / "SnakeForward-v6" / "vecnormalize.pkl").is_file()
+    assert (models[0].parent / "SnakeForward-v7" / "vecnormalize.pkl").is_file()
 
 
 def test_eval_env_kwargs_set_what_the_evaluation_envs_do_differently():
@@ -362,7 +362,7 @@ def test_eval_env_kwargs_set_what_the_evaluation_envs_do_differently():
 
     raw = {
         **copy.deepcopy(DEFAULT_CONFIG),
-        "env_id": "snake_env:SnakePath-v6",
+        "env_id": "snake_env:SnakePath-v7",
         "env_kwargs": {"shape": "serpenoid", "n_segments": 4, "end_off_corridor": True},
         "eval_env_kwargs": {"end_off_corridor": False},
     }

@@ -20,10 +20,10 @@ IDS = [f"snake_env:{i}" for i in snake_env.ENV_IDS]
 
 #: The families each id runs by default (the others get ``shape_kwargs={}``: SnakeSlope's are
 #: sidewinding's turn, which no other family takes).
-DEFAULT_SHAPE = {"snake_env:SnakeSlope-v6": "sidewinding"}
+DEFAULT_SHAPE = {"snake_env:SnakeSlope-v7": "sidewinding"}
 
 
-def make(env_id="snake_env:SnakeForward-v6", **kw):
+def make(env_id="snake_env:SnakeForward-v7", **kw):
     if env_id in DEFAULT_SHAPE and kw.get("shape", DEFAULT_SHAPE[env_id]) != DEFAULT_SHAPE[env_id]:
         kw.setdefault("shape_kwargs", {})
     return gym.make(env_id, **kw)
@@ -31,7 +31,7 @@ def make(env_id="snake_env:SnakeForward-v6", **kw):
 
 def test_ids_and_shapes_are_exported():
     assert snake_env.ENV_IDS == (
-        "SnakeForward-v6", "SnakeGoal-v6", "SnakePath-v6", "SnakePole-v6", "SnakeSlope-v6"
+        "SnakeForward-v7", "SnakeGoal-v7", "SnakePath-v7", "SnakePole-v7", "SnakeSlope-v7"
     )  # fmt: skip
     assert snake_env.SHAPES == (
         "serpenoid", "sidewinding", "rolling", "bezier", "modes", "helix", "joint"
@@ -45,7 +45,7 @@ ID_SHAPES = [
     (env_id, shape)
     for env_id in IDS
     for shape in snake_env.SHAPES
-    if env_id != "snake_env:SnakePole-v6" or shape == "helix"
+    if env_id != "snake_env:SnakePole-v7" or shape == "helix"
 ]
 
 
@@ -91,46 +91,85 @@ def test_spaces_info_and_reward_terms(shape):
 
 
 def test_each_family_has_its_own_default_rate_and_the_old_ids_keep_theirs():
-    # v6: rolling 1920 Hz and sidewinding 960 Hz (their gaits converge there), the rest 480
-    rates = {"serpenoid": 480.0, "sidewinding": 960.0, "rolling": 1920.0, "bezier": 480.0}
-    rates |= {"modes": 480.0, "helix": 480.0, "joint": 480.0}
+    # v7: every family at 240 Hz on the spring ground but rolling (its direction of travel)
+    rates = {s: 240.0 for s in snake_env.SHAPES} | {"rolling": 1920.0}
     assert {s: default_physics_hz(s) for s in snake_env.SHAPES} == rates
     for shape, hz in rates.items():
         env = make(shape=shape, n_segments=4)
         assert env.unwrapped.physics_hz == hz
+        assert env.unwrapped.robot.spring_plane == env.unwrapped.ground
         env.close()
-    env = make(shape="rolling", n_segments=4, physics_hz=240.0)  # an explicit rate wins
-    assert env.unwrapped.physics_hz == 240.0 and env.unwrapped.frame_skip == 24
+    env = make(shape="rolling", n_segments=4, physics_hz=480.0)  # an explicit rate wins
+    assert env.unwrapped.physics_hz == 480.0 and env.unwrapped.frame_skip == 48
     env.close()
-    # the earlier ids stay registered with their physics (v5: 480 Hz for every family)
-    for env_id, hz, fv in (
-        ("SnakeForward-v5", 480.0, "midpoint"),
-        ("SnakePole-v4", 120.0, "predicted"),
+    # the earlier ids stay registered with their physics: PyBullet's rigid ground contact,
+    # v6 each family at its v6 rate, v5 480 Hz for every family, v4 120 Hz
+    for env_id, shape, hz, fv in (
+        ("SnakeForward-v6", "rolling", 1920.0, "midpoint"),
+        ("SnakeForward-v6", "serpenoid", 480.0, "midpoint"),
+        ("SnakeSlope-v6", "sidewinding", 960.0, "midpoint"),
+        ("SnakeForward-v5", "rolling", 480.0, "midpoint"),
+        ("SnakePole-v4", "helix", 120.0, "predicted"),
     ):
         assert env_id in snake_env.LEGACY_IDS and env_id not in snake_env.ENV_IDS
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # gymnasium: "the environment is out of date"
-            env = gym.make(
-                f"snake_env:{env_id}", shape="rolling" if "Forward" in env_id else "helix"
-            )
-        assert (env.unwrapped.physics_hz, env.unwrapped.friction_velocity) == (hz, fv)
+            env = gym.make(f"snake_env:{env_id}", shape=shape)
+        u = env.unwrapped
+        assert (u.physics_hz, u.friction_velocity, u.ground_contact) == (hz, fv, "pybullet")
+        assert u.robot.spring_plane is None
         env.close()
 
 
-@pytest.mark.parametrize(("shape", "same"), [("serpenoid", True), ("sidewinding", False)])
-def test_v6_changes_only_the_families_with_their_own_rate(shape, same):
-    # v6 gives sidewinding and rolling finer steps; every other family's rollout is v5's
-    def rollout(env_id):
+@pytest.mark.parametrize("shape", ["serpenoid", "sidewinding"])
+def test_v7_with_v6s_physics_kwargs_is_v6_to_the_bit(shape):
+    # the ground contact, the rates and the friction velocity are all v7 changed
+    def rollout(env_id, **kw):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # gymnasium: "the environment is out of date"
-            env = gym.make(f"snake_env:{env_id}", shape=shape, n_segments=4)
+            env = gym.make(f"snake_env:{env_id}", shape=shape, n_segments=4, **kw)
         obs, _ = env.reset(seed=5)
         a = np.full(env.action_space.shape, 0.4, dtype=np.float32)
         out = [obs] + [env.step(a)[0] for _ in range(3)]
         env.close()
         return np.array(out)
 
-    assert np.array_equal(rollout("SnakeForward-v6"), rollout("SnakeForward-v5")) == same
+    v6 = rollout("SnakeForward-v6")
+    assert np.array_equal(rollout("SnakeForward-v7", **snake_env.V6_PHYSICS), v6)
+    assert not np.array_equal(rollout("SnakeForward-v7"), v6)
+
+
+def test_the_ground_contact_kwarg_is_checked_and_the_spring_needs_the_envs_friction():
+    env = make(n_segments=4, friction="pybullet")  # its default contact is then PyBullet's
+    assert env.unwrapped.ground_contact == "pybullet" and env.unwrapped.robot.spring_plane is None
+    env.close()
+    with pytest.raises(ValueError, match="needs friction='coulomb'"):
+        make(n_segments=4, friction="pybullet", ground_contact="spring")
+    with pytest.raises(ValueError, match="unknown ground_contact 'soft'"):
+        make(n_segments=4, ground_contact="soft")
+    with pytest.raises(ValueError, match="needs a 'default' entry"):
+        make(n_segments=4, physics_hz={"rolling": 480.0})
+
+
+def test_features_keep_pybullets_contact_on_the_spring_ground():
+    # the pole (and any terrain feature) is PyBullet's contact; the plane under it the spring's
+    env = make("snake_env:SnakePole-v7")
+    env.reset(seed=0)
+    u = env.unwrapped
+    assert u.robot.obstacles and u.robot.spring_plane == u.ground
+    pole = u.terrain_bodies[0]
+    touched = False
+    for _ in range(20):
+        env.step(np.full(env.action_space.shape, -0.5, np.float32))
+        points = u.client.getContactPoints(bodyA=u.robot.body_id)
+        assert all(ct[2] != u.ground for ct in points)  # the plane: never PyBullet's
+        touched |= any(ct[2] == pole for ct in points)
+    assert touched
+    env.close()
+    flat = make(n_segments=4)
+    flat.reset(seed=0)
+    assert not flat.unwrapped.robot.obstacles  # flat ground: no contact query at all
+    flat.close()
 
 
 @pytest.mark.parametrize("bad", ["480", True, [480.0]])
@@ -169,9 +208,9 @@ def _part_slices(env_id: str, **kw) -> dict[str, slice]:
 @pytest.mark.parametrize(
     ("env_id", "kw", "parts"),
     [
-        ("snake_env:SnakeGoal-v6", {"frame": "body"}, ["task", "previous_action"]),
-        ("snake_env:SnakeForward-v6", {}, ["phase", "joint_angles", "com_velocity"]),
-        ("snake_env:SnakeForward-v6", {"shape": "joint"}, ["gravity", "joint_velocities"]),
+        ("snake_env:SnakeGoal-v7", {"frame": "body"}, ["task", "previous_action"]),
+        ("snake_env:SnakeForward-v7", {}, ["phase", "joint_angles", "com_velocity"]),
+        ("snake_env:SnakeForward-v7", {"shape": "joint"}, ["gravity", "joint_velocities"]),
     ],
 )
 def test_observe_keeps_the_named_parts_of_the_same_rollout_in_their_order(env_id, kw, parts):
@@ -216,8 +255,8 @@ def test_observe_phase_needs_a_gait_phase():
 
 #: Every task id with its usual family, and the joint-space family.
 BAD_INPUT_CASES = [
-    *((env_id, "helix" if env_id == "snake_env:SnakePole-v6" else "serpenoid") for env_id in IDS),
-    ("snake_env:SnakeForward-v6", "joint"),
+    *((env_id, "helix" if env_id == "snake_env:SnakePole-v7" else "serpenoid") for env_id in IDS),
+    ("snake_env:SnakeForward-v7", "joint"),
 ]
 
 
@@ -277,7 +316,7 @@ def test_bad_actions_raise_and_leave_the_state_untouched(env_id, shape):
     ],
 )
 def test_bad_reset_options_raise_and_leave_the_state_untouched(options, match):
-    env, twin, a = _twins("snake_env:SnakeForward-v6", "serpenoid")
+    env, twin, a = _twins("snake_env:SnakeForward-v7", "serpenoid")
     try:
         with pytest.raises(ValueError, match=match):
             env.reset(seed=9, options=options)  # the seed is not taken either
@@ -384,7 +423,7 @@ def test_unfittable_curve_keeps_the_last_targets():
 
 
 def test_goal_in_the_body_frame_is_seen_from_the_com_along_the_body_axis():
-    env = make("snake_env:SnakeGoal-v6", frame="body")
+    env = make("snake_env:SnakeGoal-v7", frame="body")
     obs, _ = env.reset(seed=4)
     state, goal = env.unwrapped._state, env.unwrapped.task.goal
     axis = (state.head - state.com)[:2] / np.linalg.norm((state.head - state.com)[:2])
@@ -392,7 +431,7 @@ def test_goal_in_the_body_frame_is_seen_from_the_com_along_the_body_axis():
     assert obs[-3:-1] == pytest.approx([rel @ axis, axis[0] * rel[1] - axis[1] * rel[0]], abs=1e-5)
     assert obs[-1] == pytest.approx(-state.com[2], abs=1e-6)
     with pytest.raises(ValueError, match="frame must be one of"):
-        make("snake_env:SnakeGoal-v6", frame="world")
+        make("snake_env:SnakeGoal-v7", frame="world")
 
 
 def test_goal_bearing_keeps_every_goal_within_its_angle_of_the_body_axis():
@@ -406,10 +445,10 @@ def test_goal_bearing_keeps_every_goal_within_its_angle_of_the_body_axis():
             out.append(np.arctan2(axis[0] * to[1] - axis[1] * to[0], axis @ to))
         return np.abs(out)
 
-    assert bearings(make("snake_env:SnakeGoal-v6")).max() > np.pi / 2  # default: any bearing
-    assert bearings(make("snake_env:SnakeGoal-v6", goal_bearing=np.pi / 4)).max() <= np.pi / 4
+    assert bearings(make("snake_env:SnakeGoal-v7")).max() > np.pi / 2  # default: any bearing
+    assert bearings(make("snake_env:SnakeGoal-v7", goal_bearing=np.pi / 4)).max() <= np.pi / 4
     with pytest.raises(ValueError, match=r"goal_bearing must be in \(0, pi\]"):
-        make("snake_env:SnakeGoal-v6", goal_bearing=0.0)
+        make("snake_env:SnakeGoal-v7", goal_bearing=0.0)
 
 
 def test_the_goal_bearing_term_is_the_closing_of_the_bearing_and_sums_to_its_change():
@@ -417,7 +456,7 @@ def test_the_goal_bearing_term_is_the_closing_of_the_bearing_and_sums_to_its_cha
     # toward the goal, so |bearing| closes and the shaping term pays
     gait = [1.0, -0.0666667, 0.0, 0.2666667]
     env = make(
-        "snake_env:SnakeGoal-v6",
+        "snake_env:SnakeGoal-v7",
         shape="serpenoid",
         shape_kwargs={},
         bearing_weight=2.0,
@@ -442,7 +481,7 @@ def test_the_goal_bearing_term_is_the_closing_of_the_bearing_and_sums_to_its_cha
     assert total == pytest.approx(2.0 * (b0 - b), abs=1e-9)  # a potential's difference
     assert b < b0 - 0.3
     with pytest.raises(ValueError, match="bearing_weight must be a finite number >= 0"):
-        make("snake_env:SnakeGoal-v6", bearing_weight=-1.0)
+        make("snake_env:SnakeGoal-v7", bearing_weight=-1.0)
 
 
 def test_the_goal_turn_radius_progress_pays_for_the_turn_toward_a_goal_behind():
@@ -451,7 +490,7 @@ def test_the_goal_turn_radius_progress_pays_for_the_turn_toward_a_goal_behind():
     # the turning path's length shrinks, and the progress term sums to its change
     gait = [-0.38366565, -0.11616673, 0.0, 0.99932933]
     kwargs = {"goal_distance": (1.6, 1.8), "residual": {"gait": gait, "gain": 4.0, "scale": 1.0}}
-    env = make("snake_env:SnakeGoal-v6", turn_radius=0.6, **kwargs)
+    env = make("snake_env:SnakeGoal-v7", turn_radius=0.6, **kwargs)
     task = env.unwrapped.task
     for seed in range(10000, 10040):  # the first goal behind the body
         env.reset(seed=seed)
@@ -468,26 +507,26 @@ def test_the_goal_turn_radius_progress_pays_for_the_turn_toward_a_goal_behind():
     assert total == pytest.approx(p0 - task.progress_distance(state), abs=1e-9)
     assert total > 0.5  # the turn round paid as progress ...
     assert abs(task.distance(state) - d0) < 0.1  # ... where the straight line did not close
-    plain = make("snake_env:SnakeGoal-v6", **kwargs)
+    plain = make("snake_env:SnakeGoal-v7", **kwargs)
     plain.reset(seed=seed)
     assert plain.unwrapped.task.progress_distance(plain.unwrapped._state) == d0  # v6: the head's
     with pytest.raises(ValueError, match="turn_radius must be a finite number > 0 or None"):
-        make("snake_env:SnakeGoal-v6", turn_radius=0.0)
+        make("snake_env:SnakeGoal-v7", turn_radius=0.0)
 
 
 def test_the_goal_time_cost_is_paid_every_step():
-    env = make("snake_env:SnakeGoal-v6", time_cost=0.5)
+    env = make("snake_env:SnakeGoal-v7", time_cost=0.5)
     env.reset(seed=0)
     for _ in range(3):
         _, reward, _, _, info = env.step(np.zeros(4, np.float32))
         assert info["reward_time"] == -0.5
         assert reward == pytest.approx(sum(v for k, v in info.items() if k.startswith("reward_")))
     with pytest.raises(ValueError, match="time_cost must be a finite number >= 0"):
-        make("snake_env:SnakeGoal-v6", time_cost=float("nan"))
+        make("snake_env:SnakeGoal-v7", time_cost=float("nan"))
 
 
 def test_goal_task_terminates_on_success():
-    env = make("snake_env:SnakeGoal-v6")
+    env = make("snake_env:SnakeGoal-v7")
     obs, info = env.reset(seed=4)
     assert info == {"is_success": False}
     task = env.unwrapped.task
@@ -606,7 +645,7 @@ def test_subproc_vec_env_children_make_the_prefixed_id():
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
     venv = make_vec_env(
-        "snake_env:SnakeForward-v6",
+        "snake_env:SnakeForward-v7",
         n_envs=2,
         seed=0,
         vec_env_cls=SubprocVecEnv,
@@ -624,7 +663,7 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
     # no part of the body starts inside the ground, which would launch it (before this test:
     # up to 6 m/s upwards at 8 segments, 77 m/s at 32): the lowest point sits at the
     # clearance and the first steps only let the body settle (fall), never throw it up
-    env = gym.make("snake_env:SnakeForward-v6", shape=shape, n_segments=n_segments)
+    env = gym.make("snake_env:SnakeForward-v7", shape=shape, n_segments=n_segments)
     for seed in range(3):
         env.reset(seed=seed)
         u = env.unwrapped
@@ -644,7 +683,7 @@ def test_reset_rests_the_body_on_the_ground(shape, n_segments):
 
 def test_rolling_starts_with_its_arc_flat_on_the_ground():
     # the rolling phase is the head's roll: the arc lies on the ground whatever the phase
-    env = gym.make("snake_env:SnakeForward-v6", shape="rolling")
+    env = gym.make("snake_env:SnakeForward-v7", shape="rolling")
     heights = []
     for phase in (0.0, np.pi / 2, np.pi, 4.0):
         env.reset(seed=0, options={"phase": phase, "joint_noise": 0.0})
@@ -654,27 +693,10 @@ def test_rolling_starts_with_its_arc_flat_on_the_ground():
     env.close()
 
 
-#: The cases v6's defaults miss (benchmarks/results/physics_convergence.json, 2026-12-19).
-_NOT_CONVERGED = {
-    c: "rolling's power does not converge with the step (scripted gait 2.88 / 3.01 / 3.22 W at "
-    "1920 / 3840 / 15360 Hz, its travel the same): 10.6 / 10.0 % short at 1920 Hz"
-    for c in ("rolling/scripted", "rolling/learned")
-}
-
-
 def _convergence_cases():
     from benchmarks.physics.convergence import cases
 
-    # the learned policy's power is at the tolerance's edge (-10.02 %): another CPU may pass it
-    return [
-        pytest.param(
-            c,
-            marks=pytest.mark.xfail(strict=c != "rolling/learned", reason=_NOT_CONVERGED[c]),
-        )
-        if c in _NOT_CONVERGED
-        else c
-        for c in sorted(cases())
-    ]
+    return sorted(cases())  # v7: every case within, none expected to fail
 
 
 @pytest.mark.slow
@@ -702,7 +724,7 @@ def test_default_physics_is_converged_against_8x_the_rate(case):
 @pytest.mark.parametrize("shape", ["bezier", "modes"])
 def test_a_frozen_centre_family_moves_from_its_starting_gait(shape):
     # the centre of the box is a straight body: the starting gait is where a search begins
-    env = gym.make("snake_env:SnakeForward-v6", shape=shape)
+    env = gym.make("snake_env:SnakeForward-v7", shape=shape)
     gait = env.unwrapped.controller.family.starting_gait().astype(np.float32)
     travelled = {}
     for label, action in (("centre", np.zeros_like(gait)), ("gait", gait)):
@@ -718,7 +740,7 @@ def test_a_frozen_centre_family_moves_from_its_starting_gait(shape):
 def test_speeds_are_the_distance_travelled_per_second(shape):
     # v4: an episode's mean forward velocity is its displacement along the heading over its
     # duration (v3's end-of-step velocity sample read +14 % for rolling)
-    env = gym.make("snake_env:SnakeForward-v6", shape=shape)
+    env = gym.make("snake_env:SnakeForward-v7", shape=shape)
     snake = env.unwrapped
     env.reset(seed=3)
     robot = snake.robot

@@ -170,7 +170,7 @@ def test_importing_and_running_snake_env_loads_no_agents_or_benchmarks():
     # the dynamic check besides the static one: what is in sys.modules after a step
     code = (
         "import sys, gymnasium as gym, snake_env\n"
-        "env = gym.make('snake_env:SnakeForward-v6')\n"
+        "env = gym.make('snake_env:SnakeForward-v7')\n"
         "env.reset(seed=0)\n"
         "env.step(env.action_space.sample())\n"
         "print(sorted(m for m in sys.modules if m.split('.')[0] in ('agents', 'benchmarks')))\n"

@@ -76,7 +76,7 @@ def test_episode_net_travel_comes_from_the_mean_forward_and_lateral_velocities()
 
 
 def test_rollout_is_the_step_means_of_info_and_calls_its_hooks():
-    env = gym.make("snake_env:SnakeForward-v6", n_segments=4, max_episode_steps=12)
+    env = gym.make("snake_env:SnakeForward-v7", n_segments=4, max_episode_steps=12)
     action = np.full(env.action_space.shape, 0.3, dtype=np.float32)
     seen = []
     rec = rollout(
@@ -119,7 +119,7 @@ def test_a_summary_of_standing_episodes_has_no_spread_for_an_infinite_cost(recwa
         metrics = {"forward_velocity": 0.1 * seed, "cost_of_transport": cot}
         return {"seed": seed, "return": 1.0, "length": 5, "is_success": None, "metrics": metrics}
 
-    out = summarize([record(1, math.inf), record(2, 2.0)], "snake_env:SnakeForward-v6", {})
+    out = summarize([record(1, math.inf), record(2, 2.0)], "snake_env:SnakeForward-v7", {})
     assert out["metrics"]["cost_of_transport"] == math.inf
     assert math.isnan(out["metrics_std"]["cost_of_transport"])
     assert out["metrics_std"]["forward_velocity"] == pytest.approx(0.05)

@@ -30,7 +30,7 @@ def _pair(env_id: str, shape: str, **kwargs):
 def test_the_mirrored_rollout_sees_the_mirrored_observation_and_earns_the_same(shape):
     """Start B as the mirror image of A (yaw joints negated: the phase shifted) and run the
     mirrored actions: every observation is A's times the signs, every reward A's."""
-    (a, b), (oa, ob) = _pair("snake_env:SnakeForward-v6", shape)
+    (a, b), (oa, ob) = _pair("snake_env:SnakeForward-v7", shape)
     obs_signs, action_signs = a.mirror_signs()
     assert obs_signs.shape == a.observation_space.shape
     assert action_signs.shape == a.action_space.shape
@@ -48,7 +48,7 @@ def test_the_mirrored_rollout_sees_the_mirrored_observation_and_earns_the_same(s
     a.close(), b.close()
 
 
-@pytest.mark.parametrize("env_id", ["snake_env:SnakeGoal-v6", "snake_env:SnakePath-v6"])
+@pytest.mark.parametrize("env_id", ["snake_env:SnakeGoal-v7", "snake_env:SnakePath-v7"])
 def test_the_goal_and_path_tasks_mirror_their_vectors_lateral_component(env_id):
     env = gym.make(env_id, shape="serpenoid", n_segments=6, frame="body").unwrapped
     obs_signs, _ = env.mirror_signs()
@@ -64,8 +64,8 @@ def test_an_observation_without_the_gait_mirrors_as_its_own_parts():
     """``observe=["previous_action", "task"]``: the signs are those two parts' signs, the
     same as in the full observation."""
     kw = {"shape": "serpenoid", "n_segments": 6, "frame": "body"}
-    full = gym.make("snake_env:SnakeGoal-v6", **kw).unwrapped
-    part = gym.make("snake_env:SnakeGoal-v6", observe=["previous_action", "task"], **kw).unwrapped
+    full = gym.make("snake_env:SnakeGoal-v7", **kw).unwrapped
+    part = gym.make("snake_env:SnakeGoal-v7", observe=["previous_action", "task"], **kw).unwrapped
     obs_signs, action_signs = part.mirror_signs()
     full_signs, full_action = full.mirror_signs()
     k = action_signs.size
@@ -80,11 +80,11 @@ def test_an_observation_without_the_gait_mirrors_as_its_own_parts():
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        ({"env_id": "snake_env:SnakeForward-v6", "shape": "joint"}, "no declared mirror"),
-        ({"env_id": "snake_env:SnakeForward-v6", "shape": "rolling"}, "no declared mirror"),
+        ({"env_id": "snake_env:SnakeForward-v7", "shape": "joint"}, "no declared mirror"),
+        ({"env_id": "snake_env:SnakeForward-v7", "shape": "rolling"}, "no declared mirror"),
         (
             {
-                "env_id": "snake_env:SnakeGoal-v6",
+                "env_id": "snake_env:SnakeGoal-v7",
                 "shape": "serpenoid",
                 "residual": {"gait": [0.0, 0.0, 0.0, 0.5]},
             },
@@ -102,7 +102,7 @@ def test_an_env_without_a_declared_mirror_says_so_in_one_line(kwargs, message):
 
 
 def test_a_mirror_phase_shift_other_than_0_or_pi_is_refused(monkeypatch):
-    env = gym.make("snake_env:SnakeForward-v6", shape="serpenoid", n_segments=6).unwrapped
+    env = gym.make("snake_env:SnakeForward-v7", shape="serpenoid", n_segments=6).unwrapped
     family = env.controller.family
     monkeypatch.setattr(family, "mirror", lambda: (("turn",), 1.0))
     with pytest.raises(ValueError, match="phase shift must be 0 or pi"):
@@ -111,7 +111,7 @@ def test_a_mirror_phase_shift_other_than_0_or_pi_is_refused(monkeypatch):
 
 
 def test_a_mirror_on_a_parameter_with_an_unsymmetric_range_is_refused(monkeypatch):
-    env = gym.make("snake_env:SnakeForward-v6", shape="serpenoid", n_segments=6).unwrapped
+    env = gym.make("snake_env:SnakeForward-v7", shape="serpenoid", n_segments=6).unwrapped
     monkeypatch.setattr(env.controller.family, "mirror", lambda: (("amplitude",), np.pi))
     with pytest.raises(ValueError, match="'amplitude''s range is not symmetric about 0"):
         env.mirror_signs()

@@ -10,7 +10,7 @@ from gaits import committed_gait
 from snake_env.metrics import rollout
 from snake_env.paths import PlanarPath, random_path
 
-ID = "snake_env:SnakePath-v6"
+ID = "snake_env:SnakePath-v7"
 #: The make-train scripted serpenoid as committed (amplitude 0.41 rad, 1.09 waves, 1.23 Hz,
 #: turn -0.004 rad), read from its JSON.
 GAIT = committed_gait()

@@ -134,12 +134,12 @@ def test_a_registered_task_gets_its_id_and_the_env_names_no_task(plugin):
 
 def test_a_family_by_import_path_and_by_registered_name(plugin):
     assert "wave" not in snake_env.SHAPES  # the module does not register itself
-    by_path = gym.make("snake_env:SnakeForward-v6", shape="snakeplug.shapes:Wave", n_segments=4)
+    by_path = gym.make("snake_env:SnakeForward-v7", shape="snakeplug.shapes:Wave", n_segments=4)
     from snakeplug.shapes import Wave
 
     register_shape(Wave)
     assert "wave" in snake_env.SHAPES and snake_env.SHAPES[-1] == "joint"
-    by_name = gym.make("snake_env:SnakeForward-v6", shape="wave", n_segments=4)
+    by_name = gym.make("snake_env:SnakeForward-v7", shape="wave", n_segments=4)
     try:
         for env in (by_path, by_name):
             assert env.action_space.shape == (2,)
@@ -222,12 +222,12 @@ def test_registration_errors_are_one_line_and_change_nothing():
     with pytest.raises(ValueError, match="already registered"):
         register_task(type("Clash", (Task,), {"name": "forward"}))
     with pytest.raises(ValueError, match="already registered for something else"):
-        register_task(type("Other", (Task,), {"name": "other_task"}), id="SnakeForward-v6")
+        register_task(type("Other", (Task,), {"name": "other_task"}), id="SnakeForward-v7")
     assert "other_task" not in TASKS  # the id clash registered nothing
-    register_task(ForwardTask, id="SnakeForward-v6", max_episode_steps=200)  # same: a no-op
+    register_task(ForwardTask, id="SnakeForward-v7", max_episode_steps=200)  # same: a no-op
     assert FAMILIES == before_f and TASKS == before_t
     assert tuple(snake_env.ENV_IDS) == (
-        "SnakeForward-v6", "SnakeGoal-v6", "SnakePath-v6", "SnakePole-v6", "SnakeSlope-v6"
+        "SnakeForward-v7", "SnakeGoal-v7", "SnakePath-v7", "SnakePole-v7", "SnakeSlope-v7"
     )  # fmt: skip
 
 
@@ -243,12 +243,12 @@ def test_registration_errors_are_one_line_and_change_nothing():
 )
 def test_bad_plugin_names_are_one_line_errors(kwargs, fragment):
     with pytest.raises(ValueError, match=fragment) as err:
-        gym.make("snake_env:SnakeForward-v6", **kwargs)
+        gym.make("snake_env:SnakeForward-v7", **kwargs)
     assert "\n" not in str(err.value)
 
 
 def test_a_task_by_import_path_needs_no_registration():
-    env = gym.make("snake_env:SnakeForward-v6", task="snake_env.tasks:GoalTask", n_segments=4)
+    env = gym.make("snake_env:SnakeForward-v7", task="snake_env.tasks:GoalTask", n_segments=4)
     try:
         _, info = env.reset(seed=0)
         assert info == {"is_success": False}

@@ -11,7 +11,7 @@ from snake_env.terrain import TERRAINS
 SERPENOID = np.array([0.0, -0.3, 0.0, 0.6], np.float32)
 
 
-def _env(env_id="SnakeForward-v6", **kwargs):
+def _env(env_id="SnakeForward-v7", **kwargs):
     return gym.make(f"snake_env:{env_id}", **kwargs)
 
 
@@ -62,7 +62,7 @@ def test_frame_shows_the_grid_the_head_and_the_trail():
 
 
 def test_goal_marker_is_drawn_where_the_goal_is():
-    env = _env("SnakeGoal-v6", render_mode="rgb_array", camera="top")
+    env = _env("SnakeGoal-v7", render_mode="rgb_array", camera="top")
     env.reset(seed=0)
     goal = env.unwrapped.task.goal
     view, proj = _view(env)
@@ -81,20 +81,20 @@ TASK_TERRAINS = [
     *(
         (env_id, terrain)
         for env_id in snake_env.ENV_IDS
-        if env_id not in ("SnakePole-v6", "SnakeSlope-v6")
+        if env_id not in ("SnakePole-v7", "SnakeSlope-v7")
         for terrain in TERRAINS
         if terrain != "pole"
     ),
-    ("SnakePole-v6", "pole"),
-    ("SnakeSlope-v6", "slope"),
-    ("SnakeSlope-v6", "stairs"),
+    ("SnakePole-v7", "pole"),
+    ("SnakeSlope-v7", "slope"),
+    ("SnakeSlope-v7", "stairs"),
 ]
 
 
 @pytest.mark.parametrize(("env_id", "terrain"), TASK_TERRAINS)
 def test_rendering_does_not_change_the_rollout(env_id, terrain):
     kwargs = {} if terrain == "pole" else {"terrain": terrain}
-    if env_id == "SnakeSlope-v6" and terrain != "slope":
+    if env_id == "SnakeSlope-v7" and terrain != "slope":
         kwargs["terrain_kwargs"] = {}  # the id's are the slope's (its angle)
     runs = []
     for mode in (None, "rgb_array"):
@@ -121,7 +121,7 @@ from gymnasium.utils.env_checker import check_env
 import snake_env  # noqa: F401
 
 try:
-    check_env(gym.make("snake_env:SnakeForward-v6", n_segments=4))
+    check_env(gym.make("snake_env:SnakeForward-v7", n_segments=4))
 except RuntimeError as err:
     print("error:", err)
 """
@@ -167,7 +167,7 @@ import gymnasium as gym
 import numpy as np
 import snake_env  # noqa: F401
 
-env = gym.make("snake_env:SnakeGoal-v6", render_mode="human")
+env = gym.make("snake_env:SnakeGoal-v7", render_mode="human")
 obs, _ = env.reset(seed=0)
 for _ in range(5):
     obs, reward, term, trunc, info = env.step(env.action_space.sample())

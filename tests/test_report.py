@@ -39,8 +39,8 @@ def committed(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("report")
     baseline = {"budget": 4, "popsize": 2, "episode_steps": 16, "episodes_per_candidate": 1,
                 "eval_episodes": 1}  # fmt: skip
-    goal = tiny_config(env_id="snake_env:SnakeGoal-v6")
-    path = tiny_config(env_id="snake_env:SnakePath-v6")
+    goal = tiny_config(env_id="snake_env:SnakeGoal-v7")
+    path = tiny_config(env_id="snake_env:SnakePath-v7")
     files = {
         "families": _sweep_file(
             tmp, "families", TINY, grid={"seed": [0], "env_kwargs.shape": ["serpenoid", "joint"]},
@@ -158,7 +158,7 @@ def test_the_report_shows_every_finished_trial_and_lists_the_rest(committed, tmp
     row = next(x for x in sec8 if x.startswith(f"| {trial.name} | "))
     assert f"| {fmt(trial.eval['metrics']['lateral_error'])} |" in row
     assert f"| {fmt(trial.eval['success_rate'], 2)} |" in row
-    assert "`snake_env:SnakeForward-v6`" in text and "`snake_env:SnakeGoal-v6`" in text
+    assert "`snake_env:SnakeForward-v7`" in text and "`snake_env:SnakeGoal-v7`" in text
 
 
 def test_the_tuned_sweep_leads_and_the_others_follow_as_comparisons(committed, tmp_path):
@@ -231,7 +231,7 @@ def test_a_terrain_policy_is_set_beside_its_starting_gait_on_its_episodes(
     trial = load("terrain", dest).done()[0]
     gait = {"forward_velocity": 0.004, "metrics": {},
             "per_episode": [{"metrics": {"forward_velocity": 0.01}}]}  # fmt: skip
-    meta = {"env_id": "snake_env:SnakeForward-v6", "date": "2026-12-17", "commit": "abc"}
+    meta = {"env_id": "snake_env:SnakeForward-v7", "date": "2026-12-17", "commit": "abc"}
     (tmp_path / "terrain_scripted.json").write_text(
         json.dumps({"meta": meta, "trials": {trial.name: gait}}), encoding="utf-8"
     )
@@ -297,7 +297,7 @@ def test_the_slope_section_sets_each_learned_climb_beside_the_scripted_one(tmp_p
         "backward_friction_0.3": row(0.06, [0.05]),
         "backward_friction_none": row(-0.1, [-0.2]),
     }
-    meta = {"env_id": "snake_env:SnakeSlope-v6", "seeds": [10000, 10001], "commit": "abc"}
+    meta = {"env_id": "snake_env:SnakeSlope-v7", "seeds": [10000, 10001], "commit": "abc"}
     gains = {"0.0": row(-0.02, [-0.03, -0.01]), "3.0": row(0.04, [0.03, 0.05])}
     serpenoid = {"meta": meta, "gains": gains, "best": "3.0", "fixed_heading": fixed}
     (tmp_path / "slope_climb.json").write_text(json.dumps({"families": {"serpenoid": serpenoid}}))

@@ -76,13 +76,23 @@ def _decel(client, robot, velocity):
     return (v0 - np.linalg.norm(robot.com_state()[1])) / (6 / 240)
 
 
-@pytest.mark.parametrize("friction", ["coulomb", "pybullet"])
+def _robot(client, ground, **kwargs):
+    """A 4-segment robot on the fixture's plane (body 0), its contact ``ground``'s."""
+    if ground == "spring":
+        robot = SnakeRobot(client, 4, friction="coulomb", **kwargs)
+        robot.use_spring_ground(0)
+        robot.obstacles = False
+        return robot
+    return SnakeRobot(client, 4, friction=ground, **kwargs)
+
+
+@pytest.mark.parametrize("friction", ["coulomb", "pybullet", "spring"])
 def test_friction_is_low_along_the_body_and_set_by_the_ratio(client, friction):
-    robot = SnakeRobot(client, 4, friction_ratio=10.0, friction=friction)
+    robot = _robot(client, friction, friction_ratio=10.0)
     along = _decel(client, robot, [0.3, 0, 0])  # the body lies along world x
     across = _decel(client, robot, [0, 0.3, 0])
     client.removeBody(robot.body_id)
-    iso = SnakeRobot(client, 4, friction_ratio=1.0, friction=friction)
+    iso = _robot(client, friction, friction_ratio=1.0)
     iso_along = _decel(client, iso, [0.3, 0, 0])
     g = 9.81
     # sliding decelerates at about mu g: 0.3 g across the body and when isotropic, 0.03 g
@@ -90,8 +100,34 @@ def test_friction_is_low_along_the_body_and_set_by_the_ratio(client, friction):
     assert 0.9 * 0.3 * g < iso_along < 1.1 * 0.3 * g
     assert 0.9 * 0.3 * g < across < 1.1 * 0.3 * g
     assert along < 0.06 * g and along < iso_along / 5
-    if friction == "coulomb":  # exactly the law's coefficient
+    if friction != "pybullet":  # exactly the law's coefficient
         assert along == pytest.approx(0.03 * g, rel=0.1)
+
+
+def test_the_spring_ground_carries_the_weight_at_its_documented_sink(client):
+    """On the spring ground a straight snake at rest presses with its weight, split over two
+    points per segment, each sunk weight / (2 stiffness) into the plane; PyBullet reports no
+    contact with the plane (its collisions are filtered out)."""
+    from snake_env.robot import CONTACT_STIFFNESS
+
+    robot = _robot(client, "spring")
+    robot.reset(np.zeros(robot.n_joints), [0, 0, robot.spec.radius], 0.0)
+    hold = np.zeros((1, robot.n_joints))
+    robot.command(hold[0])
+    for _ in range(240):  # 1 s: the damped spring settles
+        robot.run(hold, hold)
+    q, dq, _ = robot.joint_state()
+    states = client.getJointStates(robot.body_id, robot.joint_indices)
+    contacts, friction = robot.apply_friction(client._client, states, list(q), [0.0] * len(q))
+    assert len(contacts) == 2 * robot.n_segments  # PyBullet's layout: the plane is body B
+    assert {ct[2] for ct in contacts} == {0} and {ct[7] for ct in contacts} == {(0.0, 0.0, 1.0)}
+    weight = robot.mass * 9.81
+    assert sum(ct[9] for ct in contacts) == pytest.approx(weight, rel=0.01)
+    assert np.abs(friction).max() < 1e-3 * weight  # at rest: no friction
+    sink = robot.spec.radius - robot.com_state()[0][2]
+    per_point = robot.spec.mass * 9.81 / 2
+    assert sink == pytest.approx(per_point / CONTACT_STIFFNESS, rel=0.1)
+    assert client.getContactPoints(bodyA=robot.body_id, bodyB=0) == ()
 
 
 def test_every_segment_has_the_documented_friction_coefficient(client):
@@ -107,7 +143,7 @@ def test_every_segment_has_the_documented_friction_coefficient(client):
 def _velocity_at_heading(friction, degrees, steps=40):
     """Mean COM velocity of a fixed serpenoid gait turned by ``degrees`` about z at reset,
     expressed back in the unturned frame."""
-    env = gym.make("snake_env:SnakeForward-v6", shape="serpenoid", friction=friction)
+    env = gym.make("snake_env:SnakeForward-v7", shape="serpenoid", friction=friction)
     action = np.array([-0.26, -0.32, 0.0, 0.83], dtype=np.float32)
     env.reset(seed=3)
     robot = env.unwrapped.robot
@@ -127,7 +163,7 @@ def test_coulomb_friction_is_the_same_in_every_direction():
 
 
 def _mean_forward_velocity(frequency):
-    env = gym.make("snake_env:SnakeForward-v6", shape="serpenoid")
+    env = gym.make("snake_env:SnakeForward-v7", shape="serpenoid")
     family = env.unwrapped.controller.family
     action = family.to_normalized(np.array([0.7, 1.0, 0.0, frequency])).astype(np.float32)
     env.reset(seed=0)
@@ -144,7 +180,7 @@ def test_a_head_to_tail_wave_moves_the_snake_head_first():
 def _slide_down(backward_friction, heading_uphill=True):
     """Metres a straight, still snake slides down a 5 deg slope in 3 s (head uphill or down)."""
     env = gym.make(
-        "snake_env:SnakeForward-v6",
+        "snake_env:SnakeForward-v7",
         terrain="slope",
         terrain_kwargs={"angle": 5.0 if heading_uphill else -5.0},
         backward_friction=backward_friction,
@@ -169,7 +205,7 @@ def test_backward_friction_holds_a_slope_tail_first_only():
     assert _slide_down(0.3) < 0.02
     assert _slide_down(0.3, heading_uphill=False) > 0.5  # head downhill: it slides head-first
     with pytest.raises(ValueError, match="backward_friction"):
-        gym.make("snake_env:SnakeForward-v6", backward_friction=-0.1)
+        gym.make("snake_env:SnakeForward-v7", backward_friction=-0.1)
 
 
 def test_motors_never_drive_a_joint_faster_than_the_module_speed_limit(client):
@@ -241,7 +277,7 @@ def test_a_friction_hook_runs_in_place_of_the_friction_and_only_inside_its_block
     from snake_env.robot import use_friction
 
     def rollout():
-        env = gym.make("snake_env:SnakeForward-v6", shape="serpenoid")
+        env = gym.make("snake_env:SnakeForward-v7", shape="serpenoid")
         env.reset(seed=3)
         action = np.array([-0.26, -0.32, 0.0, 0.83], dtype=np.float32)
         obs = [env.step(action)[0] for _ in range(15)]

@@ -6,7 +6,7 @@ import pytest
 
 from snake_env.tasks import body_axis, body_frame
 
-ID = "snake_env:SnakeSlope-v6"
+ID = "snake_env:SnakeSlope-v7"
 #: The scripted sidewinding gait (configs/slope_ppo.yaml's init_action: the scripted sweep's
 #: gait with turn 0).
 SIDEWIND = np.array(
@@ -20,7 +20,7 @@ def _axis_angle(env):
 
 
 def test_start_heading_turns_the_body_at_reset_and_random_is_seeded():
-    fixed = [gym.make("snake_env:SnakeForward-v6", start_heading=h) for h in (None, 0.7)]
+    fixed = [gym.make("snake_env:SnakeForward-v7", start_heading=h) for h in (None, 0.7)]
     try:
         angles = []
         for env in fixed:
@@ -42,7 +42,7 @@ def test_start_heading_turns_the_body_at_reset_and_random_is_seeded():
         env.close()
     for bad in ("north", float("nan"), True):
         with pytest.raises(ValueError, match="start_heading"):
-            gym.make("snake_env:SnakeForward-v6", start_heading=bad)
+            gym.make("snake_env:SnakeForward-v7", start_heading=bad)
 
 
 def test_uphill_task_rewards_travel_up_the_slope_and_observes_where_up_is():

@@ -12,7 +12,7 @@ import snake_env  # noqa: F401
 from snake_env.steering import ResidualSteering, bearing, steered, turning_distance
 
 GAIT = [1.0, -0.0666667, 0.0, 0.2666667]  # the slope's serpenoid (configs/slope_ppo_residual)
-SLOPE = "snake_env:SnakeSlope-v6"
+SLOPE = "snake_env:SnakeSlope-v7"
 SERPENOID = {"shape": "serpenoid", "shape_kwargs": {}}
 
 
@@ -80,16 +80,16 @@ def test_turning_distance_with_reach_ends_within_reach_of_the_target():
 
 def test_the_goal_tasks_turn_reach_shortens_the_progress_path_by_the_success_radius():
     kw = {"frame": "body", "turn_radius": 0.6}
-    env = gym.make("snake_env:SnakeGoal-v6", turn_reach=True, **kw).unwrapped
-    ref = gym.make("snake_env:SnakeGoal-v6", **kw).unwrapped
+    env = gym.make("snake_env:SnakeGoal-v7", turn_reach=True, **kw).unwrapped
+    ref = gym.make("snake_env:SnakeGoal-v7", **kw).unwrapped
     env.reset(seed=10001), ref.reset(seed=10001)  # a goal ahead: the tangent is reach shorter
     assert env.task.progress_distance(env._state) == pytest.approx(
         ref.task.progress_distance(ref._state) - env.task.success_radius
     )
     with pytest.raises(ValueError, match="turn_reach needs turn_radius"):
-        gym.make("snake_env:SnakeGoal-v6", turn_reach=True)
+        gym.make("snake_env:SnakeGoal-v7", turn_reach=True)
     with pytest.raises(ValueError, match="turn_reach must be True or False"):
-        gym.make("snake_env:SnakeGoal-v6", turn_radius=0.6, turn_reach="yes")
+        gym.make("snake_env:SnakeGoal-v7", turn_radius=0.6, turn_reach="yes")
     env.close(), ref.close()
 
 
@@ -134,14 +134,14 @@ def test_a_zero_residual_is_the_scripted_yardstick():
         plain.close()
 
 
-@pytest.mark.parametrize("env_id", ["snake_env:SnakeGoal-v6", "snake_env:SnakePath-v6"])
+@pytest.mark.parametrize("env_id", ["snake_env:SnakeGoal-v7", "snake_env:SnakePath-v7"])
 def test_goal_and_path_steer_at_their_own_targets(env_id):
     env = gym.make(env_id)
     try:
         env.reset(seed=10001)
         base = env.unwrapped
         target = base.task.steering_target(base._state)
-        if env_id.endswith("Goal-v6"):
+        if env_id.endswith("Goal-v7"):
             assert target.tolist() == pytest.approx(base.task.goal[:2].tolist())
         else:  # on the path, 0.75 body lengths beyond the COM's projection
             s = base.task._progress + 0.75 * base.body_length
@@ -184,7 +184,7 @@ def test_bad_residuals_are_one_line_errors(residual, message):
 
 def test_a_family_without_a_turn_cannot_be_steered():
     with pytest.raises(ValueError, match="needs a family with a steering parameter"):
-        gym.make("snake_env:SnakeForward-v6", shape="rolling", residual={"gait": [0.0, 0.0]})
+        gym.make("snake_env:SnakeForward-v7", shape="rolling", residual={"gait": [0.0, 0.0]})
 
 
 def test_each_family_names_its_steering_parameter():
@@ -200,7 +200,7 @@ def test_each_family_names_its_steering_parameter():
 def test_modes_steer_with_their_constant_yaw_mode():
     # a positive yaw0 turns clockwise like the serpenoid's turn: the law steers toward the goal
     gait = [0.0, 0.0, 0.8, 0.0, 0.0, 0.5]
-    env = gym.make("snake_env:SnakeGoal-v6", shape="modes", residual={"gait": gait, "gain": 2.0})
+    env = gym.make("snake_env:SnakeGoal-v7", shape="modes", residual={"gait": gait, "gain": 2.0})
     try:
         env.reset(seed=10003)
         base = env.unwrapped

@@ -8,8 +8,8 @@ from gaits import committed_gait
 
 from snake_env.terrain import TERRAINS, make_terrain
 
-ID = "snake_env:SnakeForward-v6"
-POLE_ID = "snake_env:SnakePole-v6"  # the pole needs a coiled body: SnakePole's helix family
+ID = "snake_env:SnakeForward-v7"
+POLE_ID = "snake_env:SnakePole-v7"  # the pole needs a coiled body: SnakePole's helix family
 GAIT = committed_gait()  # the make-train scripted serpenoid, read from its committed JSON
 COIL = np.array([-0.9, -0.7, 0.2])  # a tight helix rolling slowly
 

@@ -9,7 +9,7 @@ KWARGS = {"shape": "serpenoid", "n_segments": 4, "max_episode_steps": 16}
 
 
 def _rollout(kind: str) -> list[np.ndarray]:
-    venv = make_vec_env("snake_env:SnakeForward-v6", KWARGS, 2, None, vec_env=kind)
+    venv = make_vec_env("snake_env:SnakeForward-v7", KWARGS, 2, None, vec_env=kind)
     try:
         venv.seed(3)
         out = [venv.reset()]

@@ -24,14 +24,14 @@ def test_kernels_lists_every_numba_dispatcher():
 
 
 def test_warm_up_runs_each_id_and_each_shape_on_forward():
-    runs = warmup.warm_up(env_ids=["SnakeForward-v6", "SnakeGoal-v6"], shapes=["rolling"], steps=1)
+    runs = warmup.warm_up(env_ids=["SnakeForward-v7", "SnakeGoal-v7"], shapes=["rolling"], steps=1)
     assert runs == [
-        ("SnakeForward-v6", None),
-        ("SnakeGoal-v6", None),
-        ("SnakeForward-v6", "rolling"),
+        ("SnakeForward-v7", None),
+        ("SnakeGoal-v7", None),
+        ("SnakeForward-v7", "rolling"),
     ]
-    assert warmup.warm_up(env_ids=["SnakeGoal-v6"], shapes=["rolling"], steps=1) == [
-        ("SnakeGoal-v6", None)
+    assert warmup.warm_up(env_ids=["SnakeGoal-v7"], shapes=["rolling"], steps=1) == [
+        ("SnakeGoal-v7", None)
     ]  # no forward id: no shape runs
 
 

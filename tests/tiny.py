@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-ENV_ID = "snake_env:SnakeForward-v6"
+ENV_ID = "snake_env:SnakeForward-v7"
 
 
 def tiny_config(n_segments: int = 4, episode_steps: int = 32, **overrides: Any) -> dict:

@@ -3,11 +3,11 @@
 Per family, the gait is its training config's ``init_action`` (sidewinding:
 ``configs/slope_ppo.yaml``, the scripted sweep's gait with turn 0; serpenoid:
 ``configs/slope_ppo_serpenoid.yaml``, the best of a grid steered uphill), run with the config's
-``env_kwargs`` on ``SnakeSlope-v6``; its ``turn`` is set each step by the path follower's
+``env_kwargs`` on ``SnakeSlope-v7``; its ``turn`` is set each step by the path follower's
 proportional law on the bearing from the body axis to uphill
 (:func:`benchmarks.gaits.path_steering.bearing_policy`, the target the task's: a point 100 m up
 the slope).
-``SnakeSlope-v6`` starts each episode at a heading drawn from its seed, so the gains are
+``SnakeSlope-v7`` starts each episode at a heading drawn from its seed, so the gains are
 compared on the same seeds (from :data:`FIRST_SEED`, beyond any a training run resets with);
 gain 0 is the constant gait. Two references per family at a fixed start heading (the body
 along the fall line, head uphill): the gait with the id's ``backward_friction`` 0.3 and with

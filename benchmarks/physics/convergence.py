@@ -21,10 +21,12 @@ change would carry the gait's own swing of the axis) and the climb rate (COM hei
 Tolerances (:func:`compare`, issue 29): step speed and net travel within 5 %, direction within
 5 deg, power within 10 %. A gait that turns (net travel below 0.8 of the step speed) is held to
 its turning rate (5 %) instead of its net travel and direction, which are ill-conditioned for a
-circling gait. The helix on the pole neither travels nor climbs (its COM jiggles at the pole's
-foot), so only its power and climb rate are held (``"metrics"`` in its case).
+circling gait. The helix on the pole neither travels nor climbs (its COM rises 0.2-0.3 m as it
+coils up in the first second on some seeds, then slides back to the pole's foot), so only its
+power and climb rate over the 200 steps are held (``"metrics"`` in its case; its
+``success_height`` is out of reach, so no episode ends early).
 
-The reference is expensive (8 x 48 to 8 x 192 substeps per step), so it is committed
+The reference is expensive (8 x 24 to 8 x 192 substeps per step), so it is committed
 (``results/physics_convergence_reference.json``, each case with its setting and provenance;
 ``--reference`` recomputes the cases named) and the default run, the table and the slow test
 (``tests/test_env.py``, ``make test-convergence``) compare against it.
@@ -100,6 +102,8 @@ VARIANTS = {
 }
 #: The helix case: its normalized action (radius, rise per turn, roll frequency).
 HELIX_ACTION = (-0.75, -1.0, 0.2)
+#: The helix case's ``success_height`` (m): out of reach, so no episode ends on success.
+HELIX_NO_SUCCESS = 100.0
 
 
 def env_defaults(*names: str) -> dict[str, object]:
@@ -185,6 +189,9 @@ def cases() -> dict[str, dict[str, Any]]:
         "env_id": POLE_ENV_ID,
         "action": list(HELIX_ACTION),
         "metrics": ("power", "rise"),
+        # the whole 200 steps: the coil's start-up lifts it 0.26-0.31 m, and an episode that
+        # ends on "success" at 0.3 m would make the climb rate that of its first second
+        "env_kwargs": {"success_height": HELIX_NO_SUCCESS},
     }
     return out
 
@@ -214,7 +221,7 @@ def run_case(
         ``speed``, ``forward`` (the mean forward velocity, m/s), ``net``, ``angle`` (deg),
         ``power``, ``turn`` (deg/s), ``rise`` (m/s), the per-seed rows and the env steps/s.
     """
-    kwargs = dict(env_kwargs)
+    kwargs = {**case.get("env_kwargs", {}), **env_kwargs}
     if "shape" in case:
         kwargs["shape"] = case["shape"]
     env = gym.make(case["env_id"], **kwargs)

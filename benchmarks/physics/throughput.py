@@ -1,12 +1,13 @@
 """Env steps/s of this checkout's default physics against v4's, side by side, every family.
 
-Two worker processes, one importing this checkout's ``snake_env`` (``SnakeForward-v6`` at its
-defaults, each family at its own rate) and one importing the v4 release's (``SnakeForward-v4``
-as it shipped, at :data:`V4_COMMIT`, checked out into a temporary git worktree unless
+Two worker processes, one importing this checkout's ``snake_env`` (``SnakeForward`` of
+:data:`~benchmarks.common.ENV_VERSION` at its defaults, each family at its own rate) and one
+importing the v4 release's (``SnakeForward-v4`` as it shipped, at :data:`V4_COMMIT`, checked
+out into a temporary git worktree unless
 ``--v4-source`` names one), each build one env per family at its committed scripted gait (8
 segments) and run blocks of ``--steps`` env steps on command. The blocks alternate between the
 two (the order flips every round), ``--rounds`` rounds, so both see the same machine; the table
-gives each side's median steps/s and the median of the paired ratios (v6 / v4).
+gives each side's median steps/s and the median of the paired ratios (now / v4).
 
 Then, per side and family, one block under cProfile splits an env step's time into
 ``stepSimulation``, the friction (the contact query, base state, kernel and force pushes of
@@ -15,7 +16,7 @@ Then, per side and family, one block under cProfile splits an env step's time in
 time per physics substep (cProfile's overhead inflates the Python parts: read the shares, not
 the absolute figures).
 
-    python -m benchmarks.physics.throughput        # -> results/env_throughput_v6.json
+    python -m benchmarks.physics.throughput        # -> results/env_throughput_v7.json
 """
 
 from __future__ import annotations

@@ -1,10 +1,10 @@
 # Hyperparameters for RL Baselines3 Zoo, keyed by env id:
-#   python -m rl_zoo3.train --algo ppo --env SnakeForward-v6 --gym-packages snake_env \
+#   python -m rl_zoo3.train --algo ppo --env SnakeForward-v7 --gym-packages snake_env \
 #       --conf-file configs/rl_zoo3/ppo.yml
 # Same settings as configs/forward_ppo.yaml, goal_ppo.yaml and path_ppo.yaml, in the zoo's format
 # (read with yaml.safe_load; policy_kwargs is a plain mapping; the zoo cannot name an
 # activation function in YAML, and PPO's default, tanh, is the one the snake configs use).
-SnakeForward-v6:
+SnakeForward-v7:
   env_kwargs:
     shape: serpenoid
     n_segments: 8
@@ -26,7 +26,7 @@ SnakeForward-v6:
   # forward_ppo.yaml's init_action (warm start at the scripted gait) has no zoo equivalent:
   # the zoo's policy starts at SB3's initialisation (mean action ~0, a standing snake)
 
-SnakeGoal-v6:
+SnakeGoal-v7:
   env_kwargs:
     shape: serpenoid
     n_segments: 8
@@ -46,7 +46,7 @@ SnakeGoal-v6:
     net_arch: {pi: [64, 64], vf: [64, 64]}
     log_std_init: -1.0
 
-SnakePath-v6:
+SnakePath-v7:
   env_kwargs:
     shape: serpenoid
     n_segments: 8
@@ -71,7 +71,7 @@ SnakePath-v6:
     log_std_init: -1.6
   # path_ppo.yaml's init_action (warm start at the scripted gait) has no zoo equivalent
 
-SnakePole-v6:
+SnakePole-v7:
   env_kwargs:
     shape: helix
     terrain: pole
@@ -92,7 +92,7 @@ SnakePole-v6:
     net_arch: {pi: [64, 64], vf: [64, 64]}
     log_std_init: -1.0
 
-SnakeSlope-v6:
+SnakeSlope-v7:
   env_kwargs:
     shape: sidewinding
     shape_kwargs: {turn: true}

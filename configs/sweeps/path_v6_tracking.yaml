@@ -8,3 +8,5 @@ grid:
   seed: [0, 1, 2]
 episodes: 20
 eval_seed: 10000
+overrides:
+  env_id: snake_env:SnakePath-v6  # made on v6: the base config has moved on to v7

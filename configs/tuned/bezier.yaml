@@ -5,7 +5,7 @@
 # 3 deterministic episodes. Best: trial 0, 104; the base config scored 104, the base with log_std_init -3 scored 81.53.
 # The policy starts at the family's scripted gait (benchmarks/results/sweeps/scripted).
 # Record of the study: benchmarks/results/tuned/bezier.json.
-env_id: snake_env:SnakeForward-v6
+env_id: snake_env:SnakeForward-v7
 env_kwargs:
   shape: bezier
   n_segments: 8

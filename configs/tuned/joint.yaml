@@ -5,7 +5,7 @@
 # 3 deterministic episodes. Best: trial 1, -3.491; the base config scored -3.795, the base with log_std_init -2 scored -3.491.
 # The policy starts at SB3's initialisation (joint space has no scripted gait).
 # Record of the study: benchmarks/results/tuned/joint.json.
-env_id: snake_env:SnakeForward-v6
+env_id: snake_env:SnakeForward-v7
 env_kwargs:
   shape: joint
   n_segments: 8

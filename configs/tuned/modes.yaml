@@ -5,7 +5,7 @@
 # 3 deterministic episodes. Best: trial 4, 149.2; the base config scored -15.01, the base with log_std_init -3 scored 100.9.
 # The policy starts at the family's scripted gait (benchmarks/results/sweeps/scripted).
 # Record of the study: benchmarks/results/tuned/modes.json.
-env_id: snake_env:SnakeForward-v6
+env_id: snake_env:SnakeForward-v7
 env_kwargs:
   shape: modes
   n_segments: 8

@@ -5,7 +5,7 @@
 # 3 deterministic episodes. Best: trial 1, 25.81; the base config scored -21.93, the base with log_std_init -3 scored 25.81.
 # The policy starts at the family's scripted gait (benchmarks/results/sweeps/scripted).
 # Record of the study: benchmarks/results/tuned/sidewinding.json.
-env_id: snake_env:SnakeForward-v6
+env_id: snake_env:SnakeForward-v7
 env_kwargs:
   shape: sidewinding
   n_segments: 8
