@@ -94,7 +94,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
         "x0": "family",
     },
     # the tuned scripted gait, benchmarks/results/scripted/forward_serpenoid.json (tuned_action)
-    "init_action": [-0.38366565, -0.116166726, -0.022827359, 0.9993293],
+    "init_action": [-0.045606177, -0.24421293, -0.013836325, 0.8336635],
     "critic_warmup": 0,
 }
 

@@ -44,5 +44,5 @@ baseline:                 # `snake baseline`: CMA-ES over a constant action (scr
 # benchmarks/results/scripted/forward_serpenoid.json, the gait make train compares with), so
 # training learns what a constant gait cannot -- steering back to the target heading -- instead
 # of searching the gait from a standing start. null: stable-baselines3's own initialisation.
-init_action: [-0.38366565, -0.116166726, -0.022827359, 0.9993293]
+init_action: [-0.045606177, -0.24421293, -0.013836325, 0.8336635]
 critic_warmup: 0          # env steps in which only the value function learns (PPO, A2C; see README)

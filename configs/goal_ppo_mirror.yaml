@@ -78,7 +78,7 @@ baseline:
   episodes_per_candidate: 2
   eval_episodes: 5
   n_workers: 2
-init_action: [-0.38366565, -0.116166726, -0.022827359, 0.9993293]  # the scripted forward gait
+init_action: [-0.38366565, -0.116166726, -0.022827359, 0.9993293]  # v6's make-train gait
 init_std: [0.1, 0.1, 0.6, 0.1]  # per action dimension, in place of log_std_init
 mirror: true              # the mirror-symmetric policy (agents/mirror.py)
 critic_warmup: 0          # env steps in which only the value function learns (PPO, A2C)

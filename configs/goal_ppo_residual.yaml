@@ -17,7 +17,7 @@ env_kwargs:
   progress_weight: 5.0
   max_episode_steps: 200
   residual:
-    gait: [-0.38366565, -0.11616673, 0.0, 0.99932933]  # the make-train gait, turn 0
+    gait: [-0.38366565, -0.11616673, 0.0, 0.99932933]  # v6's make-train gait, turn 0
     gain: 4.0
     scale: 1.0
 eval_env_kwargs:
