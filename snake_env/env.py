@@ -350,11 +350,12 @@ class SnakeEnv(gym.Env, EzPickle):
       velocity (``friction_velocity="start"``); the default rate is 240 Hz for every family
       but rolling (1920 Hz). Every convergence case is within issue 29's tolerance (see
       "Physics"), and PyBullet's solver no longer carries the plane's contacts (about 70 % of a
-      ``stepSimulation`` at 8 segments), so an env step costs less than v6's. The dynamics
-      changed: planar gaits (serpenoid, Bezier, modes) move within a few per cent of v6's, but
-      sidewinding turns 6.5 instead of 9.5 deg/s (its lifted segments land on a compliant
-      plane), rolling heads as before at a tenth of v6's power, and the rolling arc at bend
-      1.75 rad goes another way. Spaces, rewards and info are unchanged; the ids are
+      ``stepSimulation`` at 8 segments), so an env step costs 0.78-0.85x v4's (v6: 0.18-0.36x;
+      rolling 0.19x against 0.11x). The dynamics changed where contacts land or roll: constant
+      planar gaits (serpenoid, Bezier, modes) move within 2 % of v6's, sidewinding turns about a
+      third slower (6.5 against 9.5 deg/s for its scripted gait: its lifted segments land on a
+      compliant plane), and rolling heads and travels as on v6 at an eighth of the power (v6's
+      rolling power grew with the rate). Spaces, rewards and info are unchanged; the ids are
       ``Snake*-v7``. The v6 ids stay registered with v6's physics
       (``snake_env.V6_PHYSICS``: PyBullet's contact, each family at its v6 rate, the midpoint
       velocity), the v5 and v4 ids with theirs; none is in ``ENV_IDS``.

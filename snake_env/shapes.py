@@ -44,8 +44,8 @@ modes           ``n_yaw`` + ``n_pitch`` modal weights, curvature
 ==============  ==========================================================================
 
 Each family names the physics rate the env defaults to for it (:attr:`ShapeFamily.physics_hz`,
-:func:`default_physics_hz`): 480 Hz, but sidewinding 960 Hz (its turning rate) and rolling
-1920 Hz (its direction of travel), the rates at which their gaits are converged (issue 29).
+:func:`default_physics_hz`): 240 Hz, but rolling 1920 Hz (its direction of travel), the rates at
+which their gaits are converged on the spring ground (v7, issue 29).
 
 The serpenoid follows Hirose: the heading along the body is
 ``theta(s) = amplitude * cos(2 pi K s / L - phase) + turn * s / L``, i.e. curvature
@@ -73,7 +73,7 @@ ArrayF = np.ndarray
 EXTENSION = 2.0
 
 #: The physics rate (Hz) the env defaults to for a family that does not name its own
-#: (:attr:`ShapeFamily.physics_hz`), and for the joint-space baseline.
+#: (:attr:`ShapeFamily.physics_hz`), and for the joint-space baseline (v7; v6: 480 Hz).
 DEFAULT_PHYSICS_HZ = 240.0
 
 
