@@ -300,3 +300,30 @@ def test_a_friction_hook_runs_in_place_of_the_friction_and_only_inside_its_block
         smoother = rollout()
     assert not np.array_equal(smoother, default)
     assert SnakeRobot.friction_hook is None and np.array_equal(rollout(), default)
+
+
+def test_spring_contacts_are_the_end_spheres_in_the_plane_with_spring_and_damper():
+    """The kernel on hand-made segments: a level capsule sunk by d presses at both end spheres'
+    lowest points with stiffness * d each, plus damping * the sink rate; a tilted one touches at
+    its low end only; one above the plane does not touch."""
+    from snake_env._kernels import spring_contacts
+
+    r, half, k, c = 0.025, 0.04, 5000.0, 30.0
+    seg = np.zeros((3, 12))
+    seg[:, 3] = 1.0  # every x-axis along world x
+    seg[0, 0:3] = (0.0, 0.0, r - 0.001)  # level, sunk 1 mm, sinking at 0.01 m/s
+    seg[0, 8] = -0.01
+    seg[1, 0:3] = (1.0, 0.0, r + 0.01)  # tilted: its low end 0.5 mm deep
+    seg[1, 3:6] = (np.cos(0.3), 0.0, -np.sin(0.3))
+    seg[1, 2] = r - 0.0005 + half * np.sin(0.3)
+    seg[2, 0:3] = (2.0, 0.0, r + 0.001)  # 1 mm above the plane
+    table = np.zeros((6, 8))
+    n = spring_contacts(seg, r, half, k, c, table)
+    assert n == 3
+    np.testing.assert_allclose(table[:2, 7], k * 0.001 + c * 0.01)
+    np.testing.assert_allclose(table[:2, 1], [-half, half])  # under each end sphere
+    np.testing.assert_allclose(table[:2, 3], -0.001)  # the spheres' lowest points
+    assert table[0, 0] == -1.0 and table[2, 0] == 1.0  # the head (-1), segment 1 (link 1)
+    assert table[2, 1] == pytest.approx(1.0 + half * np.cos(0.3))
+    assert table[2, 7] == pytest.approx(k * 0.0005)
+    assert np.array_equal(table[:3, 4:7], np.tile([0.0, 0.0, 1.0], (3, 1)))

@@ -34,7 +34,8 @@ The reference is expensive (8 x 24 to 8 x 192 substeps per step), so it is commi
     python -m benchmarks.physics.convergence               # -> results/physics_convergence.json
     python -m benchmarks.physics.convergence --reference   # the 8x runs too (hours)
     python -m benchmarks.physics.convergence --cases serpenoid/scripted --setting physics_hz=240
-    python -m benchmarks.physics.convergence --ladder results/convergence_rates/*.json
+    python -m benchmarks.physics.convergence --ladder results/convergence_rates/*.json \
+        --against results/physics_convergence_reference_v6.json    # v6's rate ladder
 """
 
 from __future__ import annotations
@@ -422,9 +423,15 @@ def main() -> None:
         type=Path,
         help="print the worst held error per case and rate of these written tables, and stop",
     )
+    ap.add_argument(
+        "--against",
+        type=Path,
+        default=REFERENCE,
+        help="the reference file --ladder compares with (e.g. an earlier version's)",
+    )
     args = ap.parse_args()
     if args.ladder:
-        print_ladder(args.ladder, load_reference())
+        print_ladder(args.ladder, load_reference(args.against))
         return
     all_cases = cases()
     names = args.cases or list(all_cases)
