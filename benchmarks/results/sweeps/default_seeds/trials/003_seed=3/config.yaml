@@ -1,7 +1,8 @@
-env_id: snake_env:SnakeForward-v6
+env_id: snake_env:SnakeForward-v7
 env_kwargs:
   shape: serpenoid
   n_segments: 8
+eval_env_kwargs: {}
 algo: PPO
 policy: MlpPolicy
 algo_kwargs:
@@ -47,7 +48,10 @@ baseline:
   n_workers: 2
   x0: family
 init_action:
-- -0.38366565
-- -0.116166726
-- -0.022827359
-- 0.9993293
+- -0.045606177
+- -0.24421293
+- -0.013836325
+- 0.8336635
+init_std: null
+mirror: false
+init_model: null
