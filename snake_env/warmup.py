@@ -9,7 +9,8 @@ workers at once. ``make install`` runs this module once, so the compiling is par
 install, like Python's own bytecode.
 
 The warm-up steps every registered environment id once with its default shape,
-``SnakeForward`` with every registered shape family (and once with ``setpoints="smoothstep"``),
+``SnakeForward`` with every registered shape family (and once with ``setpoints="smoothstep"`` on
+PyBullet's rigid ground, ``ground_contact="pybullet"``),
 and fits a Bezier curve, whose parameter is not arc length, alone and in a batch
 (:func:`~snake_env.discretization.discretize`), so each kernel called from Python meets the
 argument types it is given in use.
@@ -60,6 +61,7 @@ def warm_up(
         kwargs = {} if shape is None else {"shape": shape}
         if env_id == forward and shape is None:
             kwargs["setpoints"] = "smoothstep"  # the other set-point interpolation
+            kwargs["ground_contact"] = "pybullet"  # and the other ground (the v6 ids')
         env = gym.make(f"snake_env:{env_id}", **kwargs)
         try:
             env.reset(seed=0)
