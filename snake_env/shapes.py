@@ -427,8 +427,8 @@ class Rolling(ShapeFamily):
     has_phase = True
     phase_drives_roll = True
     #: its direction of travel converges slowly (v7, issue 29): the scripted gait's is -98 /
-    #: -85 / -76 deg at 240 / 480 / 1920 Hz, with the lateral friction of a contact that rolls
-    #: near the explicit step's stability limit for a capsule's small inertia about its axis
+    #: -85 / -79 / -76 deg at 240 / 480 / 960 / 1920 Hz against -73 at 15360 Hz, on the spring
+    #: ground as on PyBullet's rigid plane
     physics_hz = 1920.0
 
     def make_params(self) -> tuple[Param, ...]:
