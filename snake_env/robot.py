@@ -650,10 +650,7 @@ class SnakeRobot:
             if ahead > 0.0:  # the twist history goes on without contacts
                 self.prev_twist = (vel, omega)
             return None
-        pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
-        base = self._base
-        base[0:3], base[3:7], base[7:10], base[10:13] = pos, quat, vel, omega
-        joints = np.array([(st[0], st[1]) for st in joint_states]).T
+        base, joints = self._kernel_state(cid, joint_states, (vel, omega))
         out = np.empty((len(contacts), 3))
         ground_friction(
             base,
@@ -679,6 +676,22 @@ class SnakeRobot:
         self.push_at_contacts(cid, contacts, out)
         return contacts, out
 
+    def _kernel_state(
+        self, cid: int, joint_states: list, twist: tuple | None = None
+    ) -> tuple[ArrayF, ArrayF]:
+        """The friction kernels' state inputs: the head's pose and twist, the joints.
+
+        Fills and returns :attr:`_base` (position, quaternion, velocity, angular velocity) and
+        the joints' positions and velocities ``(2, n)`` from ``joint_states``; ``twist``: the
+        head's (velocity, angular velocity) when the caller has read it already.
+        """
+        body = self.body_id
+        vel, omega = twist or pybullet.getBaseVelocity(body, physicsClientId=cid)
+        pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
+        base = self._base
+        base[0:3], base[3:7], base[7:10], base[10:13] = pos, quat, vel, omega
+        return base, np.array([(st[0], st[1]) for st in joint_states]).T
+
     def _spring_friction(
         self,
         cid: int,
@@ -696,11 +709,7 @@ class SnakeRobot:
         follow, their friction computed for the same kinematics.
         """
         body = self.body_id
-        pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
-        vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
-        base = self._base
-        base[0:3], base[3:7], base[7:10], base[10:13] = pos, quat, vel, omega
-        joints = np.array([(st[0], st[1]) for st in joint_states]).T
+        base, joints = self._kernel_state(cid, joint_states)
         table, out = self._spring_table, self._spring_out
         mu_axial = self.mu_lateral / self.friction_ratio
         k = spring_ground(
@@ -734,9 +743,10 @@ class SnakeRobot:
         # in the layout of PyBullet's contact tuples (B the plane, the normal on B +z, the
         # distance the point's height), with the friction alone as the forces
         contacts: list = []
-        forces = out[:k].copy()
-        forces[:, 2] -= table[:k, 7]
+        forces = np.empty((0, 3))
         if report:
+            forces = out[:k].copy()
+            forces[:, 2] -= table[:k, 7]
             plane, zero, up = self.spring_plane, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0)
             for r in rows:
                 point, foot = tuple(r[1:4]), (r[1], r[2], 0.0)

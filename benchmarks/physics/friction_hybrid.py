@@ -35,7 +35,6 @@ import numpy as np
 
 from benchmarks.common import ENV_ID, RESULTS, gait_action, run_meta, scripted_gaits
 from snake_env._kernels import ground_friction
-from snake_env.bullet import pybullet
 from snake_env.robot import FRICTION_EPS, SnakeRobot, use_friction
 
 STEPS, SKIP = 100, 30
@@ -56,12 +55,7 @@ def hybrid_friction(robot: SnakeRobot, cid: int, states: list, row: list, rate: 
     contacts, table = robot.ground_contacts(cid)
     if not contacts:
         return
-    body = robot.body_id
-    vel, omega = pybullet.getBaseVelocity(body, physicsClientId=cid)
-    pos, quat = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
-    base = robot._base
-    base[0:3], base[3:7], base[7:10], base[10:13] = pos, quat, vel, omega
-    joints = np.array([(st[0], st[1]) for st in states]).T
+    base, joints = robot._kernel_state(cid, states)
     scratch = np.empty((len(contacts), 3))
     mu_lat = robot.mu_lateral
     mu_ax = mu_lat / robot.friction_ratio
