@@ -102,16 +102,31 @@ class ModuleSpec:
     def principal_inertia(self) -> tuple[float, float]:
         """The segment's moments of inertia (kg m^2) about its axis and across it.
 
-        Those of a solid cylinder of the segment's mass, length and radius (the URDF's).
+        Those PyBullet simulates: ``loadURDF`` (without ``URDF_USE_INERTIA_FROM_FILE``, as
+        every version has loaded the snake) replaces a link's URDF inertia by that of the box
+        bounding its collision shape, grown by the shape's collision margin
+        (:data:`COLLISION_MARGIN` on each side): the capsule's ``2 r x 2 r x L`` box,
+        ``m (2 (2 r + 2 e)^2) / 12`` about the axis and ``m ((2 r + 2 e)^2 + (L + 2 e)^2) / 12``
+        across it -- 1.93e-4 and 6.75e-4 kg m^2 for the SEA Snake's segment, where a solid
+        cylinder would have 1.34e-4 and 6.28e-4 (before 2026-12-24 the URDF and this method
+        stated the cylinder's, which was never simulated). The URDF writes these values, so it
+        says what is simulated; ``tests/test_robot.py`` checks PyBullet's against them.
         """
-        r, ell, m = self.radius, self.length, self.mass
-        return 0.5 * m * r * r, m * (3 * r * r + ell * ell) / 12.0
+        r, ell, m, e = self.radius, self.length, self.mass, COLLISION_MARGIN
+        across = 2 * r + 2 * e
+        return m * 2 * across * across / 12.0, m * (across * across + (ell + 2 * e) ** 2) / 12.0
 
 
 SEA_SNAKE = ModuleSpec()
 
 #: Mass of the (massless in the model) cross link between the pitch and yaw joint of a pair.
 CROSS_MASS = 0.01
+#: PyBullet's collision margin of a convex shape (m); it sizes the box whose inertia PyBullet
+#: gives each link (:meth:`ModuleSpec.principal_inertia`).
+COLLISION_MARGIN = 0.001
+#: The cross link's moment of inertia (kg m^2) about each axis, as simulated: it has no
+#: collision shape, and PyBullet gives it that of a cube of side ``2 e`` (the margin), 6.7e-9.
+CROSS_INERTIA = CROSS_MASS * 2 * (2 * COLLISION_MARGIN) ** 2 / 12.0
 
 #: ``friction`` argument of :class:`SnakeRobot`: how the ground's friction is computed.
 FRICTION_MODELS = ("coulomb", "pybullet")
@@ -135,7 +150,7 @@ def _urdf(n_segments: int, spec: ModuleSpec) -> str:
     r, ell, m = spec.radius, spec.length, spec.mass
     cyl = max(ell - 2 * r, 1e-3)
     ixx, iyy = spec.principal_inertia()
-    ic = 1e-6
+    ic = CROSS_INERTIA
 
     def segment(name: str) -> str:
         return f"""

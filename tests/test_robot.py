@@ -8,7 +8,7 @@ from pybullet_utils.bullet_client import BulletClient
 
 import snake_env  # noqa: F401  (registers the ids)
 from snake_env.discretization import discretize
-from snake_env.robot import SnakeRobot
+from snake_env.robot import CROSS_INERTIA, CROSS_MASS, SnakeRobot
 from snake_env.shapes import make_family
 
 
@@ -138,6 +138,23 @@ def test_every_segment_has_the_documented_friction_coefficient(client):
     assert [client.getDynamicsInfo(robot.body_id, k)[1] for k in links] == [0.3] * 4
     own = SnakeRobot(client, 4, friction="coulomb")  # PyBullet's contact friction off
     assert [client.getDynamicsInfo(own.body_id, k)[1] for k in links] == [0.0] * 4
+
+
+def test_the_simulated_inertias_are_the_documented_ones(client):
+    # PyBullet's loadURDF gives a link the inertia of its collision shape's bounding box (with
+    # the margin), not the URDF's: the URDF and ModuleSpec.principal_inertia state that box's
+    robot = SnakeRobot(client, 3)
+    axial, across = robot.spec.principal_inertia()
+    for link in robot.segment_links:
+        mass, _, inertia = client.getDynamicsInfo(robot.body_id, link)[:3]
+        assert mass == robot.spec.mass
+        assert inertia == pytest.approx((axial, across, across), rel=1e-12)
+    crosses = sorted(set(range(-1, robot.n_joints)) - set(robot.segment_links))
+    assert len(crosses) == 2
+    for link in crosses:
+        mass, _, inertia = client.getDynamicsInfo(robot.body_id, link)[:3]
+        assert mass == CROSS_MASS
+        assert inertia == pytest.approx((CROSS_INERTIA,) * 3, rel=1e-12)
 
 
 def _velocity_at_heading(friction, degrees, steps=40):

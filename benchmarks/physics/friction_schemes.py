@@ -76,7 +76,7 @@ def _planar_momentum(robot: SnakeRobot, seg: np.ndarray, cross: np.ndarray, o):
     """The snake's momentum (x, y) and angular momentum about the vertical through ``o``."""
     sp = robot.spec
     m, mc = sp.mass, CROSS_MASS
-    ixx, iyy = sp.principal_inertia()  # the URDF's
+    ixx, iyy = sp.principal_inertia()  # the simulated (and the URDF's)
     x, w = seg[:, 3:6], seg[:, 9:12]
     iw_z = iyy * w[:, 2] + (ixx - iyy) * x[:, 2] * np.sum(x * w, axis=1)
     d, v = seg[:, 0:3] - o, seg[:, 6:9]
