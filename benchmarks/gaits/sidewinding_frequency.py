@@ -80,8 +80,9 @@ def main() -> None:
     seeds = [10000 + i for i in range(args.seeds)]
     names = [p.name for p in make_family("sidewinding", 8, 1.0).params]
     gaits = {"scripted": scripted_shape("sidewinding")}
-    for trial in sorted(TRIALS.glob("*_family=sidewinding")):
-        gaits[f"learned {trial.name.split('_')[1]}"] = learned_shape(trial)
+    for trial in sorted(TRIALS.glob("*_family=sidewinding*")):
+        seed = next(p for p in trial.name.split("_") if p.startswith("seed="))
+        gaits[f"learned {seed}"] = learned_shape(trial)
     rows = []
     print("| gait | shape | frequency (Hz) | BL/s (worst) | W | travel BL/s | its angle (deg) |")
     print("|---|---|---:|---:|---:|---:|---:|")
