@@ -123,8 +123,26 @@ def test_a_familys_study_starts_at_its_scripted_gait(tmp_path, monkeypatch):
     base, settings = tune_families.base_of("bezier")
     cfg = apply_settings(load_config(BENCHMARKS.parent / base), settings)
     assert cfg["init_action"] == action and cfg["env_kwargs"]["shape"] == "bezier"
-    with pytest.raises(SystemExit, match="expected one scripted gait"):
+    with pytest.raises(SystemExit, match="expected a scripted gait"):
         tune_families.base_of("modes")  # not collected
+
+
+def test_a_familys_scripted_gait_is_its_search_with_the_higher_search_return(tmp_path, monkeypatch):
+    from agents import scripted
+
+    def write(name: str, ret: float, action: list[float]) -> None:
+        (tmp_path / name).mkdir()
+        record = {"tuned_action": action, "best_search_return": ret, "mean_return": -ret}
+        (tmp_path / name / "baseline.json").write_text(json.dumps(record), encoding="utf-8")
+
+    write("000_shape=modes_sigma0=0.5", 60.0, [0.1] * 6)
+    write("001_shape=modes_sigma0=0.2", 90.0, [0.2] * 6)
+    write("002_shape=rolling_sigma0=0.5", 50.0, [0.3, 0.4])
+    monkeypatch.setattr(scripted, "SCRIPTED", tmp_path)
+    # the search's own episodes choose (not the evaluation's mean_return); one search is enough
+    assert scripted.scripted_gait("modes") == [0.2] * 6
+    assert scripted.scripted_trial("modes").name == "001_shape=modes_sigma0=0.2"
+    assert scripted.scripted_gait("rolling") == [0.3, 0.4]
 
 
 def test_every_study_starts_with_the_base_and_the_quieter_base(tmp_path):
@@ -370,6 +388,7 @@ def test_the_steering_show_runs_a_policy_and_its_yardstick_on_the_same_path(tmp_
     from tiny import tiny_config
 
     from agents import cli
+    from benchmarks.common import RESULTS
     from benchmarks.gaits.steering_show import show
 
     cfg = tiny_config(env_id="snake_env:SnakePath-v7", total_timesteps=128, eval_freq=0)
@@ -378,7 +397,8 @@ def test_the_steering_show_runs_a_policy_and_its_yardstick_on_the_same_path(tmp_
     config.write_text(yaml.safe_dump(cfg))
     assert cli.main(["train", str(config), "--run-dir", str(run), "--no-progress"]) == 0
     data = show("path", run, seed=10001, fig_dir=tmp_path / "fig")
-    assert data["yardstick_gain"] == 4.0  # benchmarks/results/path_steering.json's "best"
+    best = json.loads((RESULTS / "path_steering.json").read_text())["best"]
+    assert data["yardstick_gain"] == float(best)  # the committed yardstick's tuned gain
     for name in ("steering_path.png", "steering_path.gif", "steering_path.json"):
         assert (tmp_path / "fig" / name).stat().st_size > 0
     steps = [e["steps"] for e in data["episodes"].values()]
@@ -393,6 +413,7 @@ def test_the_steering_show_sets_another_family_beside_its_own_yardstick(tmp_path
     from tiny import tiny_config
 
     from agents import cli
+    from benchmarks.common import RESULTS
     from benchmarks.gaits.steering_show import show
 
     cfg = tiny_config(env_id="snake_env:SnakeGoal-v7", total_timesteps=128, eval_freq=0)
@@ -402,8 +423,9 @@ def test_the_steering_show_sets_another_family_beside_its_own_yardstick(tmp_path
     config.write_text(yaml.safe_dump(cfg))
     assert cli.main(["train", str(config), "--run-dir", str(run), "--no-progress"]) == 0
     data = show("goal", run, seed=10001, fig_dir=tmp_path / "fig")
-    # benchmarks/results/goal_seeking_modes.json's "best", on the modes' own files
-    assert data["family"] == "modes" and data["yardstick_gain"] == 2.0
+    # the committed modes yardstick's tuned gain, on the modes' own files
+    best = json.loads((RESULTS / "goal_seeking_modes.json").read_text())["best"]
+    assert data["family"] == "modes" and data["yardstick_gain"] == float(best)
     for name in ("steering_goal_modes.png", "steering_goal_modes.gif", "steering_goal_modes.json"):
         assert (tmp_path / "fig" / name).stat().st_size > 0
     assert all(0 < e["steps"] for e in data["episodes"].values())

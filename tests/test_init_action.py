@@ -50,6 +50,17 @@ def test_shipped_warm_starts_are_the_committed_scripted_gait(name):
     assert np.array_equal(np.float32(cfg["init_action"]), np.asarray(tuned, dtype=np.float32))
 
 
+@pytest.mark.parametrize("family", ["serpenoid", "sidewinding", "rolling", "bezier", "modes"])
+def test_each_tuned_config_starts_at_its_familys_committed_scripted_gait(family):
+    """configs/tuned/<family>.yaml copies the scripted sweep's gait (families_tuned's start)."""
+    from agents.scripted import scripted_gait
+
+    cfg = load_config(ROOT / "configs" / "tuned" / f"{family}.yaml")
+    assert cfg["env_kwargs"]["shape"] == family
+    expected = np.asarray(scripted_gait(family), dtype=np.float32)
+    assert np.array_equal(np.float32(cfg["init_action"]), expected)
+
+
 @pytest.mark.parametrize(
     "algo, algo_kwargs",
     [

@@ -48,7 +48,9 @@ from snake_env.tasks import PathTask, body_axis
 ENV_ID = PATH_ENV_ID
 SCRIPTED = FORWARD_GAIT
 LOOKAHEAD = PathTask.steering_lookahead  # body lengths
-GAINS = (0.5, 1.0, 2.0, 4.0)
+#: v6's grid stopped at 4, the gain both serpenoid yardsticks chose (v7: extended, so the
+#: tuned gain is inside the grid; the turn saturates at |bearing| > 1 / gain rad).
+GAINS = (0.5, 1.0, 2.0, 4.0, 8.0)
 #: The path seeds: from here on, beyond any a training run resets with (the evaluation's).
 FIRST_SEED = 10000
 

@@ -3,13 +3,27 @@
 from __future__ import annotations
 
 from agents.formatting import format_physical
+from agents.scripted import chosen
 from benchmarks.report.common import LABEL, X, fmt, stats
 from benchmarks.report.data import SweepResult, TrialResult
 
 
 def scripted_by_family(scripted: SweepResult | None) -> dict[str, TrialResult]:
-    """The finished scripted-gait trials, one per family."""
-    return {t.family: t for t in scripted.done()} if scripted else {}
+    """The chosen finished scripted-gait trial per family (:func:`agents.scripted.chosen`)."""
+    if not scripted:
+        return {}
+    by: dict[str, dict[str, TrialResult]] = {}
+    for t in scripted.done():
+        by.setdefault(t.family, {})[t.name] = t
+    return {f: ts[chosen({n: t.baseline or {} for n, t in ts.items()})] for f, ts in by.items()}
+
+
+def searches_by_family(scripted: SweepResult | None) -> dict[str, list[TrialResult]]:
+    """Every finished scripted-gait search per family, in trial order."""
+    out: dict[str, list[TrialResult]] = {}
+    for t in sorted(scripted.done(), key=lambda t: t.name) if scripted else []:
+        out.setdefault(t.family, []).append(t)
+    return out
 
 
 def section(scripted: SweepResult | None, families: SweepResult | None) -> list[str]:
@@ -21,13 +35,35 @@ def section(scripted: SweepResult | None, families: SweepResult | None) -> list[
     any_gait = next(iter(gaits.values())).baseline or {}
     budget = any_gait.get("budget") or {}
     first, n = any_gait.get("first_seed"), any_gait.get("episodes")
+    searches = searches_by_family(scripted)
+
+    def search(t: TrialResult) -> str:
+        opt = (t.baseline or {}).get("optimizer") or {}
+        mark = "*" if gaits[t.family] is t else ""
+        return f"{opt.get('sigma0', 'n/a')}: {fmt(t.baseline.get('best_search_return'), 1)}{mark}"
+
+    sigmas = sorted(
+        {str((t.baseline or {}).get("optimizer", {}).get("sigma0")) for ts in searches.values()
+         for t in ts}
+    )  # fmt: skip
+    sigma = " and ".join(sigmas)
+    starts = [
+        f"{LABEL[f]} (start {fmt(ts[0].baseline['optimizer'].get('x0_return'), 1)}; "
+        + ", ".join(search(t) for t in ts)
+        + ")"
+        for f, ts in searches.items()
+    ]
     out += [
         "`snake baseline` (sweep `scripted`, `run: baseline`) tunes one constant action per "
         "family with CMA-ES -- a fixed periodic gait -- on "
         f"{budget.get('episode_steps', 'n/a')}-step episodes (budget "
         f"{budget.get('max_evaluations', 'n/a')} evaluations of "
-        f"{budget.get('episodes_per_candidate', 'n/a')} episodes each), then evaluates it on "
-        f"{n} episodes from reset seed {first}. Each learned policy (section 3) has its own "
+        f"{budget.get('episodes_per_candidate', 'n/a')} episodes each) from the family's "
+        f"starting gait, once per first step sigma0 ({sigma}, normalized units), and keeps the "
+        "search with the higher return on its own search episodes (the evaluation episodes "
+        "choose nothing). Search returns, the start's and each sigma0's best (* the one kept): "
+        f"{'; '.join(starts) or 'n/a'}. The kept gait is evaluated on {n} episodes from reset "
+        f"seed {first}. Each learned policy (section 3) has its own "
         "evaluation episodes, from reset seed 10000 + its training seed (the same episodes as "
         f"the gait's for the seed whose start matches). Ratios are learned / scripted (speed > "
         f"1{X}: the policy is faster).",
