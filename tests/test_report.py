@@ -10,7 +10,7 @@ from tiny import TINY, tiny_config
 from agents.evaluate import evaluate_run
 from agents.sweep import load_sweep, run_trial
 from benchmarks.report import writer
-from benchmarks.report.common import fmt
+from benchmarks.report.common import X, fmt
 from benchmarks.report.data import collect, load
 from benchmarks.report.gifs import make_gifs
 from benchmarks.report.learning import first_reached
@@ -349,3 +349,39 @@ def test_a_family_s_pure_rl_rows_are_scored_against_its_own_yardsticks():
     assert "| 000_seed=0 | 64 | 0.50 | 0.500 | 1.000 | 9.00 | 7.000 |" in lines
     verdict = next(x for x in lines if x.startswith("- 000_seed=0:"))
     assert "misses success, lateral error" in verdict
+
+
+def test_item_4_judges_each_family_on_its_measure_against_its_gait(tmp_path):
+    from benchmarks.learning.families_vs_scripted import BARS, measure
+    from benchmarks.report.scripted import item4_lines
+
+    evaluation = {"body_lengths_per_s": 0.2, "metrics": {"net_body_lengths_per_s": 0.4}}
+    assert measure(evaluation, BARS["sidewinding"][0]) == 0.4  # net travel, any direction
+    assert measure(evaluation, BARS["bezier"][0]) == 0.2  # along the heading
+
+    def row(family, seed, policy, scripted):
+        kind, bar = BARS[family]
+        ratio = policy / scripted
+        meets = policy >= bar and ratio >= 1
+        return {"family": family, "seed": seed, "measure": kind, "bar": bar, "policy": policy,
+                "scripted": scripted, "ratio": ratio, "meets": meets}  # fmt: skip
+
+    rows = {f"m{s}": row("modes", s, 0.9 if s else 0.6, 0.7) for s in range(5)}
+    rows |= {f"w{s}": row("sidewinding", s, 0.35, 0.4) for s in range(3)}
+    data = {
+        "meta": {"env_id": "snake_env:SnakeForward-v7", "seeds_needed": 4},
+        "trials": rows,
+        "families": {
+            "modes": {"seeds": 5, "meet": 4, "met": True},
+            "sidewinding": {"seeds": 3, "meet": 0, "met": False},
+        },
+    }
+    path = tmp_path / "families_vs_scripted.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    table = {
+        line.split("|")[1].strip(): line for line in item4_lines(path) if line.startswith("| ")
+    }
+    assert table["curvature modes"].endswith("| 4 of 5 | **met** |")
+    assert f"s0 0.600 / 0.700, 0.86{X}" in table["curvature modes"]
+    assert table["sidewinding"].endswith("| 0 of 3 | **not met** |")  # 2 seeds left cannot make 4
+    assert table["rolling"].endswith("| open |")

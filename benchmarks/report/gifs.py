@@ -13,7 +13,7 @@ from pathlib import Path
 
 from agents.evaluate import evaluate_run
 from agents.formatting import write_json
-from benchmarks.report.common import FIGURES, SWEEP_RESULTS, rel
+from benchmarks.report.common import FIGURES, SWEEP_RESULTS, read_json, rel
 from benchmarks.report.data import LEARNING_SWEEPS, load
 
 SIZE = (240, 180)
@@ -25,7 +25,9 @@ INDEX = "learned_gifs.json"
 def make_gifs(source: Path = SWEEP_RESULTS, fig_dir: Path = FIGURES) -> dict[str, dict]:
     """Write the GIFs and their index; return the index (family -> what the GIF shows)."""
     families = next(filter(None, (load(name, source) for name in LEARNING_SWEEPS)), None)
-    index: dict[str, dict] = {}
+    # a family the sweep has not finished yet keeps its earlier GIF and entry (its provenance
+    # says which env id and commit made it)
+    index: dict[str, dict] = read_json(fig_dir / INDEX) or {}
     for family, trials in (families.by_family() if families else {}).items():
         best = max(trials, key=lambda t: t.result["body_lengths_per_s"])
         out = fig_dir / f"learned_{family}.gif"

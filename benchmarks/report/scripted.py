@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from agents.formatting import format_physical
 from agents.scripted import chosen
-from benchmarks.report.common import LABEL, X, fmt, stats
+from benchmarks.report.common import FAMILIES, LABEL, RESULTS, X, fmt, read_json, rel, stats
 from benchmarks.report.data import SweepResult, TrialResult
 
 
@@ -91,4 +93,47 @@ def section(scripted: SweepResult | None, families: SweepResult | None) -> list[
             cells = "not run | | |"
         out.append(f"| {LABEL[family]} | {fmt(ref)} | {fmt(g['power'])} | {phys} | {cells} |")
     out.append("")
-    return out
+    return [*out, *item4_lines()]
+
+
+def item4_lines(path: Path = RESULTS / "families_vs_scripted.json") -> list[str]:
+    """Issue 29 item 4's table: each seed's policy against its gait on the same episodes."""
+    data = read_json(path)
+    if not data:
+        return []
+    meta, rows, fams = data["meta"], data["trials"], data["families"]
+    out = [
+        "### 4b. Every family learns, against its own gait on the same episodes (issue 29, item 4)",
+        "",
+        f"`python -m benchmarks.learning.families_vs_scripted` (`{rel(path)}`, "
+        f"{meta.get('env_id')}, {str(meta.get('date', ''))[:10]}, commit {meta.get('commit')}): "
+        "each finished policy of the sweep against its family's kept scripted gait, the gait "
+        "re-run on the policy's own evaluation episodes (reset seed 10000 + training seed). "
+        "Bars: the serpenoid, Bézier and modes ≥ 0.5 BL/s along the heading, sidewinding and "
+        f"rolling ≥ 0.3 BL/s of net travel, and the policy ≥ 1.0{X} the gait on that measure; a "
+        f"family meets the item when ≥ {meta.get('seeds_needed')} of its 5 seeds clear both.",
+        "",
+        "| action space | measure | per seed: policy / gait (BL/s), ratio | seeds meeting both "
+        "| item 4 |",
+        "|---|---|---|---:|---|",
+    ]
+    for family in FAMILIES:
+        mine = sorted((r for r in rows.values() if r["family"] == family), key=lambda r: r["seed"])
+        if not mine:
+            out.append(f"| {LABEL[family]} | | not run on this sweep yet | | open |")
+            continue
+        cells = "; ".join(
+            f"s{r['seed']} {fmt(r['policy'])}"
+            + (f" / {fmt(r['scripted'])}, {fmt(r['ratio'], 2)}{X}" if "scripted" in r else "")
+            for r in mine
+        )
+        f = fams[family]
+        verdict = "**met**" if f["met"] else (
+            "**not met**" if f["meet"] + 5 - f["seeds"] < meta.get("seeds_needed", 4) else
+            f"open ({5 - f['seeds']} seeds to run)"
+        )  # fmt: skip
+        out.append(
+            f"| {LABEL[family]} | {mine[0]['measure']} | {cells} | {f['meet']} of {f['seeds']} "
+            f"| {verdict} |"
+        )
+    return [*out, ""]
