@@ -235,6 +235,11 @@ def test_convergence_holds_a_turning_gait_to_its_turning_rate():
     assert result["turning"] and set(result["ok"]) == {"speed", "power", "turn"}
     assert result["within"]
     assert not compare({**close, "turn": 10.6}, ref)["within"]  # 6 % faster turning
+    # a slow turn: 8 % is 0.15 deg/s, 3 deg over the 20-s episode (within the 5 deg a straight
+    # gait's direction is held to); 0.4 deg/s is not
+    slow_turn = {**ref, "turn": 1.8}
+    assert compare({**slow_turn, "net": 0.1, "turn": 1.65}, slow_turn)["within"]
+    assert not compare({**slow_turn, "net": 0.1, "turn": 1.4}, slow_turn)["within"]
     straight = {**ref, "net": 0.29}
     off = compare({**straight, "angle": 16.0}, straight)  # 6 deg off its direction
     assert not off["turning"] and off["ok"] == {
@@ -248,17 +253,18 @@ def test_convergence_holds_a_turning_gait_to_its_turning_rate():
 
 
 def test_convergence_learned_cases_are_each_familys_fastest_committed_policy():
-    import json
-
     from benchmarks.common import RESULTS
-    from benchmarks.physics.convergence import LEARNED, TRIALS
+    from benchmarks.physics.convergence import LEARNED
+    from benchmarks.report.data import load
 
-    trials = json.loads((RESULTS / "learned_net_travel.json").read_text())["trials"]
-    for family, name in LEARNED.items():
-        mine = [t for t, r in trials.items() if r["family"] == family]
-        fastest = max(mine, key=lambda t: trials[t]["net_body_lengths_per_s"])
-        assert name == fastest, family
-        assert (TRIALS / name / "model.zip").is_file()
+    by_family = load("families_tuned").by_family()
+    for family, folder in LEARNED.items():
+        assert (RESULTS / folder / "model.zip").is_file(), family
+        if family not in by_family:  # not finished on this sweep yet: an earlier committed one
+            assert folder.startswith("policies/"), family
+            continue
+        fastest = max(by_family[family], key=lambda t: t.eval["metrics"]["net_body_lengths_per_s"])
+        assert folder == f"sweeps/families_tuned/trials/{fastest.name}", family
 
 
 def test_convergence_references_are_8x_each_familys_own_rate_and_the_ladder_reads_tables(
