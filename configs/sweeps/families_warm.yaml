@@ -10,15 +10,15 @@ grid:
   seed: [0, 1, 2, 3, 4]
   family:
     - env_kwargs.shape: serpenoid
-      init_action: benchmarks/results/sweeps/scripted/trials/000_shape=serpenoid/baseline.json
+      init_action: benchmarks/results/sweeps/scripted/trials/000_shape=serpenoid_sigma0=0.5/baseline.json
     - env_kwargs.shape: sidewinding
-      init_action: benchmarks/results/sweeps/scripted/trials/001_shape=sidewinding/baseline.json
+      init_action: benchmarks/results/sweeps/scripted/trials/002_shape=sidewinding_sigma0=0.5/baseline.json
     - env_kwargs.shape: rolling
-      init_action: benchmarks/results/sweeps/scripted/trials/002_shape=rolling/baseline.json
+      init_action: benchmarks/results/sweeps/scripted/trials/005_shape=rolling_sigma0=0.2/baseline.json
     - env_kwargs.shape: bezier
-      init_action: benchmarks/results/sweeps/scripted/trials/003_shape=bezier/baseline.json
+      init_action: benchmarks/results/sweeps/scripted/trials/007_shape=bezier_sigma0=0.2/baseline.json
     - env_kwargs.shape: modes
-      init_action: benchmarks/results/sweeps/scripted/trials/004_shape=modes/baseline.json
+      init_action: benchmarks/results/sweeps/scripted/trials/008_shape=modes_sigma0=0.5/baseline.json
     - env_kwargs.shape: joint
       init_action: null
 overrides:

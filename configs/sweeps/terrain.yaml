@@ -12,9 +12,9 @@ grid:
   env_kwargs.terrain: [rough, stairs, pegs]
   family:
     - env_kwargs.shape: serpenoid
-      init_action: benchmarks/results/sweeps/scripted/trials/000_shape=serpenoid/baseline.json
+      init_action: benchmarks/results/sweeps/scripted/trials/000_shape=serpenoid_sigma0=0.5/baseline.json
     - env_kwargs.shape: sidewinding
-      init_action: benchmarks/results/sweeps/scripted/trials/001_shape=sidewinding/baseline.json
+      init_action: benchmarks/results/sweeps/scripted/trials/002_shape=sidewinding_sigma0=0.5/baseline.json
 overrides:
   total_timesteps: 65536
   eval_freq: 16384

@@ -14,7 +14,7 @@ grid:
   family:
     - env_kwargs.shape: sidewinding
       base: configs/tuned/sidewinding.yaml
-      init_action: benchmarks/results/sweeps/scripted/trials/001_shape=sidewinding/baseline.json
+      init_action: benchmarks/results/sweeps/scripted/trials/002_shape=sidewinding_sigma0=0.5/baseline.json
 overrides:
   total_timesteps: 65536
   eval_freq: 16384
