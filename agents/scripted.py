@@ -34,12 +34,8 @@ def chosen(records: dict[str, dict]) -> str:
     return max(sorted(records), key=lambda n: records[n].get("best_search_return", -math.inf))
 
 
-def scripted_trial(family: str) -> Path:
-    """The folder of ``family``'s chosen scripted search (see the module docstring).
-
-    Raises:
-        SystemExit: when the family has no finished search (the sweep was not collected).
-    """
+def _chosen_search(family: str) -> tuple[Path, dict]:
+    """``family``'s chosen scripted search: its folder and its ``baseline.json`` record."""
     paths = {
         p.parent.name: p
         for p in SCRIPTED.glob("*/baseline.json")
@@ -51,7 +47,17 @@ def scripted_trial(family: str) -> Path:
             "(collect the scripted sweep first: make results)"
         )
     records = {n: json.loads(p.read_text(encoding="utf-8")) for n, p in paths.items()}
-    return paths[chosen(records)].parent
+    name = chosen(records)
+    return paths[name].parent, records[name]
+
+
+def scripted_trial(family: str) -> Path:
+    """The folder of ``family``'s chosen scripted search (see the module docstring).
+
+    Raises:
+        SystemExit: when the family has no finished search (the sweep was not collected).
+    """
+    return _chosen_search(family)[0]
 
 
 def scripted_gait(family: str) -> list[float]:
@@ -66,8 +72,7 @@ def scripted_gait(family: str) -> list[float]:
     Raises:
         SystemExit: when the family has no finished search (the sweep was not collected).
     """
-    path = scripted_trial(family) / "baseline.json"
-    return json.loads(path.read_text(encoding="utf-8"))["tuned_action"]
+    return _chosen_search(family)[1]["tuned_action"]
 
 
 def scripted_shape(family: str) -> list[float]:

@@ -20,6 +20,7 @@ give the measure alone.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 from pathlib import Path
 
@@ -52,12 +53,19 @@ def measure(evaluation: dict, kind: str) -> float:
     return float(evaluation["metrics"]["net_body_lengths_per_s"])
 
 
-def scripted_on(family: str, seed: int, episodes: int) -> dict:
-    """The family's committed scripted gait on training seed ``seed``'s evaluation episodes."""
+@functools.cache
+def _scripted(family: str) -> tuple[str, dict, dict]:
+    """The family's chosen scripted search: its folder's name, config and record (read once)."""
     folder = scripted_trial(family)
     cfg = yaml.safe_load((folder / "config.yaml").read_text(encoding="utf-8"))
     tuned = json.loads((folder / "baseline.json").read_text(encoding="utf-8"))
-    return evaluate_tuned({**cfg, "seed": seed}, tuned, episodes=episodes) | {"gait": folder.name}
+    return folder.name, cfg, tuned
+
+
+def scripted_on(family: str, seed: int, episodes: int) -> dict:
+    """The family's committed scripted gait on training seed ``seed``'s evaluation episodes."""
+    name, cfg, tuned = _scripted(family)
+    return evaluate_tuned({**cfg, "seed": seed}, tuned, episodes=episodes) | {"gait": name}
 
 
 def main() -> None:

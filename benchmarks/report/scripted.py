@@ -12,12 +12,11 @@ from benchmarks.report.data import SweepResult, TrialResult
 
 def scripted_by_family(scripted: SweepResult | None) -> dict[str, TrialResult]:
     """The chosen finished scripted-gait trial per family (:func:`agents.scripted.chosen`)."""
-    if not scripted:
-        return {}
-    by: dict[str, dict[str, TrialResult]] = {}
-    for t in scripted.done():
-        by.setdefault(t.family, {})[t.name] = t
-    return {f: ts[chosen({n: t.baseline or {} for n, t in ts.items()})] for f, ts in by.items()}
+    out = {}
+    for family, ts in searches_by_family(scripted).items():
+        by_name = {t.name: t for t in ts}
+        out[family] = by_name[chosen({n: t.baseline or {} for n, t in by_name.items()})]
+    return out
 
 
 def searches_by_family(scripted: SweepResult | None) -> dict[str, list[TrialResult]]:
